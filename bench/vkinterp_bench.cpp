@@ -513,7 +513,19 @@ void register_all() {
   auto cpu = std::shared_ptr<evaluator>(make_cpu_evaluator());
   auto parallel = std::make_shared<cpu_parallel>();
   std::shared_ptr<gpu_engine> gpu;
-  if (auto ctx = gpu_context()) gpu = std::shared_ptr<gpu_engine>(make_gpu_evaluator(ctx));
+  // The engine measures its output path at creation; the other path runs too, as its own back
+  // end (gpu_texel_buffer or gpu_storage_buffer), for the curve workloads.
+  std::shared_ptr<gpu_engine> other;
+  std::string other_name;
+  if (auto ctx = gpu_context()) {
+    gpu = std::shared_ptr<gpu_engine>(make_gpu_evaluator(ctx));
+    benchmark::AddCustomContext("output_binding", fmt::format("{} (measured)", to_string(gpu->output())));
+    gpu_options o;
+    o.output_binding = gpu->output() == output_binding::texel_buffer ? output_binding::storage_buffer
+                                                                      : output_binding::texel_buffer;
+    other = std::shared_ptr<gpu_engine>(make_gpu_evaluator(ctx, o));
+    other_name = std::string("gpu_") + to_string(other->output());
+  }
 
   reg(
       "memcpy/host", [](benchmark::State& s) { run_memcpy(s); }, 256 << 20);
@@ -526,9 +538,12 @@ void register_all() {
     reg(
         n + "/cpu_parallel", [parallel, w = w](benchmark::State& s) { run_parallel(s, *parallel, 8, 0, w); },
         million_x8);
-    if (gpu)
+    if (gpu) {
       reg(
           n + "/gpu", [gpu, w = w](benchmark::State& s) { run(s, *gpu, 8, 0, w); }, million_x8);
+      reg(
+          n + "/" + other_name, [other, w = w](benchmark::State& s) { run(s, *other, 8, 0, w); }, million_x8);
+    }
   }
   reg(
       "catmull_rom_3d/boost_catmull_rom", [](benchmark::State& s) { run_boost(s, 8, 0.0f, 0); }, million_x8);

@@ -10,13 +10,31 @@ layout(local_size_x_id = 0) in;
 layout(set = 0, binding = 1) uniform usamplerBuffer curves;  // (_, p0, _, q0), (_, _, n, flags)
 layout(set = 0, binding = 2) uniform samplerBuffer points;
 layout(set = 0, binding = 4) uniform samplerBuffer params;  // given end tangents
+// The tangents, and the scratch (x: c', y: z of the cyclic solve): storage texel buffers, or
+// storage buffers in the build with VKINTERP_STORAGE_OUTPUT (as in common/chunk.glsl).
+#ifdef VKINTERP_STORAGE_OUTPUT
+layout(set = 0, binding = 6) buffer tangent_rows {
+  vec4 rows[];
+}
+tangents;
+layout(set = 0, binding = 7) buffer scratch_rows {
+  vec4 rows[];
+}
+scratch;
+#define LOAD(b, i) b.rows[i]
+#define STORE(b, i, value) b.rows[i] = (value)
+#else
 layout(set = 0, binding = 6, rgba32f) uniform imageBuffer tangents;
-layout(set = 0, binding = 7, rgba32f) uniform imageBuffer scratch;  // x: c', y: z of the cyclic solve
+layout(set = 0, binding = 7, rgba32f) uniform imageBuffer scratch;
+#define LOAD(b, i) imageLoad(b, int(i))
+#define STORE(b, i, value) imageStore(b, int(i), (value))
+#endif
 
 // clang-format off
 layout(push_constant) uniform chunk_constants {
   uint table_begin;
   uint table_count;
+  uint row_base[3];  // unused here: the solve's buffers are bound whole
 } pc;
 // clang-format on
 
@@ -69,8 +87,8 @@ void main() {
     precise float c = upper / m;
     precise vec4 d = (rhs - lower * dprev) / m;
     precise float z = (zrhs - lower * zprev) / m;
-    imageStore(scratch, int(base) + i, vec4(c, z, 0.0, 0.0));
-    imageStore(tangents, int(base) + i, d);
+    STORE(scratch, base + uint(i), vec4(c, z, 0.0, 0.0));
+    STORE(tangents, base + uint(i), d);
     cprev = c;
     dprev = d;
     zprev = z;
@@ -79,24 +97,24 @@ void main() {
   precise vec4 x = dprev;
   precise float zx = zprev;
   for (int i = last - 1; i >= 0; --i) {
-    vec4 sc = imageLoad(scratch, int(base) + i);
-    precise vec4 xi = imageLoad(tangents, int(base) + i) - sc.x * x;
+    vec4 sc = LOAD(scratch, base + uint(i));
+    precise vec4 xi = LOAD(tangents, base + uint(i)) - sc.x * x;
     precise float zi = sc.y - sc.x * zx;
-    imageStore(tangents, int(base) + i, xi);
-    if (closed) imageStore(scratch, int(base) + i, vec4(sc.x, zi, 0.0, 0.0));
+    STORE(tangents, base + uint(i), xi);
+    if (closed) STORE(scratch, base + uint(i), vec4(sc.x, zi, 0.0, 0.0));
     x = xi;
     zx = zi;
   }
   if (!closed) return;
-  imageStore(scratch, int(base) + last, vec4(0.0, zprev, 0.0, 0.0));
+  STORE(scratch, base + uint(last), vec4(0.0, zprev, 0.0, 0.0));
   // x -= (x0 + x[n-1] / gamma) / (1 + z0 + z[n-1] / gamma) z
-  vec4 x0 = imageLoad(tangents, int(base));
-  vec4 xl = imageLoad(tangents, int(base) + last);
-  float z0 = imageLoad(scratch, int(base)).y;
-  float zl = imageLoad(scratch, int(base) + last).y;
+  vec4 x0 = LOAD(tangents, base);
+  vec4 xl = LOAD(tangents, base + uint(last));
+  float z0 = LOAD(scratch, base).y;
+  float zl = LOAD(scratch, base + uint(last)).y;
   precise vec4 factor = (x0 + xl / gamma) / (1.0 + z0 + zl / gamma);
   for (int i = 0; i <= last; ++i) {
-    precise vec4 xi = imageLoad(tangents, int(base) + i) - factor * imageLoad(scratch, int(base) + i).y;
-    imageStore(tangents, int(base) + i, xi);
+    precise vec4 xi = LOAD(tangents, base + uint(i)) - factor * LOAD(scratch, base + uint(i)).y;
+    STORE(tangents, base + uint(i), xi);
   }
 }

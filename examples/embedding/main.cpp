@@ -176,10 +176,8 @@ int main() try {
     // Record mode: the application's buffers and command buffer.
     vkinterp::recorded_job job = engine->prepare_record(path, options);
     auto upload = app.make_buffer(job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
-    auto input =
-        app.make_buffer(job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
-    auto output = app.make_buffer(job.output_bytes(),
-                                  VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+    auto input = app.make_buffer(job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT | job.input_usage());
+    auto output = app.make_buffer(job.output_bytes(), job.output_usage() | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
     auto readback = app.make_buffer(job.output_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     std::memcpy(upload.mapped, job.inputs(), job.input_bytes());
     VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};

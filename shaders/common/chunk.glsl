@@ -18,15 +18,38 @@ layout(set = 0, binding = 2) uniform samplerBuffer points;
 layout(set = 0, binding = 3) uniform samplerBuffer point_data;  // tangents, or (t, c, b, 0)
 layout(set = 0, binding = 4) uniform samplerBuffer params;      // matrix rows, end tangents
 layout(set = 0, binding = 5) uniform usamplerBuffer at;         // explicit (segment, bits of u)
+// The results: position, d/du, d2/du2, one vec4 a row. Two builds of every kernel: storage
+// texel buffers, or (VKINTERP_STORAGE_OUTPUT) storage buffers, whose vec4 stores lavapipe
+// writes about 1.6x as fast; the engine measures which variant a device runs faster.
+#ifdef VKINTERP_STORAGE_OUTPUT
+layout(set = 0, binding = 6) writeonly buffer position_rows {
+  vec4 rows[];
+}
+out_position;
+layout(set = 0, binding = 7) writeonly buffer first_rows {
+  vec4 rows[];
+}
+out_first;
+layout(set = 0, binding = 8) writeonly buffer second_rows {
+  vec4 rows[];
+}
+out_second;
+#define STORE_ROW(out, k, row, value) out.rows[pc.row_base[k] + (row)] = (value)
+#else
 layout(set = 0, binding = 6, rgba32f) uniform writeonly imageBuffer out_position;
 layout(set = 0, binding = 7, rgba32f) uniform writeonly imageBuffer out_first;
 layout(set = 0, binding = 8, rgba32f) uniform writeonly imageBuffer out_second;
+#define STORE_ROW(out, k, row, value) imageStore(out, int(pc.row_base[k] + (row)), (value))
+#endif
 
-// This dispatch's section of the table: the entries of one kernel.
+// This dispatch's section of the table: the entries of one kernel, and the row of each output
+// binding that holds the chunk's first sample (non-zero only where a storage buffer's
+// descriptor offset had to be rounded down to the device's alignment).
 // clang-format off
 layout(push_constant) uniform chunk_constants {
   uint table_begin;
   uint table_count;
+  uint row_base[3];  // position, d/du, d2/du2
 } pc;
 // clang-format on
 

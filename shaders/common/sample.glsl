@@ -58,9 +58,9 @@ vec4 combine(vec4 w, vec4 v0, vec4 v1, vec4 v2, vec4 v3) {
 }
 
 void store_sample(uint row, weights wt, vec4 v0, vec4 v1, vec4 v2, vec4 v3) {
-  imageStore(out_position, int(row), combine(wt.w, v0, v1, v2, v3));
-  if (DERIVATIVES >= 1u) imageStore(out_first, int(row), combine(wt.dw, v0, v1, v2, v3));
-  if (DERIVATIVES >= 2u) imageStore(out_second, int(row), combine(wt.ddw, v0, v1, v2, v3));
+  STORE_ROW(out_position, 0, row, combine(wt.w, v0, v1, v2, v3));
+  if (DERIVATIVES >= 1u) STORE_ROW(out_first, 1, row, combine(wt.dw, v0, v1, v2, v3));
+  if (DERIVATIVES >= 2u) STORE_ROW(out_second, 2, row, combine(wt.ddw, v0, v1, v2, v3));
 }
 
 float sample_u(uint k) {

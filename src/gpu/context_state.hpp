@@ -46,6 +46,11 @@ struct context_state {
   bool host_import = false;
   VkDeviceSize import_alignment = 0;
 
+  // The kernels' output path measured on this device (output_binding: 1 texel buffer, 2 storage
+  // buffer), 0 before the first measurement; the mutex serializes measuring.
+  std::mutex tuning_mutex;
+  std::uint8_t measured_output = 0;
+
   // Set by the first VK_ERROR_DEVICE_LOST; from then on nothing touches the device.
   std::atomic<bool> lost{false};
   std::atomic<const char*> lost_in{nullptr};  // the call that reported it

@@ -68,6 +68,7 @@ device_info probe_device(const vk_dispatch& vk, VkPhysicalDevice device, std::ui
   out.max_compute_work_group_invocations = l.maxComputeWorkGroupInvocations;
   out.max_push_constants_size = l.maxPushConstantsSize;
   out.min_texel_buffer_offset_alignment = l.minTexelBufferOffsetAlignment;
+  out.min_storage_buffer_offset_alignment = l.minStorageBufferOffsetAlignment;
   out.non_coherent_atom_size = l.nonCoherentAtomSize;
   out.subgroup_size = subgroup.subgroupSize;
   out.timestamp_period_ns = l.timestampPeriod;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,7 +34,7 @@ namespace vkinterp {
 namespace detail {
 
 // The first output binding (shaders/common/chunk.glsl): position, then d/du and d2/du2.
-inline constexpr std::uint32_t output_binding = 6;
+inline constexpr std::uint32_t first_output_binding = 6;
 
 // A job laid out for one submission: every chunk's bindings at offsets within one input and one
 // output region, and where its rows lie in the output region.
@@ -59,7 +60,7 @@ struct job_plan {
     for (const chunk_layout& l : chunks) {
       auto column = [&](int order) {
         return derivatives < order ? nullptr
-                                   : reinterpret_cast<const glm::vec4*>(outputs + l.at[output_binding + order]);
+                                   : reinterpret_cast<const glm::vec4*>(outputs + l.at[first_output_binding + order]);
       };
       sink.consume(l.c.first_row, l.c.samples,
                    {column(0), column(1), column(2), l.rows.empty() ? nullptr : l.rows.data()});
@@ -148,6 +149,7 @@ struct recorded_job::state {
   detail::job_plan plan;
   std::vector<unsigned char> inputs;
   VkDeviceSize alignment = 16;
+  VkBufferUsageFlags output_usage = VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT;
   std::shared_ptr<context> ctx;
   detail::unique_descriptor_pool descriptor_pool;
   std::vector<detail::unique_buffer_view> views;
@@ -166,6 +168,12 @@ VkDeviceSize recorded_job::output_bytes() const noexcept {
 }
 VkDeviceSize recorded_job::alignment() const noexcept {
   return state_->alignment;
+}
+VkBufferUsageFlags recorded_job::input_usage() const noexcept {
+  return VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+}
+VkBufferUsageFlags recorded_job::output_usage() const noexcept {
+  return state_->output_usage;
 }
 const void* recorded_job::inputs() const noexcept {
   return state_->inputs.data();
@@ -231,7 +239,7 @@ enum binding : std::uint32_t {
   b_second,
   binding_count
 };
-static_assert(b_position == detail::output_binding && b_first == b_position + 1 && b_second == b_position + 2);
+static_assert(b_position == detail::first_output_binding && b_first == b_position + 1 && b_second == b_position + 2);
 constexpr std::uint32_t first_output = b_position;
 
 constexpr std::uint32_t preferred_local_size = 64;
@@ -288,8 +296,9 @@ struct slot {
   // Views into the caller's imported memory, bound instead of the slot's own output buffers.
   std::array<detail::unique_buffer_view, 3> borrowed;
   bool outputs_borrowed = false;
-  bool descriptors_stale = false;   // rewrite every binding before the next use
-  const glm::vec4* direct[3] = {};  // the caller's rows of this chunk, when borrowed
+  bool descriptors_stale = false;           // rewrite every binding before the next use
+  const glm::vec4* direct[3] = {};          // the caller's rows of this chunk, when borrowed
+  std::array<std::uint32_t, 3> row_base{};  // push constants: each output's rows before the chunk's
 };
 
 // The caller's result arrays imported as device memory (VK_EXT_external_memory_host).
@@ -305,15 +314,39 @@ struct slot_sizes {
   std::uint64_t elements[binding_count] = {};
 };
 
+detail::cache_identity identity_of(const detail::context_state& st) {
+  VkPhysicalDeviceProperties props{};
+  st.vk.vkGetPhysicalDeviceProperties(st.physical_device, &props);
+  detail::cache_identity id;
+  id.vendor_id = props.vendorID;
+  id.device_id = props.deviceID;
+  id.driver_version = props.driverVersion;
+  std::copy(std::begin(props.pipelineCacheUUID), std::end(props.pipelineCacheUUID), id.uuid.begin());
+  return id;
+}
+
+// The pipeline cache file's data and tuning: true when there is no file (nothing read) or it was
+// made for this device and is intact; false with the reason otherwise.
+bool read_cache_file(const detail::context_state& st, const std::string& path, std::vector<char>& data,
+                     std::uint32_t& tuning, std::string& why) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return true;
+  const std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  data = detail::unwrap_pipeline_cache(file, identity_of(st), why, &tuning);
+  return !data.empty();
+}
+
 class gpu_evaluator final : public gpu_engine {
  public:
-  gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options)
-      : ctx_(std::move(ctx)), st_(ctx_->state()), vk_(st_.vk), device_(st_.device) {
+  gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options, detail::output_binding output)
+      : ctx_(std::move(ctx)), st_(ctx_->state()), vk_(st_.vk), device_(st_.device), out_(output) {
     const device_limits& lim = st_.info.limits;
     local_size_ =
         std::min({preferred_local_size, lim.max_compute_work_group_size[0], lim.max_compute_work_group_invocations});
-    max_elements_ =
-        std::min<std::uint64_t>(lim.max_texel_buffer_elements, lim.max_storage_buffer_range / sizeof(glm::vec4));
+    // Rows of one binding; a storage buffer's range may start up to one alignment early.
+    const std::uint64_t early = out_ == detail::output_binding::storage_buffer ? job_alignment() : 0;
+    max_elements_ = std::min<std::uint64_t>(lim.max_texel_buffer_elements,
+                                            (lim.max_storage_buffer_range - early) / sizeof(glm::vec4));
     output_type_ = detail::choose_memory_type(st_, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
     input_type_ = detail::choose_memory_type(st_, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
     create_layouts();
@@ -344,6 +377,9 @@ class gpu_evaluator final : public gpu_engine {
 
   bool uses_timeline() const noexcept override { return st_.timeline; }
   bool uses_staging() const noexcept override { return staging_; }
+  output_binding output() const noexcept override {
+    return out_ == detail::output_binding::texel_buffer ? output_binding::texel_buffer : output_binding::storage_buffer;
+  }
 
   ticket submit(const batch& b, const eval_options& options) override {
     std::lock_guard lock(mutex_);
@@ -426,7 +462,7 @@ class gpu_evaluator final : public gpu_engine {
         at += n;
       }
       flush_inputs(s);
-      const std::uint32_t section[2] = {0, static_cast<std::uint32_t>(end - next)};
+      const std::uint32_t section[5] = {0, static_cast<std::uint32_t>(end - next), 0, 0, 0};
       record_and_submit(s, [&](VkCommandBuffer cmd) {
         vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, get_pipeline(detail::shader_id::natural, 1, 0, 0));
         vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(section), section);
@@ -554,7 +590,7 @@ class gpu_evaluator final : public gpu_engine {
           s.row_parameters.resize(c.samples);
           detail::explicit_row_parameters(b, prepared, c, s.row_parameters.data());
         }
-        record_and_submit(s, [&](VkCommandBuffer cmd) { record_dispatches(cmd, r, ranges, d, blocks); });
+        record_and_submit(s, [&](VkCommandBuffer cmd) { record_dispatches(cmd, r, ranges, d, blocks, s.row_base); });
         ++stats_.chunks;
       }
     }
@@ -608,8 +644,14 @@ class gpu_evaluator final : public gpu_engine {
     return plan;
   }
 
+  // The offsets every chunk's bindings start at: a multiple of 16 (one vec4) that texel views,
+  // and in the storage-buffer build the output descriptors, allow.
   VkDeviceSize job_alignment() const {
-    return std::max<VkDeviceSize>(st_.info.limits.min_texel_buffer_offset_alignment, 16);
+    VkDeviceSize a = std::max<VkDeviceSize>(st_.info.limits.min_texel_buffer_offset_alignment, 16);
+    if (out_ == detail::output_binding::storage_buffer) {
+      a = std::max<VkDeviceSize>(a, st_.info.limits.min_storage_buffer_offset_alignment);
+    }
+    return a;
   }
 
   // Packs every chunk's inputs at its offsets in `inputs`.
@@ -639,9 +681,8 @@ class gpu_evaluator final : public gpu_engine {
     std::vector<detail::unique_buffer_view> views_made;
     std::vector<VkDescriptorSet> sets_made;
     const auto sets = static_cast<std::uint32_t>(plan.chunks.size());
-    const VkDescriptorPoolSize pool_sizes[] = {
-        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, first_output * sets},
-        {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, (binding_count - first_output) * sets}};
+    const VkDescriptorPoolSize pool_sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, first_output * sets},
+                                               {output_descriptor_type(), (binding_count - first_output) * sets}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = sets;
     pool_info.poolSizeCount = 2;
@@ -658,19 +699,18 @@ class gpu_evaluator final : public gpu_engine {
       set_info.pSetLayouts = &set_layout;
       VkDescriptorSet set = VK_NULL_HANDLE;
       check(vk_.vkAllocateDescriptorSets(device_, &set_info, &set), "vkAllocateDescriptorSets");
-      std::array<VkBufferView, binding_count> views{};
+      std::array<binding_descriptor, binding_count> descriptors{};
       std::array<VkWriteDescriptorSet, binding_count> writes{};
       for (std::uint32_t k = 0; k < binding_count; ++k) {
         const buffer_region& region = k < first_output ? in : out;
-        views_made.push_back(detail::make_view(st_, region.buffer, format_of(k), region.offset + l.at[k],
-                                               l.elements[k] * element_size(k)));
-        views[k] = views_made.back().get();
-        writes[k] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        writes[k].dstSet = set;
-        writes[k].dstBinding = k;
-        writes[k].descriptorCount = 1;
-        writes[k].descriptorType = descriptor_type(k);
-        writes[k].pTexelBufferView = &views[k];
+        const VkDeviceSize offset = region.offset + l.at[k], bytes = l.elements[k] * element_size(k);
+        if (uses_view(k)) {
+          views_made.push_back(detail::make_view(st_, region.buffer, format_of(k), offset, bytes));
+          descriptors[k].view = views_made.back().get();
+        } else {
+          descriptors[k].range = {region.buffer, offset, bytes};
+        }
+        writes[k] = descriptor_write(set, k, descriptors[k]);
       }
       vk_.vkUpdateDescriptorSets(device_, binding_count, writes.data(), 0, nullptr);
       sets_made.push_back(set);
@@ -680,7 +720,7 @@ class gpu_evaluator final : public gpu_engine {
       const detail::job_plan::chunk_layout& l = plan.chunks[i];
       vk_.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &sets_made[i], 0,
                                   nullptr);
-      record_dispatches(cmd, l.r, l.ranges, plan.derivatives, l.blocks);
+      record_dispatches(cmd, l.r, l.ranges, plan.derivatives, l.blocks, {});
     }
     pool_owner = std::move(pool_made);
     view_owners = std::move(views_made);
@@ -704,6 +744,7 @@ class gpu_evaluator final : public gpu_engine {
     s->inputs.assign(s->plan.input_bytes, 0);
     pack_job(b, prepared, s->plan, s->inputs.data());
     s->alignment = job_alignment();
+    s->output_usage = output_usage();
     s->ctx = ctx_;
     s->record = [this](recorded_job::state& st, VkCommandBuffer cmd, buffer_region in, buffer_region out) {
       std::lock_guard relock(mutex_);
@@ -731,15 +772,14 @@ class gpu_evaluator final : public gpu_engine {
 
     const VkBufferUsageFlags in_use =
         staging_ ? VK_BUFFER_USAGE_TRANSFER_SRC_BIT : VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
-    const VkBufferUsageFlags out_use =
-        staging_ ? VK_BUFFER_USAGE_TRANSFER_DST_BIT : VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT;
+    const VkBufferUsageFlags out_use = staging_ ? VkBufferUsageFlags{VK_BUFFER_USAGE_TRANSFER_DST_BIT} : output_usage();
     job->host_inputs = detail::make_mapped_buffer(st_, in_bytes, in_use, input_type_);
     job->host_outputs = detail::make_mapped_buffer(st_, out_bytes, out_use, output_type_);
     if (staging_) {
       job->device_inputs = detail::make_device_buffer(
           st_, in_bytes, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-      job->device_outputs = detail::make_device_buffer(
-          st_, out_bytes, VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+      job->device_outputs =
+          detail::make_device_buffer(st_, out_bytes, output_usage() | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
     }
     const VkBuffer kernel_in = (staging_ ? job->device_inputs : job->host_inputs).buffer.get();
     const VkBuffer kernel_out = (staging_ ? job->device_outputs : job->host_outputs).buffer.get();
@@ -823,11 +863,12 @@ class gpu_evaluator final : public gpu_engine {
 
   // One dispatch per kernel present in the chunk; their writes are disjoint.
   void record_dispatches(VkCommandBuffer cmd, const detail::run& r, const detail::kernel_ranges& ranges, int d,
-                         std::uint32_t blocks) {
+                         std::uint32_t blocks, const std::array<std::uint32_t, 3>& row_base) {
     const std::uint32_t spec_S = r.explicit_samples() ? 1 : r.samples_per_segment;
     const std::uint32_t mode = r.explicit_samples() ? 1 : 0;
     for (std::size_t k = 0; k < detail::kernel_count; ++k) {
-      const std::uint32_t section[2] = {ranges.begin[k], ranges.end[k] - ranges.begin[k]};
+      const std::uint32_t section[5] = {ranges.begin[k], ranges.end[k] - ranges.begin[k], row_base[0], row_base[1],
+                                        row_base[2]};
       if (section[1] == 0) continue;
       vk_.vkCmdBindPipeline(
           cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
@@ -860,7 +901,8 @@ class gpu_evaluator final : public gpu_engine {
                           std::array<host_column, 3>& out) {
     glm::vec4* arrays[3] = {dest.position, dest.derivative, dest.second};
     if (!st_.host_import || !dest.position || rows == 0) return false;
-    if (16 % st_.info.limits.min_texel_buffer_offset_alignment != 0) return false;
+    const bool views = out_ == detail::output_binding::texel_buffer;
+    if (views && 16 % st_.info.limits.min_texel_buffer_offset_alignment != 0) return false;
     for (int k = 0; k <= derivatives; ++k) {
       if (!arrays[k]) return false;
     }
@@ -869,7 +911,7 @@ class gpu_evaluator final : public gpu_engine {
       const auto address = reinterpret_cast<std::uintptr_t>(arrays[k]);
       const std::uintptr_t page = address / align * align;
       const VkDeviceSize offset = address - page;
-      if (offset % st_.info.limits.min_texel_buffer_offset_alignment != 0) return false;
+      if (offset % (views ? st_.info.limits.min_texel_buffer_offset_alignment : 16) != 0) return false;
       const VkDeviceSize size = (offset + rows * sizeof(glm::vec4) + align - 1) / align * align;
       VkMemoryHostPointerPropertiesEXT props{VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT};
       if (vk_.vkGetMemoryHostPointerPropertiesEXT(device_, VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT,
@@ -881,7 +923,7 @@ class gpu_evaluator final : public gpu_engine {
       VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
       info.pNext = &external;
       info.size = size;
-      info.usage = VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT;
+      info.usage = output_usage();
       VkBuffer buffer = VK_NULL_HANDLE;
       check(vk_.vkCreateBuffer(device_, &info, nullptr, &buffer), "vkCreateBuffer");
       out[k].buffer = {vk_, device_, buffer};
@@ -924,36 +966,35 @@ class gpu_evaluator final : public gpu_engine {
   // buffers. The slot is idle.
   void bind_outputs(slot& s, const std::array<host_column, 3>* columns, const detail::chunk& c, int derivatives) {
     if (!columns && !s.outputs_borrowed) return;
-    std::array<VkBufferView, 3> views{};
+    std::array<binding_descriptor, 3> descriptors{};
+    s.row_base = {};
     for (std::uint32_t k = 0; k < 3; ++k) {
       s.borrowed[k].reset();
       s.direct[k] = nullptr;
       const std::uint32_t b = b_position + k;
       if (columns && static_cast<int>(k) <= derivatives) {
         const host_column& col = (*columns)[k];
-        VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
-        info.buffer = col.buffer.get();
-        info.format = VK_FORMAT_R32G32B32A32_SFLOAT;
-        info.offset = col.offset + c.first_row * sizeof(glm::vec4);
-        info.range = c.samples * sizeof(glm::vec4);
-        VkBufferView view = VK_NULL_HANDLE;
-        check(vk_.vkCreateBufferView(device_, &info, nullptr, &view), "vkCreateBufferView");
-        s.borrowed[k] = {vk_, device_, view};
+        const VkDeviceSize offset = col.offset + c.first_row * sizeof(glm::vec4);
+        if (uses_view(b)) {
+          s.borrowed[k] = detail::make_view(st_, col.buffer.get(), VK_FORMAT_R32G32B32A32_SFLOAT, offset,
+                                            c.samples * sizeof(glm::vec4));
+          descriptors[k].view = s.borrowed[k].get();
+        } else {
+          // A storage buffer's offset is rounded down to the device's alignment; the kernels
+          // skip the rows before the chunk's first (the offsets within the pages are multiples
+          // of 16).
+          const VkDeviceSize align = job_alignment();
+          const VkDeviceSize start = offset / align * align;
+          s.row_base[k] = static_cast<std::uint32_t>((offset - start) / sizeof(glm::vec4));
+          descriptors[k].range = {col.buffer.get(), start, offset - start + c.samples * sizeof(glm::vec4)};
+        }
         s.direct[k] = col.rows + c.first_row;
-        views[k] = view;
       } else {
-        views[k] = s.buffers[b].view.get();
+        descriptors[k] = own_descriptor(s, b);
       }
     }
     std::array<VkWriteDescriptorSet, 3> writes{};
-    for (std::uint32_t k = 0; k < 3; ++k) {
-      writes[k] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-      writes[k].dstSet = s.set;
-      writes[k].dstBinding = b_position + k;
-      writes[k].descriptorCount = 1;
-      writes[k].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
-      writes[k].pTexelBufferView = &views[k];
-    }
+    for (std::uint32_t k = 0; k < 3; ++k) writes[k] = descriptor_write(s.set, b_position + k, descriptors[k]);
     vk_.vkUpdateDescriptorSets(device_, 3, writes.data(), 0, nullptr);
     s.outputs_borrowed = columns != nullptr;
   }
@@ -976,8 +1017,51 @@ class gpu_evaluator final : public gpu_engine {
 
   // ---- set-up ----
 
-  static VkDescriptorType descriptor_type(std::uint32_t b) {
-    return b < first_output ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
+  // Inputs are uniform texel buffers; outputs storage texel buffers or storage buffers, by build.
+  VkDescriptorType output_descriptor_type() const {
+    return out_ == detail::output_binding::texel_buffer ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER
+                                                        : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  }
+  VkDescriptorType descriptor_type(std::uint32_t b) const {
+    return b < first_output ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : output_descriptor_type();
+  }
+  VkBufferUsageFlags output_usage() const {
+    return out_ == detail::output_binding::texel_buffer ? VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT
+                                                        : VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  }
+  bool uses_view(std::uint32_t b) const { return b < first_output || out_ == detail::output_binding::texel_buffer; }
+
+  // One binding's descriptor: a texel view, or a range of a storage buffer.
+  struct binding_descriptor {
+    VkBufferView view = VK_NULL_HANDLE;
+    VkDescriptorBufferInfo range{};
+  };
+
+  // The write of `d` into binding `b` of `set`; `d` must outlive the update.
+  VkWriteDescriptorSet descriptor_write(VkDescriptorSet set, std::uint32_t b, const binding_descriptor& d) const {
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstSet = set;
+    w.dstBinding = b;
+    w.descriptorCount = 1;
+    w.descriptorType = descriptor_type(b);
+    if (uses_view(b)) {
+      w.pTexelBufferView = &d.view;
+    } else {
+      w.pBufferInfo = &d.range;
+    }
+    return w;
+  }
+
+  // The descriptor of the slot's own buffer for binding `b`.
+  binding_descriptor own_descriptor(const slot& s, std::uint32_t b) const {
+    const gpu_buffer& buf = s.buffers[b];
+    binding_descriptor d;
+    if (uses_view(b)) {
+      d.view = buf.view.get();
+    } else {
+      d.range = {buf.storage.buffer.get(), 0, buf.capacity * element_size(b)};
+    }
+    return d;
   }
 
   void create_layouts() {
@@ -995,7 +1079,7 @@ class gpu_evaluator final : public gpu_engine {
     check(vk_.vkCreateDescriptorSetLayout(device_, &set_info, nullptr, &set_layout), "vkCreateDescriptorSetLayout");
     set_layout_ = {vk_, device_, set_layout};
 
-    VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, 2 * sizeof(std::uint32_t)};
+    VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, 5 * sizeof(std::uint32_t)};
     VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     layout_info.setLayoutCount = 1;
     layout_info.pSetLayouts = &set_layout;
@@ -1009,8 +1093,7 @@ class gpu_evaluator final : public gpu_engine {
   void create_slots() {
     const VkDescriptorPoolSize sizes[] = {
         {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, first_output * static_cast<std::uint32_t>(slots_.size())},
-        {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER,
-         (binding_count - first_output) * static_cast<std::uint32_t>(slots_.size())}};
+        {output_descriptor_type(), (binding_count - first_output) * static_cast<std::uint32_t>(slots_.size())}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = static_cast<std::uint32_t>(slots_.size());
     pool_info.poolSizeCount = 2;
@@ -1059,7 +1142,7 @@ class gpu_evaluator final : public gpu_engine {
   VkShaderModule get_module(detail::shader_id id) {
     auto& module = modules_[static_cast<std::size_t>(id)];
     if (!module) {
-      const auto code = detail::shader_code(id);
+      const auto code = detail::shader_code(id, out_);
       VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
       info.codeSize = code.size_bytes();
       info.pCode = code.data();
@@ -1095,17 +1178,6 @@ class gpu_evaluator final : public gpu_engine {
 
   // ---- the pipeline cache ----
 
-  detail::cache_identity identity() const {
-    VkPhysicalDeviceProperties props{};
-    vk_.vkGetPhysicalDeviceProperties(st_.physical_device, &props);
-    detail::cache_identity id;
-    id.vendor_id = props.vendorID;
-    id.device_id = props.deviceID;
-    id.driver_version = props.driverVersion;
-    std::copy(std::begin(props.pipelineCacheUUID), std::end(props.pipelineCacheUUID), id.uuid.begin());
-    return id;
-  }
-
   void warn(const std::string& message) const {
     if (warning_) warning_(message);
   }
@@ -1115,12 +1187,9 @@ class gpu_evaluator final : public gpu_engine {
     warning_ = options.warning;
     std::vector<char> data;
     if (!cache_path_.empty()) {
-      std::ifstream in(cache_path_, std::ios::binary);
-      if (in) {
-        const std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        std::string why;
-        data = detail::unwrap_pipeline_cache(file, identity(), why);
-        if (data.empty()) warn(fmt::format("pipeline cache '{}' ignored: {}", cache_path_, why));
+      std::string why;
+      if (!read_cache_file(st_, cache_path_, data, file_tuning_, why)) {
+        warn(fmt::format("pipeline cache '{}' ignored: {}", cache_path_, why));
       }
     }
     VkPipelineCacheCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
@@ -1140,7 +1209,12 @@ class gpu_evaluator final : public gpu_engine {
       std::vector<char> data(size);
       check(vk_.vkGetPipelineCacheData(device_, cache_.get(), &size, data.data()), "vkGetPipelineCacheData");
       data.resize(size);
-      const std::vector<char> file = detail::wrap_pipeline_cache(identity(), data);
+      std::uint32_t tuning = file_tuning_;
+      {
+        std::lock_guard lock(st_.tuning_mutex);
+        if (st_.measured_output) tuning = st_.measured_output;
+      }
+      const std::vector<char> file = detail::wrap_pipeline_cache(identity_of(st_), data, tuning);
       const std::string temp =
           fmt::format("{}.tmp{}-{:x}", cache_path_, ::getpid(), reinterpret_cast<std::uintptr_t>(this));
       {
@@ -1185,9 +1259,11 @@ class gpu_evaluator final : public gpu_engine {
     gpu_buffer out;
     out.storage = detail::make_mapped_buffer(
         st_, elements * element_size(b),
-        output ? VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT : VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+        output ? output_usage() : VkBufferUsageFlags{VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT},
         output ? output_type_ : input_type_);
-    out.view = detail::make_view(st_, out.storage.buffer.get(), format_of(b), 0, elements * element_size(b));
+    if (uses_view(b)) {
+      out.view = detail::make_view(st_, out.storage.buffer.get(), format_of(b), 0, elements * element_size(b));
+    }
     out.capacity = elements;
     return out;
   }
@@ -1206,16 +1282,11 @@ class gpu_evaluator final : public gpu_engine {
     }
     if (!changed && !s.descriptors_stale) return;
     s.descriptors_stale = false;
-    std::array<VkBufferView, binding_count> views{};
+    std::array<binding_descriptor, binding_count> descriptors{};
     std::array<VkWriteDescriptorSet, binding_count> writes{};
     for (std::uint32_t i = 0; i < binding_count; ++i) {
-      views[i] = s.buffers[i].view.get();
-      writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-      writes[i].dstSet = s.set;
-      writes[i].dstBinding = i;
-      writes[i].descriptorCount = 1;
-      writes[i].descriptorType = descriptor_type(i);
-      writes[i].pTexelBufferView = &views[i];
+      descriptors[i] = own_descriptor(s, i);
+      writes[i] = descriptor_write(s.set, i, descriptors[i]);
     }
     vk_.vkUpdateDescriptorSets(device_, binding_count, writes.data(), 0, nullptr);
   }
@@ -1331,6 +1402,7 @@ class gpu_evaluator final : public gpu_engine {
   const detail::vk_dispatch& vk_;
   VkDevice device_;
   std::uint32_t local_size_ = preferred_local_size;
+  detail::output_binding out_;
   std::uint64_t max_elements_ = 0;
   std::uint32_t output_type_ = 0, input_type_ = 0;
   detail::unique_descriptor_set_layout set_layout_;
@@ -1346,18 +1418,88 @@ class gpu_evaluator final : public gpu_engine {
   bool staging_ = false;
   detail::unique_pipeline_cache cache_;
   std::string cache_path_;
+  std::uint32_t file_tuning_ = 0;  // what the cache file said, kept when this engine measured nothing
   std::function<void(const std::string&)> warning_;
   // Held by evaluate() and submit(): the pipelines, slots and job list are shared.
   std::recursive_mutex mutex_;
   std::vector<std::weak_ptr<detail::gpu_job>> jobs_;
 };
 
+// The kernel-time of a uniform Catmull-Rom job (S = 8, 3-D, 64 curves of 1024 segments: half a
+// million rows) on an engine of each output path, best of three runs each; the faster path.
+detail::output_binding measure_output(const std::shared_ptr<context>& ctx) {
+  batch b;
+  for (std::uint32_t c = 0; c < 64; ++c) {
+    curve cv;
+    cv.samples_per_segment = 8;
+    cv.points.resize(3 * 1025);
+    for (std::size_t i = 0; i < cv.points.size(); ++i) {
+      cv.points[i] = static_cast<float>((i * 2654435761u + c) % 1000) * 0.01f;
+    }
+    b.curves.push_back(std::move(cv));
+  }
+  const detail::output_binding paths[2] = {detail::output_binding::texel_buffer,
+                                           detail::output_binding::storage_buffer};
+  double best[2] = {1e300, 1e300};
+  const std::uint64_t rows = batch_layout(b).total_samples();
+  samples out;
+  for (int k = 0; k < 2; ++k) {
+    gpu_evaluator e(ctx, {}, paths[k]);
+    for (int rep = 0; rep < 3; ++rep) {
+      samples_sink sink(out, rows, 0);
+      const auto t0 = std::chrono::steady_clock::now();
+      e.evaluate(b, {}, sink);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double device = e.last_stats().device_seconds;
+      best[k] = std::min(best[k], device > 0 ? device : wall);
+    }
+  }
+  return best[1] < best[0] ? paths[1] : paths[0];
+}
+
 }  // namespace
+
+const char* to_string(output_binding b) noexcept {
+  switch (b) {
+    case output_binding::measured:
+      return "measured";
+    case output_binding::texel_buffer:
+      return "texel_buffer";
+    case output_binding::storage_buffer:
+      return "storage_buffer";
+  }
+  return "?";
+}
 
 std::unique_ptr<gpu_engine> make_gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options) {
   if (!ctx) throw input_error("make_gpu_evaluator: the context is null");
-  detail::throw_if_lost(ctx->state());
-  return detail::watch_device(ctx->state(), [&] { return std::make_unique<gpu_evaluator>(ctx, options); });
+  detail::context_state& st = ctx->state();
+  detail::throw_if_lost(st);
+  return detail::watch_device(st, [&] {
+    detail::output_binding path = detail::output_binding::texel_buffer;
+    switch (options.output_binding) {
+      case output_binding::texel_buffer:
+        break;
+      case output_binding::storage_buffer:
+        path = detail::output_binding::storage_buffer;
+        break;
+      case output_binding::measured: {
+        std::lock_guard lock(st.tuning_mutex);
+        if (st.measured_output == 0 && !options.pipeline_cache.empty()) {
+          std::vector<char> data;
+          std::uint32_t tuning = 0;
+          std::string why;  // the engine reports it when it opens the file
+          if (read_cache_file(st, options.pipeline_cache, data, tuning, why)) {
+            st.measured_output = static_cast<std::uint8_t>(tuning);
+          }
+        }
+        if (st.measured_output == 0) st.measured_output = static_cast<std::uint8_t>(measure_output(ctx)) + 1;
+        path = static_cast<detail::output_binding>(st.measured_output - 1);
+        break;
+      }
+    }
+    return std::make_unique<gpu_evaluator>(ctx, options, path);
+  });
 }
 
 }  // namespace vkinterp

@@ -9,15 +9,21 @@ namespace vkinterp::detail {
 namespace {
 
 constexpr char magic[24] = "vkinterp-pipeline-cache";
-constexpr std::uint32_t format_version = 1;
+constexpr std::uint32_t format_version = 2;
 
-std::uint64_t fnv1a(const char* data, std::size_t n) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
+std::uint64_t fnv1a(const char* data, std::size_t n, std::uint64_t h = 0xcbf29ce484222325ull) {
   for (std::size_t i = 0; i < n; ++i) {
     h ^= static_cast<unsigned char>(data[i]);
     h *= 0x100000001b3ull;
   }
   return h;
+}
+
+// The checksum of the tuning (4 bytes, little-endian) followed by the data.
+std::uint64_t checksum(std::uint32_t tuning, const char* data, std::size_t n) {
+  char t[4];
+  for (int i = 0; i < 4; ++i) t[i] = static_cast<char>((tuning >> (8 * i)) & 0xff);
+  return fnv1a(data, n, fnv1a(t, 4));
 }
 
 template <class T>
@@ -35,20 +41,22 @@ T get(const char* p) {
 
 }  // namespace
 
-std::vector<char> wrap_pipeline_cache(const cache_identity& id, const std::vector<char>& data) {
+std::vector<char> wrap_pipeline_cache(const cache_identity& id, const std::vector<char>& data, std::uint32_t tuning) {
   std::vector<char> out(magic, magic + sizeof(magic));
   put(out, format_version);
   put(out, id.vendor_id);
   put(out, id.device_id);
   put(out, id.driver_version);
   out.insert(out.end(), id.uuid.begin(), id.uuid.end());
+  put(out, tuning);
   put(out, std::uint64_t{data.size()});
-  put(out, fnv1a(data.data(), data.size()));
+  put(out, checksum(tuning, data.data(), data.size()));
   out.insert(out.end(), data.begin(), data.end());
   return out;
 }
 
-std::vector<char> unwrap_pipeline_cache(const std::vector<char>& file, const cache_identity& id, std::string& why) {
+std::vector<char> unwrap_pipeline_cache(const std::vector<char>& file, const cache_identity& id, std::string& why,
+                                        std::uint32_t* tuning) {
   if (file.size() < cache_header_bytes || std::memcmp(file.data(), magic, sizeof(magic)) != 0) {
     why = "not a vkinterp pipeline cache";
     return {};
@@ -66,17 +74,23 @@ std::vector<char> unwrap_pipeline_cache(const std::vector<char>& file, const cac
                       device, driver);
     return {};
   }
-  const auto size = get<std::uint64_t>(p + 32), sum = get<std::uint64_t>(p + 40);
+  const auto tune = get<std::uint32_t>(p + 32);
+  const auto size = get<std::uint64_t>(p + 36), sum = get<std::uint64_t>(p + 44);
   if (size != file.size() - cache_header_bytes) {
     why = fmt::format("truncated or extended: {} bytes of data, the header says {}", file.size() - cache_header_bytes,
                       size);
     return {};
   }
   const char* data = file.data() + cache_header_bytes;
-  if (fnv1a(data, size) != sum) {
+  if (checksum(tune, data, size) != sum) {
     why = "damaged: the data does not match its checksum";
     return {};
   }
+  if (tune > 2) {
+    why = fmt::format("damaged: tuning {} is not 0, 1 or 2", tune);
+    return {};
+  }
+  if (tuning) *tuning = tune;
   return std::vector<char>(data, data + size);
 }
 

@@ -4,8 +4,10 @@
 // rather than handed to the driver.
 //
 // Layout (little-endian): "vkinterp-pipeline-cache\0" (24 bytes), format version (u32),
-// vendorID (u32), deviceID (u32), driverVersion (u32), pipelineCacheUUID (16 bytes), data size
-// (u64), FNV-1a 64 of the data (u64), then the data.
+// vendorID (u32), deviceID (u32), driverVersion (u32), pipelineCacheUUID (16 bytes), the
+// engine's tuning (u32: the output path measured on this device, 0 none, 1 texel buffer,
+// 2 storage buffer), data size (u64), FNV-1a 64 of the tuning's 4 bytes and the data (u64), then
+// the data.
 
 #include <array>
 #include <cstdint>
@@ -19,11 +21,14 @@ struct cache_identity {
   std::array<std::uint8_t, 16> uuid{};
 };
 
-inline constexpr std::size_t cache_header_bytes = 24 + 4 * 4 + 16 + 8 + 8;
+inline constexpr std::size_t cache_header_bytes = 24 + 4 * 4 + 16 + 4 + 8 + 8;
 
-std::vector<char> wrap_pipeline_cache(const cache_identity& id, const std::vector<char>& data);
+std::vector<char> wrap_pipeline_cache(const cache_identity& id, const std::vector<char>& data,
+                                      std::uint32_t tuning = 0);
 
-// The data of `file` when it was made for `id` and is intact; else empty, with the reason.
-std::vector<char> unwrap_pipeline_cache(const std::vector<char>& file, const cache_identity& id, std::string& why);
+// The data of `file` when it was made for `id` and is intact, and its tuning into `*tuning`;
+// else empty (and no tuning), with the reason.
+std::vector<char> unwrap_pipeline_cache(const std::vector<char>& file, const cache_identity& id, std::string& why,
+                                        std::uint32_t* tuning = nullptr);
 
 }  // namespace vkinterp::detail

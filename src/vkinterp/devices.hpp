@@ -19,6 +19,7 @@ struct device_limits {
   std::uint32_t max_compute_work_group_invocations = 0;
   std::uint32_t max_push_constants_size = 0;
   std::uint64_t min_texel_buffer_offset_alignment = 0;
+  std::uint64_t min_storage_buffer_offset_alignment = 0;
   std::uint64_t non_coherent_atom_size = 0;
   std::uint32_t subgroup_size = 0;
   bool timestamps = false;  // the compute queue can write timestamps

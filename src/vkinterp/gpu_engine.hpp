@@ -21,6 +21,17 @@ namespace detail {
 struct gpu_job;
 }
 
+// How the curve kernels write their rows: through storage texel buffers (imageStore) or
+// storage buffers. Which is faster depends on the device: lavapipe writes storage buffers about
+// 1.6x as fast, GPUs differ by driver.
+enum class output_binding : std::uint8_t {
+  // Both are timed once per context, on the first engine made without a choice, and the faster
+  // is kept for every later engine of that context (docs/PERFORMANCE.md).
+  measured,
+  texel_buffer,
+  storage_buffer
+};
+
 struct gpu_options {
   // Keep the kernels' buffers of submitted jobs in device-only memory and copy inputs in and
   // results out through host-visible staging buffers, as a GPU whose device-local memory the
@@ -33,6 +44,8 @@ struct gpu_options {
   std::string pipeline_cache;
   // Receives warnings: a cache file ignored or not written. Empty: they are dropped.
   std::function<void(const std::string&)> warning;
+  // The kernels' output path, measured or chosen.
+  vkinterp::output_binding output_binding = output_binding::measured;
 };
 
 enum class wait_status { ready, timeout };
@@ -72,9 +85,11 @@ struct buffer_region {
 
 // A job for the caller's own command buffer and buffers (record mode, docs/EMBEDDING.md):
 //   1. upload inputs() (input_bytes() of them) into a region of a buffer created with
-//      VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, at an offset that is a multiple of alignment();
-//   2. have a region of output_bytes() in a buffer created with
-//      VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT, at such an offset too;
+//      input_usage() (VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT), at an offset that is a
+//      multiple of alignment();
+//   2. have a region of output_bytes() in a buffer created with output_usage()
+//      (VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT or VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, by the
+//      engine's output path), at such an offset too;
 //   3. before record(): a barrier making the upload visible to compute-shader reads
 //      (e.g. TRANSFER_WRITE -> COMPUTE_SHADER / SHADER_READ), and one ordering earlier uses of
 //      the output region before compute-shader writes;
@@ -96,6 +111,8 @@ class recorded_job {
   VkDeviceSize input_bytes() const noexcept;
   VkDeviceSize output_bytes() const noexcept;
   VkDeviceSize alignment() const noexcept;
+  VkBufferUsageFlags input_usage() const noexcept;
+  VkBufferUsageFlags output_usage() const noexcept;
   const void* inputs() const noexcept;
 
   // Once per job. Throws input_error for a null handle, a misaligned offset or a short range.
@@ -131,7 +148,12 @@ class gpu_engine : public evaluator {
   // through staging buffers.
   virtual bool uses_timeline() const noexcept = 0;
   virtual bool uses_staging() const noexcept = 0;
+  // The output path the kernels use (texel_buffer or storage_buffer, never measured).
+  virtual vkinterp::output_binding output() const noexcept = 0;
 };
+
+// "measured", "texel_buffer", "storage_buffer".
+const char* to_string(output_binding b) noexcept;
 
 std::unique_ptr<gpu_engine> make_gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options = {});
 

@@ -110,7 +110,7 @@ TEST_F(EdgeNumbers, FiniteInputsGiveFiniteOutputsOrAClearRefusal) {
         continue;
       }
       ++evaluated;
-      for (evaluator* ev : {cpu_eval.get(), gpu_eval.get()}) {
+      for (evaluator* ev : {cpu_eval.get(), static_cast<evaluator*>(gpu_eval.get())}) {
         const samples s = ev->evaluate(b, o);
         EXPECT_EQ(first_non_finite(s), "") << what << " on " << ev->name();
         for (const arc_length& l : ev->arc_lengths(b)) {

@@ -494,10 +494,10 @@ TEST(Borrowed, RecordsIntoTheApplicationsCommandBufferAndBuffers) {
       // within larger buffers, and a readback buffer.
       const VkDeviceSize in_at = 3 * job.alignment(), out_at = 5 * job.alignment();
       Application::buffer upload = app.make_buffer(job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
-      Application::buffer in = app.make_buffer(
-          in_at + job.input_bytes() + 64, VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
-      Application::buffer out = app.make_buffer(
-          out_at + job.output_bytes(), VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+      Application::buffer in =
+          app.make_buffer(in_at + job.input_bytes() + 64, VK_BUFFER_USAGE_TRANSFER_DST_BIT | job.input_usage());
+      Application::buffer out =
+          app.make_buffer(out_at + job.output_bytes(), job.output_usage() | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
       Application::buffer readback = app.make_buffer(job.output_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT);
       std::memcpy(upload.mapped, job.inputs(), job.input_bytes());
 

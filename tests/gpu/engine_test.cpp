@@ -152,6 +152,36 @@ TEST_F(Engine, CancellationStopsBetweenChunksAndLeavesTheEvaluatorUsable) {
   EXPECT_TRUE(same_bits(again.position, make_cpu_evaluator()->evaluate(b).position));
 }
 
+TEST_F(Engine, BothOutputPathsWriteTheSameBitsUnderAnyStorageBufferAlignment) {
+  // Results go straight into the caller's arrays, chunk by chunk at rows that are not aligned.
+  // A storage buffer's descriptor starts at the aligned offset below and the kernels skip the
+  // rows before the chunk; a stricter (larger) alignment than the device's exercises that.
+  const batch b = random_batch(350, {.curves = 30, .max_points = 40, .samples_per_segment = 7});
+  eval_options o;
+  o.derivatives = 2;
+  o.max_chunk_segments = 5;
+  const samples texel = gpu(output_binding::texel_buffer)->evaluate(b, o);
+  const samples cpu = make_cpu_evaluator()->evaluate(b, o);
+  EXPECT_LE(compare(b, cpu, texel).max_ulps, gpu_ulp_budget);
+  std::uint64_t& align = ctx_->state().info.limits.min_storage_buffer_offset_alignment;
+  const std::uint64_t device_align = align;
+  for (std::uint64_t a : {device_align, std::uint64_t{64}, std::uint64_t{256}}) {
+    if (a < device_align) continue;
+    align = a;
+    auto e = gpu(output_binding::storage_buffer);
+    const samples storage = e->evaluate(b, o);
+    EXPECT_GT(e->last_stats().chunks, 10u);
+    EXPECT_TRUE(same_bits(storage.position, texel.position)) << "alignment " << a;
+    EXPECT_TRUE(same_bits(storage.derivative, texel.derivative)) << "alignment " << a;
+    EXPECT_TRUE(same_bits(storage.second, texel.second)) << "alignment " << a;
+    // Through the engine's own buffers too (a sink that offers no arrays).
+    recording_sink sink;
+    e->evaluate(b, o, sink);
+    EXPECT_TRUE(same_bits(sink.out.position, texel.position)) << "alignment " << a;
+  }
+  align = device_align;
+}
+
 TEST_F(Engine, ReportsKernelTimeFromTimestamps) {
   auto e = gpu();
   e->evaluate(random_batch(340, {.curves = 50}));

@@ -1,9 +1,12 @@
 // Every family's shader on the Vulkan device against its CPU twin (within gpu_ulp_budget, the
 // bit-identical fraction reported) and against the double-precision reference, in every
-// sampling mode, with chunking; the natural-spline solve and arc length on the device.
+// sampling mode, with chunking; the natural-spline solve and arc length on the device. The
+// agreement test runs each family through both output paths (storage texel buffers and storage
+// buffers).
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <tuple>
 
 #include "support/family_checks.hpp"
 #include "support/gpu_fixture.hpp"
@@ -13,15 +16,17 @@
 namespace vkinterp::test {
 namespace {
 
-class FamilyGpu : public gpu_test, public ::testing::WithParamInterface<curve_type> {};
+class FamilyGpu : public gpu_test, public ::testing::WithParamInterface<std::tuple<curve_type, output_binding>> {};
 
 TEST_P(FamilyGpu, AgreesWithTheCpuReferenceAndTheDoubleReference) {
-  auto e = gpu();
+  const curve_type type = std::get<0>(GetParam());
+  auto e = gpu(std::get<1>(GetParam()));
+  ASSERT_EQ(e->output(), std::get<1>(GetParam()));
   auto cpu = make_cpu_evaluator();
   for (std::uint32_t seed : {1u, 2u}) {
     batch_shape shape = every_family(40);
-    shape.types = {GetParam()};
-    const batch b = random_batch(500 + seed * 10 + static_cast<std::uint32_t>(GetParam()), shape);
+    shape.types = {type};
+    const batch b = random_batch(500 + seed * 10 + static_cast<std::uint32_t>(type), shape);
     for (std::uint64_t chunk : {0ull, 3ull}) {
       eval_options o;
       o.derivatives = 2;
@@ -33,21 +38,23 @@ TEST_P(FamilyGpu, AgreesWithTheCpuReferenceAndTheDoubleReference) {
       const deviation d = deviation_from_reference(b, g, true);
       EXPECT_TRUE(d.within_budget()) << d.position_ulps << " " << d.derivative_ulps << " " << d.second_ulps;
       std::printf("  %s: %llu values, max %.2f ULP vs CPU, %.4f%% bit-identical\n",
-                  std::string(to_string(GetParam())).c_str(), static_cast<unsigned long long>(a.values), a.max_ulps,
+                  std::string(to_string(type)).c_str(), static_cast<unsigned long long>(a.values), a.max_ulps,
                   100 * a.bit_identical_fraction());
     }
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Every, FamilyGpu,
-                         ::testing::Values(curve_type::linear, curve_type::cardinal, curve_type::hermite,
-                                           curve_type::bspline, curve_type::natural, curve_type::kochanek_bartels,
-                                           curve_type::monotone, curve_type::matrix),
-                         [](const auto& param_info) {
-                           std::string name(to_string(param_info.param));
-                           std::replace(name.begin(), name.end(), '-', '_');
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Every, FamilyGpu,
+    ::testing::Combine(::testing::Values(curve_type::linear, curve_type::cardinal, curve_type::hermite,
+                                         curve_type::bspline, curve_type::natural, curve_type::kochanek_bartels,
+                                         curve_type::monotone, curve_type::matrix),
+                       ::testing::Values(output_binding::texel_buffer, output_binding::storage_buffer)),
+    [](const auto& param_info) {
+      std::string name(to_string(std::get<0>(param_info.param)));
+      std::replace(name.begin(), name.end(), '-', '_');
+      return name + "_" + to_string(std::get<1>(param_info.param));
+    });
 
 class MixedGpu : public gpu_test {};
 

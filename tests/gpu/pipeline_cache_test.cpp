@@ -1,9 +1,11 @@
 // The pipeline cache file: written when an engine is destroyed, reused by the next, and ignored
-// with a warning when it is damaged, truncated, or made by another device or driver.
+// with a warning when it is damaged, truncated, or made by another device or driver. It also
+// keeps the output path measured on the device, so that later processes do not measure again.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -31,6 +33,18 @@ VKAPI_ATTR VkResult VKAPI_CALL recording_create_cache(VkDevice device, const VkP
   return real_create_cache(device, info, callbacks, cache);
 }
 
+// Pipelines compiled through a dispatch table whose entry counts them.
+PFN_vkCreateComputePipelines real_create_pipelines = nullptr;
+std::atomic<int> pipelines_made{0};
+
+VKAPI_ATTR VkResult VKAPI_CALL counting_create_pipelines(VkDevice device, VkPipelineCache cache, std::uint32_t count,
+                                                         const VkComputePipelineCreateInfo* infos,
+                                                         const VkAllocationCallbacks* callbacks,
+                                                         VkPipeline* pipelines) {
+  pipelines_made += static_cast<int>(count);
+  return real_create_pipelines(device, cache, count, infos, callbacks, pipelines);
+}
+
 detail::cache_identity some_device() {
   detail::cache_identity id;
   id.vendor_id = 0x10005;
@@ -42,10 +56,14 @@ detail::cache_identity some_device() {
 
 TEST(PipelineCacheFile, ReadsBackWhatItWrote) {
   const std::vector<char> data = {'a', 'b', '\0', 'c', '\x7f', '\xff'};
-  const std::vector<char> file = detail::wrap_pipeline_cache(some_device(), data);
-  EXPECT_EQ(file.size(), detail::cache_header_bytes + data.size());
-  std::string why;
-  EXPECT_EQ(detail::unwrap_pipeline_cache(file, some_device(), why), data) << why;
+  for (std::uint32_t tuning : {0u, 1u, 2u}) {
+    const std::vector<char> file = detail::wrap_pipeline_cache(some_device(), data, tuning);
+    EXPECT_EQ(file.size(), detail::cache_header_bytes + data.size());
+    std::string why;
+    std::uint32_t got = 99;
+    EXPECT_EQ(detail::unwrap_pipeline_cache(file, some_device(), why, &got), data) << why;
+    EXPECT_EQ(got, tuning);
+  }
 }
 
 TEST(PipelineCacheFile, RefusesWhatItShouldNotTrust) {
@@ -67,6 +85,9 @@ TEST(PipelineCacheFile, RefusesWhatItShouldNotTrust) {
   cases.push_back({"one byte short", cut, some_device(), "truncated"});
   std::vector<char> header_only(good.begin(), good.begin() + detail::cache_header_bytes - 1);
   cases.push_back({"a partial header", header_only, some_device(), "not a vkinterp pipeline cache"});
+  std::vector<char> tuning = good;
+  tuning[24 + 4 * 4 + 16] ^= 3;  // the tuning is under the checksum
+  cases.push_back({"a changed tuning", tuning, some_device(), "damaged"});
   std::vector<char> version = good;
   version[24] = 9;
   cases.push_back({"another format version", version, some_device(), "format version 9"});
@@ -172,6 +193,69 @@ TEST_F(PipelineCache, AnUnwritableFileIsAWarningNotAnError) {
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("not written"), std::string::npos) << warnings[0];
   EXPECT_FALSE(fs::exists(dir_ / "missing-dir"));
+}
+
+TEST_F(PipelineCache, KeepsTheMeasuredOutputPathSoThatLaterProcessesDoNotMeasure) {
+  std::vector<std::string> warnings, messages;
+  auto fresh_context = [&messages] {
+    context_options o;
+    o.validation = true;
+    o.validation_callback = [&messages](const std::string& m) { messages.push_back(m); };
+    auto ctx = context::create(o);
+    real_create_pipelines = ctx->state().vk.vkCreateComputePipelines;
+    ctx->state().vk.vkCreateComputePipelines = counting_create_pipelines;
+    return ctx;
+  };
+  const batch b = random_batch(11);
+  const samples want = make_cpu_evaluator()->evaluate(b);
+  const gpu_options o = with_cache(warnings);
+  output_binding measured = output_binding::measured;
+  {
+    auto ctx = fresh_context();
+    pipelines_made = 0;
+    auto engine = make_gpu_evaluator(ctx, o);
+    EXPECT_GE(pipelines_made, 2) << "both paths were timed";
+    measured = engine->output();
+    EXPECT_NE(measured, output_binding::measured);
+    // A second engine on the context takes the measurement it keeps.
+    pipelines_made = 0;
+    auto again = make_gpu_evaluator(ctx, o);
+    EXPECT_EQ(pipelines_made, 0);
+    EXPECT_EQ(again->output(), measured);
+    const samples got = again->evaluate(b);
+    ASSERT_EQ(got.position, want.position);
+  }
+  std::uint32_t tuning = 0;
+  std::string why;
+  VkPhysicalDeviceProperties props{};
+  ctx_->state().vk.vkGetPhysicalDeviceProperties(ctx_->state().physical_device, &props);
+  detail::cache_identity id;
+  id.vendor_id = props.vendorID;
+  id.device_id = props.deviceID;
+  id.driver_version = props.driverVersion;
+  std::copy(std::begin(props.pipelineCacheUUID), std::end(props.pipelineCacheUUID), id.uuid.begin());
+  ASSERT_FALSE(detail::unwrap_pipeline_cache(file(), id, why, &tuning).empty()) << why;
+  EXPECT_EQ(tuning, measured == output_binding::texel_buffer ? 1u : 2u);
+  {
+    // A new context (a later process) reads the path from the file and times nothing; an
+    // engine with a chosen path keeps the file's measurement when it rewrites the file.
+    auto ctx = fresh_context();
+    pipelines_made = 0;
+    auto engine = make_gpu_evaluator(ctx, o);
+    EXPECT_EQ(pipelines_made, 0);
+    EXPECT_EQ(engine->output(), measured);
+    gpu_options chosen = o;
+    chosen.output_binding =
+        measured == output_binding::texel_buffer ? output_binding::storage_buffer : output_binding::texel_buffer;
+    auto other = make_gpu_evaluator(ctx, chosen);
+    EXPECT_NE(other->output(), measured);
+    const samples got = other->evaluate(b);
+    ASSERT_EQ(got.position, want.position);
+  }
+  ASSERT_FALSE(detail::unwrap_pipeline_cache(file(), id, why, &tuning).empty()) << why;
+  EXPECT_EQ(tuning, measured == output_binding::texel_buffer ? 1u : 2u);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_TRUE(messages.empty()) << messages.front();
 }
 
 }  // namespace

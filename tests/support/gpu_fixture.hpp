@@ -43,7 +43,14 @@ class gpu_test : public ::testing::Test {
     messages().clear();
   }
 
-  static std::unique_ptr<evaluator> gpu() { return make_gpu_evaluator(ctx_); }
+  // An engine on the suite's context. The tests name the output path rather than measure it in
+  // every test process (measuring is tested on its own, and the family conformance tests run
+  // both paths).
+  static std::unique_ptr<gpu_engine> gpu(output_binding path = output_binding::storage_buffer) {
+    gpu_options options;
+    options.output_binding = path;
+    return make_gpu_evaluator(ctx_, options);
+  }
 
   static inline std::shared_ptr<context> ctx_;
   static inline std::string why_;
