@@ -521,8 +521,8 @@ void register_all() {
     gpu = std::shared_ptr<gpu_engine>(make_gpu_evaluator(ctx));
     benchmark::AddCustomContext("output_binding", fmt::format("{} (measured)", to_string(gpu->output())));
     gpu_options o;
-    o.output_binding = gpu->output() == output_binding::texel_buffer ? output_binding::storage_buffer
-                                                                      : output_binding::texel_buffer;
+    o.output_binding =
+        gpu->output() == output_binding::texel_buffer ? output_binding::storage_buffer : output_binding::texel_buffer;
     other = std::shared_ptr<gpu_engine>(make_gpu_evaluator(ctx, o));
     other_name = std::string("gpu_") + to_string(other->output());
   }

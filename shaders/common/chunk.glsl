@@ -19,8 +19,8 @@ layout(set = 0, binding = 3) uniform samplerBuffer point_data;  // tangents, or 
 layout(set = 0, binding = 4) uniform samplerBuffer params;      // matrix rows, end tangents
 layout(set = 0, binding = 5) uniform usamplerBuffer at;         // explicit (segment, bits of u)
 // The results: position, d/du, d2/du2, one vec4 a row. Two builds of every kernel: storage
-// texel buffers, or (VKINTERP_STORAGE_OUTPUT) storage buffers, whose vec4 stores lavapipe
-// writes about 1.6x as fast; the engine measures which variant a device runs faster.
+// texel buffers, or (VKINTERP_STORAGE_OUTPUT) storage buffers, which lavapipe writes about 1.5x
+// as fast in these kernels; the engine measures which build a device runs faster.
 #ifdef VKINTERP_STORAGE_OUTPUT
 layout(set = 0, binding = 6) writeonly buffer position_rows {
   vec4 rows[];

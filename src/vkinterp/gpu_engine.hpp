@@ -23,7 +23,7 @@ struct gpu_job;
 
 // How the curve kernels write their rows: through storage texel buffers (imageStore) or
 // storage buffers. Which is faster depends on the device: lavapipe writes storage buffers about
-// 1.6x as fast, GPUs differ by driver.
+// 1.5x as fast in the curve kernels, GPUs differ by driver.
 enum class output_binding : std::uint8_t {
   // Both are timed once per context, on the first engine made without a choice, and the faster
   // is kept for every later engine of that context (docs/PERFORMANCE.md).
