@@ -42,7 +42,7 @@ void main() {
     // scaled by 2a. A zero knot interval (coincident points) never divides: a coincident
     // neighbour is replaced by the reflection of the far point, and a segment of length zero
     // stays at its point.
-    float e = s.exponent;
+    float e = knot_exponent(s);
     precise float d0 = knot_interval(p0 - pm1, e);
     precise float d1 = knot_interval(p1 - p0, e);
     precise float d2 = knot_interval(p2 - p1, e);

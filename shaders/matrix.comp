@@ -9,7 +9,7 @@ void main() {
   segment_ref s;
   if (!locate_segment(s)) return;
   int p = int(s.point);
-  int q = int(s.params);
+  int q = int(curve_params(s));
   emit_matrix(s, texelFetch(params, q), texelFetch(params, q + 1), texelFetch(params, q + 2), texelFetch(params, q + 3),
               1.0, texelFetch(points, p), texelFetch(points, p + 1), texelFetch(points, p + 2),
               texelFetch(points, p + 3));

@@ -12,7 +12,7 @@ layout(constant_id = 4) const uint MODE = 0u;
 layout(constant_id = 5) const uint VARIANT = 0u;
 const uint BLOCKS = (S + B - 1u) / B;
 
-layout(set = 0, binding = 0) uniform usamplerBuffer table;   // lc | first << 30 | last << 31
+layout(set = 0, binding = 0) uniform usamplerBuffer table;   // (point, row, lc | bits, tension)
 layout(set = 0, binding = 1) uniform usamplerBuffer curves;  // 2 texels per curve
 layout(set = 0, binding = 2) uniform samplerBuffer points;
 layout(set = 0, binding = 3) uniform samplerBuffer point_data;  // tangents, or (t, c, b, 0)
@@ -53,10 +53,11 @@ layout(push_constant) uniform chunk_constants {
 } pc;
 // clang-format on
 
+const uint entry_start_tangent = 1u << 28;
+const uint entry_end_tangent = 1u << 29;
 const uint entry_first = 1u << 30;
 const uint entry_last = 1u << 31;
-const uint flag_start_tangent = 1u;
-const uint flag_end_tangent = 2u;
+const uint entry_curve_mask = entry_start_tangent - 1u;
 
 struct segment_ref {
   uint point;  // index of the segment's first point (P[j-1] or P[j], by kernel)
@@ -66,9 +67,8 @@ struct segment_ref {
   bool last;   // the curve's last segment: in mode 0 also writes the sample at u = 1
   float u;     // mode 1: the sample's local parameter
   float tension;
-  float exponent;
-  uint params;  // first parameter vector
-  uint flags;
+  uint curve;  // lc
+  uint flags;  // the entry's bits
 };
 
 // False for the invocations past the end of the section.
@@ -78,36 +78,29 @@ bool locate_segment(out segment_ref s) {
   s.block = invocation - l * (MODE == 0u ? BLOCKS : 1u);
   if (l >= pc.table_count) return false;
   uint t = pc.table_begin + l;
-  uint entry = texelFetch(table, int(t)).x;
-  uint lc = entry & (entry_first - 1u);
-  uvec4 a = texelFetch(curves, int(2u * lc));
-  uvec4 b = texelFetch(curves, int(2u * lc + 1u));
-  s.tension = uintBitsToFloat(b.x);
-  s.exponent = uintBitsToFloat(b.y);
-  s.flags = b.w;
-  s.params = a.w;
-  if (MODE == 0u) {
-    uint j = t - a.x;
-    s.point = a.y + j;
-    s.row = a.z + j * S;
-    s.first = (entry & entry_first) != 0u;
-    s.last = (entry & entry_last) != 0u;
-    s.u = 0.0;
-  } else {
-    // The chunk holds the whole curve: segment j's points start at p0 + j.
-    uvec2 g = texelFetch(at, int(t)).xy;
-    uint j = g.x;
-    s.point = a.y + j;
-    s.row = a.z + (t - a.x);
-    s.first = j == 0u;
-    s.last = j == b.z - 1u;
-    s.u = uintBitsToFloat(g.y);
-  }
+  // One fetch: what a segment needs, resolved when the chunk was packed.
+  uvec4 e = texelFetch(table, int(t));
+  s.point = e.x;
+  s.row = e.y;
+  s.curve = e.z & entry_curve_mask;
+  s.flags = e.z;
+  s.first = (e.z & entry_first) != 0u;
+  s.last = (e.z & entry_last) != 0u;
+  s.tension = uintBitsToFloat(e.w);
+  s.u = MODE == 0u ? 0.0 : uintBitsToFloat(texelFetch(at, int(t)).y);
   return true;
+}
+
+// From the curve record, for the kernels that need it.
+float knot_exponent(segment_ref s) {
+  return uintBitsToFloat(texelFetch(curves, int(2u * s.curve + 1u)).y);
+}
+uint curve_params(segment_ref s) {
+  return texelFetch(curves, int(2u * s.curve)).w;
 }
 
 // The given tangents at the ends of an open curve replace the computed ones.
 void apply_end_tangents(segment_ref s, inout vec4 m0, inout vec4 m1) {
-  if (s.first && (s.flags & flag_start_tangent) != 0u) m0 = texelFetch(params, int(s.params));
-  if (s.last && (s.flags & flag_end_tangent) != 0u) m1 = texelFetch(params, int(s.params + 1u));
+  if ((s.flags & entry_start_tangent) != 0u) m0 = texelFetch(params, int(curve_params(s)));
+  if ((s.flags & entry_end_tangent) != 0u) m1 = texelFetch(params, int(curve_params(s) + 1u));
 }

@@ -70,7 +70,7 @@ std::vector<run> split_runs(const batch& b) {
 namespace {
 
 // Bytes per element of the packed arrays (the GPU's buffers have the same sizes).
-constexpr std::uint64_t entry_bytes = 4, parameter_bytes = 8, curve_bytes = 2 * 16 + 4 * 16, point_bytes = 2 * 16;
+constexpr std::uint64_t entry_bytes = 16, parameter_bytes = 8, curve_bytes = 2 * 16 + 4 * 16, point_bytes = 2 * 16;
 
 }  // namespace
 
@@ -245,6 +245,13 @@ glm::vec4 extended_data(const curve& c, const prepared_inputs& prepared, std::si
   }
 }
 
+// The flags of a table entry: the curve's first / last segment, and whether a given tangent
+// replaces the computed one there.
+std::uint32_t entry_bits(bool first, bool last, bool end_tangents) {
+  return (first ? entry_first : 0u) | (last ? entry_last : 0u) | (first && end_tangents ? entry_start_tangent : 0u) |
+         (last && end_tangents ? entry_end_tangent : 0u);
+}
+
 }  // namespace
 
 void explicit_row_parameters(const batch& b, const prepared_inputs& prepared, const chunk& c, sample_parameter* out) {
@@ -292,24 +299,29 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
     const bool end_tangents = effective_end(cv.type, cv.end) == end_condition::tangents;
     out.curves[2 * lc] = glm::uvec4(next[k], static_cast<std::uint32_t>(pt), static_cast<std::uint32_t>(row),
                                     static_cast<std::uint32_t>(q));
+    const auto tension = std::bit_cast<std::uint32_t>(cv.tension);
     out.curves[2 * lc + 1] =
-        glm::uvec4(std::bit_cast<std::uint32_t>(cv.tension), std::bit_cast<std::uint32_t>(cv.exponent),
-                   static_cast<std::uint32_t>(segments), end_tangents ? flag_start_tangent | flag_end_tangent : 0u);
+        glm::uvec4(tension, std::bit_cast<std::uint32_t>(cv.exponent), static_cast<std::uint32_t>(segments),
+                   end_tangents ? flag_start_tangent | flag_end_tangent : 0u);
 
     // The points the entries read: a window of segments, or the whole curve for explicit samples.
     std::uint64_t jb = ib, je = ie;
     if (explicit_mode) {
       const std::vector<sample_parameter>& s = prepared.parameters[ci];
       for (std::uint64_t i = ib; i < ie; ++i) {
+        const std::uint32_t j = s[i].segment;
         out.at[next[k]] = s[i];
-        out.table[next[k]++] = lc;
+        out.table[next[k]++] = glm::uvec4(static_cast<std::uint32_t>(pt) + j, static_cast<std::uint32_t>(row + i - ib),
+                                          lc | entry_bits(j == 0, j + 1 == segments, end_tangents), tension);
       }
       row += ie - ib;
       jb = 0;
       je = segments;
     } else {
       for (std::uint64_t j = ib; j < ie; ++j) {
-        out.table[next[k]++] = lc | (j == 0 ? entry_first : 0u) | (j + 1 == segments ? entry_last : 0u);
+        out.table[next[k]++] =
+            glm::uvec4(static_cast<std::uint32_t>(pt + j - ib), static_cast<std::uint32_t>(row + (j - ib) * S),
+                       lc | entry_bits(j == 0, j + 1 == segments, end_tangents), tension);
       }
       row += (ie - ib) * S + (ie == segments ? 1 : 0);
     }

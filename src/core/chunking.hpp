@@ -5,17 +5,22 @@
 //
 // A chunk holds whole or partial curves of one sampling mode (one S, or explicit samples); lc
 // is a curve's index within the chunk.
-//   table[t]      regular mode: one entry per segment, lc | first << 30 | last << 31 (the
-//                 curve's first / last segment); explicit mode: one entry per sample, lc, with
-//                 its segment and u in at[t]. Entries are grouped by kernel: kernel K owns
-//                 [begin[K], end[K]); one dispatch per kernel.
+//   table[t]      one uvec4 per segment (regular mode) or per sample (explicit mode, its
+//                 segment and u in at[t]): (first point it reads, its first output row,
+//                 lc | start tangent << 28 | end tangent << 29 | first << 30 | last << 31,
+//                 bits of the curve's tension). first / last: the curve's first / last segment;
+//                 start / end tangent: and the curve's given tangent replaces the computed one
+//                 there. One fetch tells a kernel all it needs of most segments; the curve record
+//                 is read only for a knot exponent, a basis matrix or a given tangent. Entries
+//                 are grouped by kernel: kernel K owns [begin[K], end[K]); one dispatch per
+//                 kernel.
 //   curves[2 lc]  (t0, p0, r0, q0): the table index of the curve's first entry, its first point,
 //                 its first output row and its first parameter vector.
 //   curves[2lc+1] (bits of tension, bits of knot exponent, segment count, flags).
 //                 Regular mode: entry t is the curve's j = t - t0-th segment in the chunk; it
 //                 reads points from p0 + j and writes rows r0 + j S + k, k = 0..S-1, and k = S
-//                 on the last segment. Explicit mode: the chunk holds all the curve's points;
-//                 entry t writes row r0 + t - t0.
+//                 on the last segment (the table holds p0 + j and r0 + j S). Explicit mode: the
+//                 chunk holds all the curve's points; entry t writes row r0 + t - t0.
 //   points[]      per curve, in curve order: for kernels that read neighbours, P[j-1]..P[j_end+1]
 //                 (ghosts beyond open ends, wrapped neighbours on closed curves; a segment reads
 //                 4 points), else P[j]..P[j_end] (a segment reads 2).
@@ -61,9 +66,11 @@ inline std::uint64_t extra_points(kernel_id k) noexcept {
 
 inline constexpr std::uint32_t flag_start_tangent = 1u;
 inline constexpr std::uint32_t flag_end_tangent = 2u;
+inline constexpr std::uint32_t entry_start_tangent = 1u << 28;
+inline constexpr std::uint32_t entry_end_tangent = 1u << 29;
 inline constexpr std::uint32_t entry_first = 1u << 30;
 inline constexpr std::uint32_t entry_last = 1u << 31;
-inline constexpr std::uint32_t entry_curve_mask = entry_first - 1;
+inline constexpr std::uint32_t entry_curve_mask = entry_start_tangent - 1;
 
 // Consecutive curves of one sampling mode: S samples per segment (a specialization constant of
 // every kernel), or explicit samples (S = 0).
@@ -146,7 +153,7 @@ struct prepared_inputs {
 sample_parameter split_parameter(double s, std::uint64_t segments);
 
 struct packed_chunk {
-  std::uint32_t* table = nullptr;
+  glm::uvec4* table = nullptr;
   sample_parameter* at = nullptr;  // explicit mode only
   glm::uvec4* curves = nullptr;
   glm::vec4* points = nullptr;

@@ -44,7 +44,7 @@ void cardinal_kernel(const chunk_view& in, const chunk_output& out) {
       m0 = a * (p1 - pm1);
       m1 = a * (p2 - p0);
     } else {
-      const float e = s.exponent;
+      const float e = knot_exponent(in, s);
       float d0 = knot_interval(p0 - pm1, e);
       const float d1 = knot_interval(p1 - p0, e);
       float d2 = knot_interval(p2 - p1, e);

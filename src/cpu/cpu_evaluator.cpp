@@ -121,7 +121,7 @@ class cpu_evaluator final : public evaluator {
   }
 
  private:
-  std::vector<std::uint32_t> table_;
+  std::vector<glm::uvec4> table_;
   std::vector<sample_parameter> at_, row_parameters_;
   std::vector<glm::uvec4> curves_;
   std::vector<glm::vec4> points_, point_data_, params_, position_, first_, second_;

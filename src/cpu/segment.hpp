@@ -24,7 +24,7 @@ namespace vkinterp::detail::cpu {
 // A packed chunk (core/chunking.hpp) as the kernels read it, and the section of the table one
 // dispatch covers: the entries of one kernel.
 struct chunk_view {
-  const std::uint32_t* table = nullptr;
+  const glm::uvec4* table = nullptr;
   const sample_parameter* at = nullptr;
   const glm::uvec4* curves = nullptr;
   const glm::vec4* points = nullptr;
@@ -46,47 +46,40 @@ struct chunk_output {
 struct segment_ref {
   std::uint32_t point;
   std::uint32_t row;
+  std::uint32_t curve;  // lc
+  std::uint32_t flags;  // the entry's bits
   bool first;
   bool last;
   float u;
   float tension;
-  float exponent;
-  std::uint32_t params;
-  std::uint32_t flags;
 };
 
 VKINTERP_HOT segment_ref locate_segment(const chunk_view& in, std::uint32_t l) {
   const std::uint32_t t = in.table_begin + l;
-  const std::uint32_t entry = in.table[t];
-  const std::uint32_t lc = entry & entry_curve_mask;
-  const glm::uvec4 a = in.curves[2 * lc];
-  const glm::uvec4 b = in.curves[2 * lc + 1];
+  const glm::uvec4 e = in.table[t];
   segment_ref s{};
-  s.tension = std::bit_cast<float>(b.x);
-  s.exponent = std::bit_cast<float>(b.y);
-  s.flags = b.w;
-  s.params = a.w;
-  if (!in.explicit_mode()) {
-    const std::uint32_t j = t - a.x;
-    s.point = a.y + j;
-    s.row = a.z + j * in.samples_per_segment;
-    s.first = (entry & entry_first) != 0u;
-    s.last = (entry & entry_last) != 0u;
-    s.u = 0.0f;
-  } else {
-    const std::uint32_t j = in.at[t].segment;
-    s.point = a.y + j;
-    s.row = a.z + (t - a.x);
-    s.first = j == 0u;
-    s.last = j == b.z - 1u;
-    s.u = in.at[t].u;
-  }
+  s.point = e.x;
+  s.row = e.y;
+  s.curve = e.z & entry_curve_mask;
+  s.flags = e.z;
+  s.first = (e.z & entry_first) != 0u;
+  s.last = (e.z & entry_last) != 0u;
+  s.tension = std::bit_cast<float>(e.w);
+  s.u = in.explicit_mode() ? in.at[t].u : 0.0f;
   return s;
 }
 
+// From the curve record, for the kernels that need it.
+inline float knot_exponent(const chunk_view& in, const segment_ref& s) {
+  return std::bit_cast<float>(in.curves[2 * s.curve + 1].y);
+}
+inline std::uint32_t curve_params(const chunk_view& in, const segment_ref& s) {
+  return in.curves[2 * s.curve].w;
+}
+
 VKINTERP_HOT void apply_end_tangents(const chunk_view& in, const segment_ref& s, glm::vec4& m0, glm::vec4& m1) {
-  if (s.first && (s.flags & flag_start_tangent) != 0u) m0 = in.params[s.params];
-  if (s.last && (s.flags & flag_end_tangent) != 0u) m1 = in.params[s.params + 1];
+  if ((s.flags & entry_start_tangent) != 0u) m0 = in.params[curve_params(in, s)];
+  if ((s.flags & entry_end_tangent) != 0u) m1 = in.params[curve_params(in, s) + 1];
 }
 
 struct weights {

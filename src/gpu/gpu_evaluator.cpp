@@ -576,7 +576,7 @@ class gpu_evaluator final : public gpu_engine {
         bind_outputs(s, direct ? &columns : nullptr, c, d);
         const detail::kernel_ranges ranges =
             detail::pack_chunk(b, prepared, r, c,
-                               {static_cast<std::uint32_t*>(s.buffers[b_table].storage.mapped),
+                               {static_cast<glm::uvec4*>(s.buffers[b_table].storage.mapped),
                                 static_cast<sample_parameter*>(s.buffers[b_at].storage.mapped),
                                 static_cast<glm::uvec4*>(s.buffers[b_curves].storage.mapped),
                                 static_cast<glm::vec4*>(s.buffers[b_points].storage.mapped),
@@ -661,7 +661,7 @@ class gpu_evaluator final : public gpu_engine {
       auto at = [&](std::uint32_t k) { return inputs + l.at[k]; };
       l.ranges = detail::pack_chunk(
           b, prepared, l.r, l.c,
-          {reinterpret_cast<std::uint32_t*>(at(b_table)), reinterpret_cast<sample_parameter*>(at(b_at)),
+          {reinterpret_cast<glm::uvec4*>(at(b_table)), reinterpret_cast<sample_parameter*>(at(b_at)),
            reinterpret_cast<glm::uvec4*>(at(b_curves)), reinterpret_cast<glm::vec4*>(at(b_points)),
            reinterpret_cast<glm::vec4*>(at(b_point_data)), reinterpret_cast<glm::vec4*>(at(b_params))});
       if (l.r.explicit_samples()) {
@@ -1243,7 +1243,6 @@ class gpu_evaluator final : public gpu_engine {
   static VkFormat format_of(std::uint32_t b) {
     switch (b) {
       case b_table:
-        return VK_FORMAT_R32_UINT;
       case b_curves:
         return VK_FORMAT_R32G32B32A32_UINT;
       case b_at:
@@ -1252,7 +1251,7 @@ class gpu_evaluator final : public gpu_engine {
         return VK_FORMAT_R32G32B32A32_SFLOAT;
     }
   }
-  static std::uint64_t element_size(std::uint32_t b) { return b == b_table ? 4 : b == b_at ? 8 : 16; }
+  static std::uint64_t element_size(std::uint32_t b) { return b == b_at ? 8 : 16; }
 
   gpu_buffer make_buffer(std::uint32_t b, std::uint64_t elements) {
     const bool output = b >= first_output;

@@ -81,7 +81,7 @@ TEST(Chunking, PackingGroupsEntriesByKernelAndAddsGhostPoints) {
   detail::chunk_planner planner(b, layout, runs[0], {100, 100, 100, 100});
   chunk c;
   ASSERT_TRUE(planner.next(c));
-  std::vector<std::uint32_t> segments(c.entries);
+  std::vector<glm::uvec4> segments(c.entries);
   std::vector<glm::uvec4> curves(2 * c.curves);
   std::vector<glm::vec4> points(c.points), tangents(c.points), params(4 * c.curves);
   const detail::prepared_inputs none;
@@ -93,8 +93,12 @@ TEST(Chunking, PackingGroupsEntriesByKernelAndAddsGhostPoints) {
   EXPECT_EQ(ranges.end[cardinal], 2u);
   EXPECT_EQ(ranges.begin[hermite], 2u);
   EXPECT_EQ(ranges.end[hermite], 3u);
-  // Curve 0's segments: the first (bit 30), then the last (bit 31); curve 1's only one is both.
-  EXPECT_EQ(segments, (std::vector<std::uint32_t>{0x40000000u, 0x80000000u, 1u | 0xC0000000u}));
+  // (first point, first row, lc | bits, tension): curve 0's segments are the first (bit 30), then
+  // the last (bit 31), reading points 0 and 1 (from its ghost) and writing rows 0 and 2; curve
+  // 1's only segment is both, from point 5 (after curve 0's 5 points) and row 5.
+  const std::uint32_t half = std::bit_cast<std::uint32_t>(0.5f);
+  EXPECT_EQ(segments, (std::vector<glm::uvec4>{
+                          {0, 0, 0x40000000u, half}, {1, 2, 0x80000000u, half}, {5, 5, 1u | 0xC0000000u, half}}));
   // Ghosts: 2*1 - 2 = 0 before, 2*4 - 2 = 6 after.
   const float expected_points[] = {0, 1, 2, 4, 6, 5, 6};
   ASSERT_EQ(points.size(), 7u);

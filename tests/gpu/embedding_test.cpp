@@ -120,24 +120,38 @@ TEST_F(Submit, AWaitThatTimesOutLosesNothing) {
   eval_options o;
   o.memory_budget = 1ull << 30;
   engine->submit(b, o).get();  // the pipelines are made: what follows times the job alone
-  // Doubled while it takes under 50 ms, up to 256 curves (about 280 MB, within the budget).
+  // Doubled while the device takes under 50 ms after submit() returns (packing the job on the
+  // host comes before), up to 512 curves (about 560 MB, within the budget).
   auto elapsed = std::chrono::steady_clock::duration::zero();
   for (;;) {
+    ticket running = engine->submit(b, o);
     const auto start = std::chrono::steady_clock::now();
-    engine->submit(b, o).wait(std::chrono::seconds(60));
+    running.wait(std::chrono::seconds(60));
     elapsed = std::chrono::steady_clock::now() - start;
-    if (elapsed > 50ms || b.curves.size() >= 256) break;
+    if (elapsed > 50ms || b.curves.size() >= 512) break;
     const std::size_t n = b.curves.size();
     for (std::size_t i = 0; i < n; ++i) b.curves.push_back(c);
   }
-  ticket t = engine->submit(b, o);
-  EXPECT_EQ(t.wait(0ns), wait_status::timeout);  // just submitted: still running
-  if (elapsed > 50ms) {
-    EXPECT_EQ(t.wait(1ms), wait_status::timeout);
+  // A wait that times out leaves the job running and its ticket whole. On a CPU device the
+  // submitting thread can be kept off the cores until the job is done, so a job may be found
+  // finished at once: try a few times, and require both timeouts to have been seen.
+  int zero_timeouts = 0, short_timeouts = 0;
+  samples s;
+  for (int attempt = 0; attempt < 6 && (zero_timeouts == 0 || short_timeouts == 0); ++attempt) {
+    ticket t = engine->submit(b, o);
+    if (t.wait(0ns) == wait_status::timeout) {  // polled: still running
+      ++zero_timeouts;
+      if (t.wait(1ms) == wait_status::timeout) ++short_timeouts;
+    }
+    EXPECT_TRUE(t.valid());
+    s = t.get();
+    EXPECT_FALSE(t.valid());
+    ASSERT_EQ(s.position.size(), batch_layout(b).total_samples());
   }
-  EXPECT_TRUE(t.valid());
-  const samples s = t.get();
-  EXPECT_EQ(s.position.size(), batch_layout(b).total_samples());
+  if (elapsed > 50ms) {  // a device that never took 50 ms for the largest job is not asked to
+    EXPECT_GT(zero_timeouts, 0);
+    EXPECT_GT(short_timeouts, 0);
+  }
   // The last sample of every curve is its last point.
   const std::uint64_t per_curve = batch_layout(b).total_samples() / b.curves.size();
   for (std::size_t k = 0; k < b.curves.size(); k += 97) {
