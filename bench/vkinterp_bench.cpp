@@ -8,7 +8,11 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -595,6 +599,16 @@ class ratio_reporter final : public benchmark::ConsoleReporter {
       if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
       const auto it = r.counters.find("items_per_second");
       if (it != r.counters.end()) rates_.emplace_back(r.benchmark_name(), it->second.value);
+      // sweep_catmull_rom_3d/<backend>/<samples>/real_time
+      const std::string name = r.benchmark_name();
+      if (it != r.counters.end() && name.starts_with("sweep_catmull_rom_3d/")) {
+        const auto a = name.find('/'), b = name.find('/', a + 1), c = name.find('/', b + 1);
+        const std::string backend = name.substr(a + 1, b - a - 1);
+        const double n = std::stod(name.substr(b + 1, c - b - 1));
+        sweep_[backend].emplace_back(n, it->second.value);
+        const auto kernel = r.counters.find("kernel_items_per_second");
+        if (kernel != r.counters.end()) sweep_[backend + " kernels"].emplace_back(n, kernel->second.value);
+      }
       const auto bytes = r.counters.find("bytes_per_second");
       if (bytes == r.counters.end()) continue;
       if (r.benchmark_name().starts_with("memcpy/")) {
@@ -621,23 +635,112 @@ class ratio_reporter final : public benchmark::ConsoleReporter {
         fmt::print("  {:<44} gpu / {:<20} {:7.2f}x\n", prefix + "*" + suffix, peer, rate / other_rate);
       }
     }
+    if (!sweep_svg_.empty() && !sweep_.empty()) write_sweep_svg();
     if (memcpy_ <= 0 || bytes_.empty()) return;
     fmt::print("\nbytes written per second, as a fraction of memcpy's {:.2f} GB/s:\n", memcpy_ * 1e-9);
     for (const auto& [name, rate] : bytes_) fmt::print("  {:<60} {:6.1f}%\n", name, 100 * rate / memcpy_);
   }
 
+  // Where the size sweep's plot goes (--sweep_svg=FILE); empty for none.
+  void plot_sweep_to(std::string path) { sweep_svg_ = std::move(path); }
+
  private:
+  // Samples per second against samples per call, both axes logarithmic, one line per back end.
+  void write_sweep_svg() const {
+    const double w = 720, h = 440, left = 70, right = 170, top = 50, bottom = 50;
+    double x0 = 1e300, x1 = 0, y0 = 1e300, y1 = 0;
+    for (const auto& [backend, points] : sweep_) {
+      for (const auto& [n, rate] : points) {
+        x0 = std::min(x0, n), x1 = std::max(x1, n), y0 = std::min(y0, rate), y1 = std::max(y1, rate);
+      }
+    }
+    const double lx0 = std::floor(std::log10(x0)), lx1 = std::ceil(std::log10(x1));
+    const double ly0 = std::floor(std::log10(y0)), ly1 = std::ceil(std::log10(y1));
+    const auto px = [&](double n) { return left + (std::log10(n) - lx0) / (lx1 - lx0) * (w - left - right); };
+    const auto py = [&](double r) { return h - bottom - (std::log10(r) - ly0) / (ly1 - ly0) * (h - top - bottom); };
+    std::string out = fmt::format(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
+        "font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+        "<text x=\"{}\" y=\"24\" font-size=\"15\">Uniform Catmull-Rom, 3-D, 8 samples per segment: "
+        "throughput by job size</text>\n",
+        w, h, left);
+    for (double e = lx0; e <= lx1; ++e) {
+      out += fmt::format(
+          "<line x1=\"{0:.1f}\" y1=\"{1}\" x2=\"{0:.1f}\" y2=\"{2}\" stroke=\"#ddd\"/>"
+          "<text x=\"{0:.1f}\" y=\"{3}\" text-anchor=\"middle\">10^{4}</text>\n",
+          px(std::pow(10, e)), top, h - bottom, h - bottom + 18, e);
+    }
+    for (double e = ly0; e <= ly1; ++e) {
+      out += fmt::format(
+          "<line x1=\"{0}\" y1=\"{1:.1f}\" x2=\"{2}\" y2=\"{1:.1f}\" stroke=\"#ddd\"/>"
+          "<text x=\"{3}\" y=\"{4:.1f}\" text-anchor=\"end\">10^{5}</text>\n",
+          left, py(std::pow(10, e)), w - right, left - 6, py(std::pow(10, e)) + 4, e);
+    }
+    out += fmt::format(
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">samples per call</text>\n"
+        "<text x=\"16\" y=\"{}\" transform=\"rotate(-90 16 {})\" text-anchor=\"middle\">samples per "
+        "second</text>\n",
+        (left + w - right) / 2, h - 12, (top + h - bottom) / 2, (top + h - bottom) / 2);
+    const char* colours[] = {"#1f77b4", "#d62728", "#ff7f0e", "#2ca02c", "#9467bd"};
+    std::size_t i = 0;
+    for (const auto& [backend, points] : sweep_) {
+      const char* colour = colours[i % 5];
+      std::string line;
+      for (const auto& [n, rate] : points) line += fmt::format("{:.1f},{:.1f} ", px(n), py(rate));
+      const bool dashed = backend.ends_with(" kernels");
+      out += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"{}/>\n", line, colour,
+                         dashed ? " stroke-dasharray=\"6 4\"" : "");
+      for (const auto& [n, rate] : points) {
+        out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"{}\"/>\n", px(n), py(rate), colour);
+      }
+      const double ly = top + 10 + 20.0 * static_cast<double>(i);
+      out += fmt::format(
+          "<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"{3}\" stroke-width=\"2\"{4}/>"
+          "<text x=\"{5}\" y=\"{6}\">{7}</text>\n",
+          w - right + 12, ly, w - right + 36, colour, dashed ? " stroke-dasharray=\"6 4\"" : "", w - right + 42, ly + 4,
+          backend);
+      ++i;
+    }
+    out += "</svg>\n";
+    const std::string temp = sweep_svg_ + ".tmp";
+    std::ofstream f(temp, std::ios::binary | std::ios::trunc);
+    f << out;
+    f.close();
+    if (!f || std::rename(temp.c_str(), sweep_svg_.c_str()) != 0) {
+      std::remove(temp.c_str());
+      fmt::print(stderr, "vkinterp_bench: cannot write '{}'\n", sweep_svg_);
+      return;
+    }
+    fmt::print("\nsize sweep plotted in {}\n", sweep_svg_);
+  }
+
   std::vector<std::pair<std::string, double>> rates_, bytes_;
+  std::map<std::string, std::vector<std::pair<double, double>>> sweep_;  // backend: (samples, samples/s)
+  std::string sweep_svg_;
   double memcpy_ = 0;
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // --sweep_svg=FILE: plot the size sweep's throughput there (the program's own flag, taken out
+  // before Google Benchmark reads the rest).
+  std::string sweep_svg;
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.starts_with("--sweep_svg=")) {
+      sweep_svg = arg.substr(12);
+    } else {
+      argv[kept++] = argv[i];
+    }
+  }
+  argc = kept;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   register_all();
   ratio_reporter reporter;
+  reporter.plot_sweep_to(sweep_svg);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;
