@@ -1424,8 +1424,9 @@ class gpu_evaluator final : public gpu_engine {
   std::vector<std::weak_ptr<detail::gpu_job>> jobs_;
 };
 
-// The kernel-time of a uniform Catmull-Rom job (S = 8, 3-D, 64 curves of 1024 segments: half a
-// million rows) on an engine of each output path, best of three runs each; the faster path.
+// The kernel time of a uniform Catmull-Rom job (S = 8, 3-D, 64 curves of 1024 segments: half a
+// million rows) on an engine of each output path, best of three warm runs each, the two paths taking
+// turns (a shared machine's speed drifts); the faster path.
 detail::output_binding measure_output(const std::shared_ptr<context>& ctx) {
   batch b;
   for (std::uint32_t c = 0; c < 64; ++c) {
@@ -1442,15 +1443,15 @@ detail::output_binding measure_output(const std::shared_ptr<context>& ctx) {
   double best[2] = {1e300, 1e300};
   const std::uint64_t rows = batch_layout(b).total_samples();
   samples out;
-  for (int k = 0; k < 2; ++k) {
-    gpu_evaluator e(ctx, {}, paths[k]);
-    for (int rep = 0; rep < 3; ++rep) {
+  gpu_evaluator engines[2] = {{ctx, {}, paths[0]}, {ctx, {}, paths[1]}};
+  for (int rep = 0; rep < 4; ++rep) {
+    for (int k = 0; k < 2; ++k) {
       samples_sink sink(out, rows, 0);
       const auto t0 = std::chrono::steady_clock::now();
-      e.evaluate(b, {}, sink);
+      engines[k].evaluate(b, {}, sink);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double device = e.last_stats().device_seconds;
-      best[k] = std::min(best[k], device > 0 ? device : wall);
+      const double device = engines[k].last_stats().device_seconds;
+      if (rep > 0) best[k] = std::min(best[k], device > 0 ? device : wall);  // the first compiles
     }
   }
   return best[1] < best[0] ? paths[1] : paths[0];
