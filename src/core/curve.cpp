@@ -1,6 +1,7 @@
 #include "vkinterp/curve.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -22,7 +23,25 @@ const char* nan_or_inf(float v) {
   return std::isnan(v) ? "NaN" : "infinite";
 }
 
+// Whether every value is finite (its exponent bits not all ones): one branch-free pass in blocks
+// of sixteen, which the compiler vectorizes; validation reads every point of every job.
+bool all_finite(const std::vector<float>& values) {
+  const auto infinite = [](float v) {
+    return static_cast<std::uint32_t>((std::bit_cast<std::uint32_t>(v) & 0x7f800000u) == 0x7f800000u);
+  };
+  std::uint32_t lanes[16] = {};
+  std::size_t i = 0;
+  for (; i + 16 <= values.size(); i += 16) {
+    for (std::size_t k = 0; k < 16; ++k) lanes[k] |= infinite(values[i + k]);
+  }
+  std::uint32_t bad = 0;
+  for (const std::uint32_t x : lanes) bad |= x;
+  for (; i < values.size(); ++i) bad |= infinite(values[i]);
+  return bad == 0;
+}
+
 void check_finite(const std::vector<float>& values, std::uint32_t components, std::uint64_t index, const char* what) {
+  if (all_finite(values)) return;
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
       throw input_error(fmt::format("curve {}, {} {}: coordinate {} is {}", index, what, i / components,
@@ -43,9 +62,17 @@ std::string list(const std::vector<end_condition>& ends) {
   return out;
 }
 
+// The largest |x| (exact: neither |x| nor max rounds). Sixteen running maxima, so that the
+// compiler vectorizes the inner loop instead of waiting on one maximum per value.
 double max_abs(const std::vector<float>& v) {
-  double m = 0;
-  for (float x : v) m = std::max(m, static_cast<double>(std::fabs(x)));
+  float lanes[16] = {};
+  std::size_t i = 0;
+  for (; i + 16 <= v.size(); i += 16) {
+    for (std::size_t k = 0; k < 16; ++k) lanes[k] = std::max(lanes[k], std::fabs(v[i + k]));
+  }
+  float m = 0;
+  for (const float x : lanes) m = std::max(m, x);
+  for (; i < v.size(); ++i) m = std::max(m, std::fabs(v[i]));
   return m;
 }
 
