@@ -81,12 +81,18 @@ vkinterp_compile_shaders(vkinterp
           shaders/matrix.comp shaders/kochanek_bartels.comp shaders/monotone.comp shaders/natural.comp
           shaders/gradient.comp shaders/upscale.comp)
 # The curve kernels again, writing their results through storage buffers instead of storage
-# texel buffers (shaders/common/chunk.glsl); the engine measures which is faster per device.
+# texel buffers (shaders/common/chunk.glsl); the engine measures which is fastest per device.
 vkinterp_compile_shaders(vkinterp
   INCLUDE_DIR "${PROJECT_SOURCE_DIR}/shaders"
   SUFFIX _storage DEFINES VKINTERP_STORAGE_OUTPUT=1
   SOURCES shaders/linear.comp shaders/cardinal.comp shaders/hermite.comp shaders/bspline.comp
           shaders/matrix.comp shaders/kochanek_bartels.comp shaders/monotone.comp shaders/natural.comp)
+# And writing each row as two 64-bit words (the natural-spline solve keeps its storage build).
+vkinterp_compile_shaders(vkinterp
+  INCLUDE_DIR "${PROJECT_SOURCE_DIR}/shaders"
+  SUFFIX _storage64 DEFINES VKINTERP_STORAGE_OUTPUT=1 VKINTERP_STORE_64=1
+  SOURCES shaders/linear.comp shaders/cardinal.comp shaders/hermite.comp shaders/bspline.comp
+          shaders/matrix.comp shaders/kochanek_bartels.comp shaders/monotone.comp)
 
 if(VKINTERP_BUILD_CLI)
   find_package(CLI11 REQUIRED)

@@ -517,18 +517,24 @@ void register_all() {
   auto cpu = std::shared_ptr<evaluator>(make_cpu_evaluator());
   auto parallel = std::make_shared<cpu_parallel>();
   std::shared_ptr<gpu_engine> gpu;
-  // The engine measures its output path at creation; the other path runs too, as its own back
-  // end (gpu_texel_buffer or gpu_storage_buffer), for the curve workloads.
-  std::shared_ptr<gpu_engine> other;
-  std::string other_name;
+  // The engine measures its output path at creation; the other paths the device can run go too,
+  // each as its own back end (gpu_texel_buffer, gpu_storage_buffer, gpu_storage_buffer_64), for
+  // the curve workloads.
+  std::vector<std::pair<std::string, std::shared_ptr<gpu_engine>>> others;
   if (auto ctx = gpu_context()) {
     gpu = std::shared_ptr<gpu_engine>(make_gpu_evaluator(ctx));
     benchmark::AddCustomContext("output_binding", fmt::format("{} (measured)", to_string(gpu->output())));
-    gpu_options o;
-    o.output_binding =
-        gpu->output() == output_binding::texel_buffer ? output_binding::storage_buffer : output_binding::texel_buffer;
-    other = std::shared_ptr<gpu_engine>(make_gpu_evaluator(ctx, o));
-    other_name = std::string("gpu_") + to_string(other->output());
+    for (const output_binding path :
+         {output_binding::texel_buffer, output_binding::storage_buffer, output_binding::storage_buffer_64}) {
+      if (path == gpu->output()) continue;
+      gpu_options o;
+      o.output_binding = path;
+      try {
+        others.emplace_back(std::string("gpu_") + to_string(path), make_gpu_evaluator(ctx, o));
+      } catch (const input_error&) {
+        // a path the device cannot run (64-bit words without shaderInt64)
+      }
+    }
   }
 
   reg(
@@ -545,8 +551,10 @@ void register_all() {
     if (gpu) {
       reg(
           n + "/gpu", [gpu, w = w](benchmark::State& s) { run(s, *gpu, 8, 0, w); }, million_x8);
-      reg(
-          n + "/" + other_name, [other, w = w](benchmark::State& s) { run(s, *other, 8, 0, w); }, million_x8);
+      for (const auto& [other_name, other] : others) {
+        reg(
+            n + "/" + other_name, [other = other, w = w](benchmark::State& s) { run(s, *other, 8, 0, w); }, million_x8);
+      }
     }
   }
   reg(

@@ -18,10 +18,30 @@ layout(set = 0, binding = 2) uniform samplerBuffer points;
 layout(set = 0, binding = 3) uniform samplerBuffer point_data;  // tangents, or (t, c, b, 0)
 layout(set = 0, binding = 4) uniform samplerBuffer params;      // matrix rows, end tangents
 layout(set = 0, binding = 5) uniform usamplerBuffer at;         // explicit (segment, bits of u)
-// The results: position, d/du, d2/du2, one vec4 a row. Two builds of every kernel: storage
-// texel buffers, or (VKINTERP_STORAGE_OUTPUT) storage buffers, which lavapipe writes about 1.5x
-// as fast in these kernels; the engine measures which build a device runs faster.
-#ifdef VKINTERP_STORAGE_OUTPUT
+// The results: position, d/du, d2/du2, one vec4 a row. Three builds of every kernel: storage
+// texel buffers; (VKINTERP_STORAGE_OUTPUT) storage buffers, which lavapipe writes about 1.5x as
+// fast in these kernels; and (also VKINTERP_STORE_64) storage buffers written in two 64-bit
+// words a row, the same bits, for drivers that store each component separately (lavapipe: about
+// 1.3x again). The engine measures which build a device runs fastest.
+#if defined(VKINTERP_STORAGE_OUTPUT) && defined(VKINTERP_STORE_64)
+#extension GL_ARB_gpu_shader_int64 : require
+layout(set = 0, binding = 6) writeonly buffer position_rows {
+  u64vec2 rows[];
+}
+out_position;
+layout(set = 0, binding = 7) writeonly buffer first_rows {
+  u64vec2 rows[];
+}
+out_first;
+layout(set = 0, binding = 8) writeonly buffer second_rows {
+  u64vec2 rows[];
+}
+out_second;
+u64vec2 row_words(vec4 v) {
+  return u64vec2(packUint2x32(floatBitsToUint(v.xy)), packUint2x32(floatBitsToUint(v.zw)));
+}
+#define STORE_ROW(out, k, row, value) out.rows[pc.row_base[k] + (row)] = row_words(value)
+#elif defined(VKINTERP_STORAGE_OUTPUT)
 layout(set = 0, binding = 6) writeonly buffer position_rows {
   vec4 rows[];
 }

@@ -235,8 +235,16 @@ std::shared_ptr<context> context::create(const context_options& options, std::st
     timeline.pNext = nullptr;
     if (timeline.timelineSemaphore && !core_timeline) extensions.push_back(VK_KHR_TIMELINE_SEMAPHORE_EXTENSION_NAME);
   }
+  // 64-bit integers let the kernels write a row in two stores instead of four on drivers that
+  // store scalars (the storage_buffer_64 output path); enabled where the device has them.
+  VkPhysicalDeviceFeatures supported{};
+  vk.vkGetPhysicalDeviceFeatures(state->physical_device, &supported);
+  VkPhysicalDeviceFeatures enabled{};
+  enabled.shaderInt64 = supported.shaderInt64;
+  state->int64 = supported.shaderInt64 == VK_TRUE;
   VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   if (timeline.timelineSemaphore) device_info.pNext = &timeline;
+  device_info.pEnabledFeatures = &enabled;
   device_info.queueCreateInfoCount = 1;
   device_info.pQueueCreateInfos = &queue_info;
   device_info.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
@@ -325,6 +333,7 @@ std::shared_ptr<context> context::borrow(const borrowed_device& from) {
     }
     state->timeline = true;
   }
+  state->int64 = from.shader_int64;
   return std::shared_ptr<context>(new context(std::move(state)));
 }
 

@@ -39,6 +39,8 @@ struct context_state {
   bool borrowed = false;
   // Timeline semaphores are enabled (vkWaitSemaphores is loaded).
   bool timeline = false;
+  // The shaderInt64 feature is enabled: the storage_buffer_64 output path can run.
+  bool int64 = false;
 
   device_info info;
   VkPhysicalDeviceMemoryProperties memory{};
@@ -47,7 +49,8 @@ struct context_state {
   VkDeviceSize import_alignment = 0;
 
   // The kernels' output path measured on this device (output_binding: 1 texel buffer, 2 storage
-  // buffer), 0 before the first measurement; the mutex serializes measuring.
+  // buffer, 3 storage buffer in 64-bit words), 0 before the first measurement; the mutex
+  // serializes measuring.
   std::mutex tuning_mutex;
   std::uint8_t measured_output = 0;
 

@@ -336,6 +336,18 @@ bool read_cache_file(const detail::context_state& st, const std::string& path, s
   return !data.empty();
 }
 
+output_binding public_binding(detail::output_binding b) {
+  switch (b) {
+    case detail::output_binding::texel_buffer:
+      return output_binding::texel_buffer;
+    case detail::output_binding::storage_buffer:
+      return output_binding::storage_buffer;
+    case detail::output_binding::storage_buffer_64:
+      return output_binding::storage_buffer_64;
+  }
+  return output_binding::texel_buffer;
+}
+
 class gpu_evaluator final : public gpu_engine {
  public:
   gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options, detail::output_binding output)
@@ -344,7 +356,7 @@ class gpu_evaluator final : public gpu_engine {
     local_size_ =
         std::min({preferred_local_size, lim.max_compute_work_group_size[0], lim.max_compute_work_group_invocations});
     // Rows of one binding; a storage buffer's range may start up to one alignment early.
-    const std::uint64_t early = out_ == detail::output_binding::storage_buffer ? job_alignment() : 0;
+    const std::uint64_t early = out_ != detail::output_binding::texel_buffer ? job_alignment() : 0;
     max_elements_ = std::min<std::uint64_t>(lim.max_texel_buffer_elements,
                                             (lim.max_storage_buffer_range - early) / sizeof(glm::vec4));
     output_type_ = detail::choose_memory_type(st_, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
@@ -377,9 +389,7 @@ class gpu_evaluator final : public gpu_engine {
 
   bool uses_timeline() const noexcept override { return st_.timeline; }
   bool uses_staging() const noexcept override { return staging_; }
-  output_binding output() const noexcept override {
-    return out_ == detail::output_binding::texel_buffer ? output_binding::texel_buffer : output_binding::storage_buffer;
-  }
+  output_binding output() const noexcept override { return public_binding(out_); }
 
   ticket submit(const batch& b, const eval_options& options) override {
     std::lock_guard lock(mutex_);
@@ -648,7 +658,7 @@ class gpu_evaluator final : public gpu_engine {
   // and in the storage-buffer build the output descriptors, allow.
   VkDeviceSize job_alignment() const {
     VkDeviceSize a = std::max<VkDeviceSize>(st_.info.limits.min_texel_buffer_offset_alignment, 16);
-    if (out_ == detail::output_binding::storage_buffer) {
+    if (out_ != detail::output_binding::texel_buffer) {
       a = std::max<VkDeviceSize>(a, st_.info.limits.min_storage_buffer_offset_alignment);
     }
     return a;
@@ -1438,23 +1448,26 @@ detail::output_binding measure_output(const std::shared_ptr<context>& ctx) {
     }
     b.curves.push_back(std::move(cv));
   }
-  const detail::output_binding paths[2] = {detail::output_binding::texel_buffer,
-                                           detail::output_binding::storage_buffer};
-  double best[2] = {1e300, 1e300};
+  std::vector<detail::output_binding> paths = {detail::output_binding::texel_buffer,
+                                               detail::output_binding::storage_buffer};
+  if (ctx->state().int64) paths.push_back(detail::output_binding::storage_buffer_64);
+  std::vector<double> best(paths.size(), 1e300);
   const std::uint64_t rows = batch_layout(b).total_samples();
   samples out;
-  gpu_evaluator engines[2] = {{ctx, {}, paths[0]}, {ctx, {}, paths[1]}};
+  std::vector<std::unique_ptr<gpu_evaluator>> engines;
+  for (const detail::output_binding p : paths)
+    engines.push_back(std::make_unique<gpu_evaluator>(ctx, gpu_options{}, p));
   for (int rep = 0; rep < 4; ++rep) {
-    for (int k = 0; k < 2; ++k) {
+    for (std::size_t k = 0; k < paths.size(); ++k) {
       samples_sink sink(out, rows, 0);
       const auto t0 = std::chrono::steady_clock::now();
-      engines[k].evaluate(b, {}, sink);
+      engines[k]->evaluate(b, {}, sink);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double device = engines[k].last_stats().device_seconds;
+      const double device = engines[k]->last_stats().device_seconds;
       if (rep > 0) best[k] = std::min(best[k], device > 0 ? device : wall);  // the first compiles
     }
   }
-  return best[1] < best[0] ? paths[1] : paths[0];
+  return paths[static_cast<std::size_t>(std::min_element(best.begin(), best.end()) - best.begin())];
 }
 
 }  // namespace
@@ -1467,6 +1480,8 @@ const char* to_string(output_binding b) noexcept {
       return "texel_buffer";
     case output_binding::storage_buffer:
       return "storage_buffer";
+    case output_binding::storage_buffer_64:
+      return "storage_buffer_64";
   }
   return "?";
 }
@@ -1483,13 +1498,23 @@ std::unique_ptr<gpu_engine> make_gpu_evaluator(std::shared_ptr<context> ctx, con
       case output_binding::storage_buffer:
         path = detail::output_binding::storage_buffer;
         break;
+      case output_binding::storage_buffer_64:
+        if (!st.int64) {
+          throw input_error(
+              fmt::format("make_gpu_evaluator: output_binding storage_buffer_64 needs the shaderInt64 "
+                          "feature, which device '{}' {}",
+                          st.info.name, st.borrowed ? "was not created with" : "does not have"));
+        }
+        path = detail::output_binding::storage_buffer_64;
+        break;
       case output_binding::measured: {
         std::lock_guard lock(st.tuning_mutex);
         if (st.measured_output == 0 && !options.pipeline_cache.empty()) {
           std::vector<char> data;
           std::uint32_t tuning = 0;
           std::string why;  // the engine reports it when it opens the file
-          if (read_cache_file(st, options.pipeline_cache, data, tuning, why)) {
+          // A path this context cannot run (64-bit words without shaderInt64) is measured again.
+          if (read_cache_file(st, options.pipeline_cache, data, tuning, why) && (tuning != 3 || st.int64)) {
             st.measured_output = static_cast<std::uint8_t>(tuning);
           }
         }

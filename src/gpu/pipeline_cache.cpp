@@ -86,8 +86,8 @@ std::vector<char> unwrap_pipeline_cache(const std::vector<char>& file, const cac
     why = "damaged: the data does not match its checksum";
     return {};
   }
-  if (tune > 2) {
-    why = fmt::format("damaged: tuning {} is not 0, 1 or 2", tune);
+  if (tune > 3) {
+    why = fmt::format("damaged: tuning {} is not 0 to 3", tune);
     return {};
   }
   if (tuning) *tuning = tune;

@@ -6,8 +6,8 @@
 // Layout (little-endian): "vkinterp-pipeline-cache\0" (24 bytes), format version (u32),
 // vendorID (u32), deviceID (u32), driverVersion (u32), pipelineCacheUUID (16 bytes), the
 // engine's tuning (u32: the output path measured on this device, 0 none, 1 texel buffer,
-// 2 storage buffer), data size (u64), FNV-1a 64 of the tuning's 4 bytes and the data (u64), then
-// the data.
+// 2 storage buffer, 3 storage buffer in 64-bit words), data size (u64), FNV-1a 64 of the tuning's 4 bytes and the data
+// (u64), then the data.
 
 #include <array>
 #include <cstdint>

@@ -20,6 +20,7 @@ namespace vkinterp::detail {
   X(vkGetPhysicalDeviceProperties2)           \
   X(vkGetPhysicalDeviceQueueFamilyProperties) \
   X(vkGetPhysicalDeviceMemoryProperties)      \
+  X(vkGetPhysicalDeviceFeatures)              \
   X(vkGetPhysicalDeviceFeatures2)             \
   X(vkGetPhysicalDeviceFormatProperties)      \
   X(vkEnumerateDeviceExtensionProperties)     \

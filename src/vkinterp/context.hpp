@@ -44,6 +44,9 @@ struct borrowed_device {
   // Whether `device` was created with the timelineSemaphore feature (Vulkan 1.2, or
   // VK_KHR_timeline_semaphore in enabled_extensions); without it tickets wait on fences.
   bool timeline_semaphore = false;
+  // Whether `device` was created with the shaderInt64 feature; with it the engine can also time
+  // (and use) kernels that write their rows in 64-bit words.
+  bool shader_int64 = false;
   // Called around every vkQueueSubmit to `queue` (lock before, unlock after), for an application
   // that submits to the same queue from other threads. Empty: vkinterp serializes only its own
   // submissions.

@@ -21,15 +21,19 @@ namespace detail {
 struct gpu_job;
 }
 
-// How the curve kernels write their rows: through storage texel buffers (imageStore) or
-// storage buffers. Which is faster depends on the device: lavapipe writes storage buffers about
-// 1.5x as fast in the curve kernels, GPUs differ by driver.
+// How the curve kernels write their rows: through storage texel buffers (imageStore), storage
+// buffers, or storage buffers in two 64-bit words a row (the same bits; needs the device's
+// shaderInt64). Which is fastest depends on the device: lavapipe, which stores each component
+// separately, writes storage buffers about 1.5x as fast as texel buffers in the curve kernels
+// and 64-bit words faster again; GPUs differ by driver.
 enum class output_binding : std::uint8_t {
-  // Both are timed once per context, on the first engine made without a choice, and the faster
-  // is kept for every later engine of that context (docs/PERFORMANCE.md).
+  // Each path the device can run is timed once per context, on the first engine made without a
+  // choice, and the fastest is kept for every later engine of that context
+  // (docs/EMBEDDING.md, "Output path").
   measured,
   texel_buffer,
-  storage_buffer
+  storage_buffer,
+  storage_buffer_64
 };
 
 struct gpu_options {
@@ -148,11 +152,11 @@ class gpu_engine : public evaluator {
   // through staging buffers.
   virtual bool uses_timeline() const noexcept = 0;
   virtual bool uses_staging() const noexcept = 0;
-  // The output path the kernels use (texel_buffer or storage_buffer, never measured).
+  // The output path the kernels use (never measured).
   virtual vkinterp::output_binding output() const noexcept = 0;
 };
 
-// "measured", "texel_buffer", "storage_buffer".
+// "measured", "texel_buffer", "storage_buffer", "storage_buffer_64".
 const char* to_string(output_binding b) noexcept;
 
 std::unique_ptr<gpu_engine> make_gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options = {});

@@ -165,19 +165,23 @@ TEST_F(Engine, BothOutputPathsWriteTheSameBitsUnderAnyStorageBufferAlignment) {
   EXPECT_LE(compare(b, cpu, texel).max_ulps, gpu_ulp_budget);
   std::uint64_t& align = ctx_->state().info.limits.min_storage_buffer_offset_alignment;
   const std::uint64_t device_align = align;
-  for (std::uint64_t a : {device_align, std::uint64_t{64}, std::uint64_t{256}}) {
+  for (const auto& [path, a] : {std::pair{output_binding::storage_buffer, device_align},
+                                std::pair{output_binding::storage_buffer, std::uint64_t{64}},
+                                std::pair{output_binding::storage_buffer, std::uint64_t{256}},
+                                std::pair{output_binding::storage_buffer_64, std::uint64_t{256}}}) {
     if (a < device_align) continue;
+    if (path == output_binding::storage_buffer_64 && !ctx_->state().int64) continue;
     align = a;
-    auto e = gpu(output_binding::storage_buffer);
+    auto e = gpu(path);
     const samples storage = e->evaluate(b, o);
     EXPECT_GT(e->last_stats().chunks, 10u);
-    EXPECT_TRUE(same_bits(storage.position, texel.position)) << "alignment " << a;
-    EXPECT_TRUE(same_bits(storage.derivative, texel.derivative)) << "alignment " << a;
-    EXPECT_TRUE(same_bits(storage.second, texel.second)) << "alignment " << a;
+    EXPECT_TRUE(same_bits(storage.position, texel.position)) << to_string(path) << ", alignment " << a;
+    EXPECT_TRUE(same_bits(storage.derivative, texel.derivative)) << to_string(path) << ", alignment " << a;
+    EXPECT_TRUE(same_bits(storage.second, texel.second)) << to_string(path) << ", alignment " << a;
     // Through the engine's own buffers too (a sink that offers no arrays).
     recording_sink sink;
     e->evaluate(b, o, sink);
-    EXPECT_TRUE(same_bits(sink.out.position, texel.position)) << "alignment " << a;
+    EXPECT_TRUE(same_bits(sink.out.position, texel.position)) << to_string(path) << ", alignment " << a;
   }
   align = device_align;
 }

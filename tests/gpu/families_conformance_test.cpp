@@ -1,13 +1,14 @@
 // Every family's shader on the Vulkan device against its CPU twin (within gpu_ulp_budget, the
 // bit-identical fraction reported) and against the double-precision reference, in every
 // sampling mode, with chunking; the natural-spline solve and arc length on the device. The
-// agreement test runs each family through both output paths (storage texel buffers and storage
-// buffers).
+// agreement test runs each family through every output path (storage texel buffers, storage
+// buffers, storage buffers in 64-bit words).
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <tuple>
 
+#include "gpu/context_state.hpp"
 #include "support/family_checks.hpp"
 #include "support/gpu_fixture.hpp"
 #include "support/recording_sink.hpp"
@@ -20,6 +21,9 @@ class FamilyGpu : public gpu_test, public ::testing::WithParamInterface<std::tup
 
 TEST_P(FamilyGpu, AgreesWithTheCpuReferenceAndTheDoubleReference) {
   const curve_type type = std::get<0>(GetParam());
+  if (std::get<1>(GetParam()) == output_binding::storage_buffer_64 && !ctx_->state().int64) {
+    GTEST_SKIP() << "the device has no shaderInt64";
+  }
   auto e = gpu(std::get<1>(GetParam()));
   ASSERT_EQ(e->output(), std::get<1>(GetParam()));
   auto cpu = make_cpu_evaluator();
@@ -49,7 +53,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Combine(::testing::Values(curve_type::linear, curve_type::cardinal, curve_type::hermite,
                                          curve_type::bspline, curve_type::natural, curve_type::kochanek_bartels,
                                          curve_type::monotone, curve_type::matrix),
-                       ::testing::Values(output_binding::texel_buffer, output_binding::storage_buffer)),
+                       ::testing::Values(output_binding::texel_buffer, output_binding::storage_buffer,
+                                         output_binding::storage_buffer_64)),
     [](const auto& param_info) {
       std::string name(to_string(std::get<0>(param_info.param)));
       std::replace(name.begin(), name.end(), '-', '_');

@@ -56,7 +56,7 @@ detail::cache_identity some_device() {
 
 TEST(PipelineCacheFile, ReadsBackWhatItWrote) {
   const std::vector<char> data = {'a', 'b', '\0', 'c', '\x7f', '\xff'};
-  for (std::uint32_t tuning : {0u, 1u, 2u}) {
+  for (std::uint32_t tuning : {0u, 1u, 2u, 3u}) {
     const std::vector<char> file = detail::wrap_pipeline_cache(some_device(), data, tuning);
     EXPECT_EQ(file.size(), detail::cache_header_bytes + data.size());
     std::string why;
@@ -214,7 +214,7 @@ TEST_F(PipelineCache, KeepsTheMeasuredOutputPathSoThatLaterProcessesDoNotMeasure
     auto ctx = fresh_context();
     pipelines_made = 0;
     auto engine = make_gpu_evaluator(ctx, o);
-    EXPECT_GE(pipelines_made, 2) << "both paths were timed";
+    EXPECT_GE(pipelines_made, 2) << "every path was timed";
     measured = engine->output();
     EXPECT_NE(measured, output_binding::measured);
     // A second engine on the context takes the measurement it keeps.
@@ -235,7 +235,7 @@ TEST_F(PipelineCache, KeepsTheMeasuredOutputPathSoThatLaterProcessesDoNotMeasure
   id.driver_version = props.driverVersion;
   std::copy(std::begin(props.pipelineCacheUUID), std::end(props.pipelineCacheUUID), id.uuid.begin());
   ASSERT_FALSE(detail::unwrap_pipeline_cache(file(), id, why, &tuning).empty()) << why;
-  EXPECT_EQ(tuning, measured == output_binding::texel_buffer ? 1u : 2u);
+  EXPECT_EQ(tuning, static_cast<std::uint32_t>(measured));  // 1, 2, 3: the paths in order
   {
     // A new context (a later process) reads the path from the file and times nothing; an
     // engine with a chosen path keeps the file's measurement when it rewrites the file.
@@ -253,7 +253,7 @@ TEST_F(PipelineCache, KeepsTheMeasuredOutputPathSoThatLaterProcessesDoNotMeasure
     ASSERT_EQ(got.position, want.position);
   }
   ASSERT_FALSE(detail::unwrap_pipeline_cache(file(), id, why, &tuning).empty()) << why;
-  EXPECT_EQ(tuning, measured == output_binding::texel_buffer ? 1u : 2u);
+  EXPECT_EQ(tuning, static_cast<std::uint32_t>(measured));
   EXPECT_TRUE(warnings.empty()) << warnings.front();
   EXPECT_TRUE(messages.empty()) << messages.front();
 }
