@@ -597,56 +597,67 @@ void register_all() {
 
 // The console output plus, at the end, each GPU run's throughput over every other back end's for
 // the same workload and size (the ratios the targets are stated in, measured in this run), and
-// each run's bytes written per second as a fraction of memcpy's.
+// each run's bytes written per second as a fraction of memcpy's. With --benchmark_repetitions
+// every figure is the median of the repetitions (with --benchmark_enable_random_interleaving
+// they take turns, so that a shared machine's drifting speed spreads over all back ends alike).
 class ratio_reporter final : public benchmark::ConsoleReporter {
  public:
   ratio_reporter() : ConsoleReporter(OO_None) {}
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
-      if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
-      const auto it = r.counters.find("items_per_second");
-      if (it != r.counters.end()) rates_.emplace_back(r.benchmark_name(), it->second.value);
-      // sweep_catmull_rom_3d/<backend>/<samples>/real_time
-      const std::string name = r.benchmark_name();
-      if (it != r.counters.end() && name.starts_with("sweep_catmull_rom_3d/")) {
-        const auto a = name.find('/'), b = name.find('/', a + 1), c = name.find('/', b + 1);
-        const std::string backend = name.substr(a + 1, b - a - 1);
-        const double n = std::stod(name.substr(b + 1, c - b - 1));
-        sweep_[backend].emplace_back(n, it->second.value);
-        const auto kernel = r.counters.find("kernel_items_per_second");
-        if (kernel != r.counters.end()) sweep_[backend + " kernels"].emplace_back(n, kernel->second.value);
-      }
-      const auto bytes = r.counters.find("bytes_per_second");
-      if (bytes == r.counters.end()) continue;
-      if (r.benchmark_name().starts_with("memcpy/")) {
-        memcpy_ = bytes->second.value;
-      } else {
-        bytes_.emplace_back(r.benchmark_name(), bytes->second.value);
-      }
+      if (r.error_occurred) continue;
+      // Repetitions report their own median too; it stands for them (alone where only
+      // aggregates are reported).
+      const bool median_of_repetitions = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
+      if (r.run_type != Run::RT_Iteration && !median_of_repetitions) continue;
+      const std::string name = r.run_name.str();
+      if (!runs_.count(name)) order_.push_back(name);
+      figures& f = runs_[name];
+      if (median_of_repetitions) f = {};
+      f.repetitions = median_of_repetitions ? r.repetitions : f.repetitions + 1;
+      f.aggregate = median_of_repetitions;
+      const auto add = [&](const char* counter, std::vector<double>& to) {
+        if (const auto it = r.counters.find(counter); it != r.counters.end()) to.push_back(it->second.value);
+      };
+      if (f.aggregate && !median_of_repetitions) continue;
+      add("items_per_second", f.rate);
+      add("bytes_per_second", f.bytes);
+      add("kernel_items_per_second", f.kernel);
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
+    std::int64_t repetitions = 1;
+    for (const auto& [name, f] : runs_) repetitions = std::max(repetitions, f.repetitions);
+    const std::string of_what = repetitions > 1 ? fmt::format("medians of {} repetitions", repetitions) : "this run";
     bool header = false;
-    for (const auto& [name, rate] : rates_) {
+    for (const std::string& name : order_) {
       const auto at = name.find("/gpu/");
-      if (at == std::string::npos) continue;
+      if (at == std::string::npos || runs_[name].rate.empty()) continue;
       const std::string prefix = name.substr(0, at + 1), suffix = name.substr(at + 4);
-      for (const auto& [other, other_rate] : rates_) {
-        if (other == name || other.size() <= prefix.size() + suffix.size()) continue;
+      for (const std::string& other : order_) {
+        if (other == name || other.size() <= prefix.size() + suffix.size() || runs_[other].rate.empty()) continue;
         if (!other.starts_with(prefix) || !other.ends_with(suffix)) continue;
         const std::string peer = other.substr(prefix.size(), other.size() - prefix.size() - suffix.size());
         if (peer.ends_with("read_only")) continue;
-        if (!header) fmt::print("\nthroughput ratios, end to end, this run:\n");
+        if (!header) fmt::print("\nthroughput ratios, end to end, {}:\n", of_what);
         header = true;
-        fmt::print("  {:<44} gpu / {:<20} {:7.2f}x\n", prefix + "*" + suffix, peer, rate / other_rate);
+        fmt::print("  {:<44} gpu / {:<20} {:7.2f}x\n", prefix + "*" + suffix, peer,
+                   median(runs_[name].rate) / median(runs_[other].rate));
       }
     }
-    if (!sweep_svg_.empty() && !sweep_.empty()) write_sweep_svg();
-    if (memcpy_ <= 0 || bytes_.empty()) return;
-    fmt::print("\nbytes written per second, as a fraction of memcpy's {:.2f} GB/s:\n", memcpy_ * 1e-9);
-    for (const auto& [name, rate] : bytes_) fmt::print("  {:<60} {:6.1f}%\n", name, 100 * rate / memcpy_);
+    if (!sweep_svg_.empty()) write_sweep_svg();
+    double memcpy = 0;
+    for (const auto& [name, f] : runs_) {
+      if (name.starts_with("memcpy/") && !f.bytes.empty()) memcpy = median(f.bytes);
+    }
+    if (memcpy <= 0) return;
+    fmt::print("\nbytes written per second, as a fraction of memcpy's {:.2f} GB/s ({}):\n", memcpy * 1e-9, of_what);
+    for (const std::string& name : order_) {
+      if (name.starts_with("memcpy/") || runs_[name].bytes.empty()) continue;
+      fmt::print("  {:<60} {:6.1f}%\n", name, 100 * median(runs_[name].bytes) / memcpy);
+    }
   }
 
   // Where the size sweep's plot goes (--sweep_svg=FILE); empty for none.
@@ -654,10 +665,21 @@ class ratio_reporter final : public benchmark::ConsoleReporter {
 
  private:
   // Samples per second against samples per call, both axes logarithmic, one line per back end.
-  void write_sweep_svg() const {
+  void write_sweep_svg() {
+    // sweep_catmull_rom_3d/<backend>/<samples>/real_time: samples per second, and the kernels'.
+    std::map<std::string, std::vector<std::pair<double, double>>> sweep;  // backend: (samples, samples/s)
+    for (const std::string& name : order_) {
+      if (!name.starts_with("sweep_catmull_rom_3d/") || runs_[name].rate.empty()) continue;
+      const auto a = name.find('/'), b = name.find('/', a + 1), c = name.find('/', b + 1);
+      const std::string backend = name.substr(a + 1, b - a - 1);
+      const double n = std::stod(name.substr(b + 1, c - b - 1));
+      sweep[backend].emplace_back(n, median(runs_[name].rate));
+      if (!runs_[name].kernel.empty()) sweep[backend + " kernels"].emplace_back(n, median(runs_[name].kernel));
+    }
+    if (sweep.empty()) return;
     const double w = 720, h = 440, left = 70, right = 170, top = 50, bottom = 50;
     double x0 = 1e300, x1 = 0, y0 = 1e300, y1 = 0;
-    for (const auto& [backend, points] : sweep_) {
+    for (const auto& [backend, points] : sweep) {
       for (const auto& [n, rate] : points) {
         x0 = std::min(x0, n), x1 = std::max(x1, n), y0 = std::min(y0, rate), y1 = std::max(y1, rate);
       }
@@ -691,7 +713,7 @@ class ratio_reporter final : public benchmark::ConsoleReporter {
         (left + w - right) / 2, h - 12, (top + h - bottom) / 2, (top + h - bottom) / 2);
     const char* colours[] = {"#1f77b4", "#d62728", "#ff7f0e", "#2ca02c", "#9467bd"};
     std::size_t i = 0;
-    for (const auto& [backend, points] : sweep_) {
+    for (const auto& [backend, points] : sweep) {
       const char* colour = colours[i % 5];
       std::string line;
       for (const auto& [n, rate] : points) line += fmt::format("{:.1f},{:.1f} ", px(n), py(rate));
@@ -722,10 +744,19 @@ class ratio_reporter final : public benchmark::ConsoleReporter {
     fmt::print("\nsize sweep plotted in {}\n", sweep_svg_);
   }
 
-  std::vector<std::pair<std::string, double>> rates_, bytes_;
-  std::map<std::string, std::vector<std::pair<double, double>>> sweep_;  // backend: (samples, samples/s)
+  struct figures {
+    std::vector<double> rate, bytes, kernel;  // one per repetition, or the repetitions' median
+    std::int64_t repetitions = 0;
+    bool aggregate = false;  // the figures are the median Google Benchmark reported
+  };
+  static double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+  }
+
+  std::vector<std::string> order_;  // benchmark names, in the order they first ran
+  std::map<std::string, figures> runs_;
   std::string sweep_svg_;
-  double memcpy_ = 0;
 };
 
 }  // namespace

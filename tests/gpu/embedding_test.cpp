@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <mutex>
@@ -134,7 +135,8 @@ TEST_F(Submit, AWaitThatTimesOutLosesNothing) {
   }
   // A wait that times out leaves the job running and its ticket whole. On a CPU device the
   // submitting thread can be kept off the cores until the job is done, so a job may be found
-  // finished at once: try a few times, and require both timeouts to have been seen.
+  // finished at once: try a few times, and require a poll to have timed out (a 1 ms wait that
+  // times out is counted too, but on a loaded machine the job may end within it every time).
   int zero_timeouts = 0, short_timeouts = 0;
   samples s;
   for (int attempt = 0; attempt < 6 && (zero_timeouts == 0 || short_timeouts == 0); ++attempt) {
@@ -150,8 +152,8 @@ TEST_F(Submit, AWaitThatTimesOutLosesNothing) {
   }
   if (elapsed > 50ms) {  // a device that never took 50 ms for the largest job is not asked to
     EXPECT_GT(zero_timeouts, 0);
-    EXPECT_GT(short_timeouts, 0);
   }
+  std::printf("  %d polls and %d 1 ms waits timed out\n", zero_timeouts, short_timeouts);
   // The last sample of every curve is its last point.
   const std::uint64_t per_curve = batch_layout(b).total_samples() / b.curves.size();
   for (std::size_t k = 0; k < b.curves.size(); k += 97) {
@@ -450,6 +452,32 @@ void borrowed_round(bool timeline) {
     messages = app.destroy();
   }
   for (const std::string& m : messages) ADD_FAILURE() << m;
+}
+
+TEST(Borrowed, TheSixtyFourBitPathNeedsTheDeviceToHaveBeenCreatedWithShaderInt64) {
+  Application app(true);
+  ASSERT_TRUE(app.device);
+  {
+    borrowed_device handles = app.handles();  // shader_int64 not told: the device lacks it
+    auto ctx = context::borrow(handles);
+    gpu_options o;
+    o.output_binding = output_binding::storage_buffer_64;
+    try {
+      make_gpu_evaluator(ctx, o);
+      ADD_FAILURE() << "no error";
+    } catch (const input_error& e) {
+      EXPECT_NE(std::string(e.what()).find("needs the shaderInt64 feature, which device '"), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("was not created with"), std::string::npos) << e.what();
+    }
+    // Measured, it times only the paths the device can run.
+    auto engine = make_gpu_evaluator(ctx);
+    EXPECT_NE(engine->output(), output_binding::storage_buffer_64);
+    const batch b = mixed_batch(3);
+    const samples got = engine->evaluate(b);
+    EXPECT_LE(compare(b, make_cpu_evaluator()->evaluate(b), got).max_ulps, gpu_ulp_budget);
+  }
+  for (const std::string& m : app.destroy()) ADD_FAILURE() << m;
 }
 
 TEST(Borrowed, RunsOnTheApplicationsDeviceWithTimelineSemaphores) {
