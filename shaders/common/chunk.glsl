@@ -23,38 +23,28 @@ layout(set = 0, binding = 5) uniform usamplerBuffer at;         // explicit (seg
 // fast in these kernels; and (also VKINTERP_STORE_64) storage buffers written in two 64-bit
 // words a row, the same bits, for drivers that store each component separately (lavapipe: about
 // 1.3x again). The engine measures which build a device runs fastest.
-#if defined(VKINTERP_STORAGE_OUTPUT) && defined(VKINTERP_STORE_64)
+#ifdef VKINTERP_STORAGE_OUTPUT
+#ifdef VKINTERP_STORE_64
 #extension GL_ARB_gpu_shader_int64 : require
+#define ROW u64vec2
+#define ROW_VALUE(v) u64vec2(packUint2x32(floatBitsToUint((v).xy)), packUint2x32(floatBitsToUint((v).zw)))
+#else
+#define ROW vec4
+#define ROW_VALUE(v) (v)
+#endif
 layout(set = 0, binding = 6) writeonly buffer position_rows {
-  u64vec2 rows[];
+  ROW rows[];
 }
 out_position;
 layout(set = 0, binding = 7) writeonly buffer first_rows {
-  u64vec2 rows[];
+  ROW rows[];
 }
 out_first;
 layout(set = 0, binding = 8) writeonly buffer second_rows {
-  u64vec2 rows[];
+  ROW rows[];
 }
 out_second;
-u64vec2 row_words(vec4 v) {
-  return u64vec2(packUint2x32(floatBitsToUint(v.xy)), packUint2x32(floatBitsToUint(v.zw)));
-}
-#define STORE_ROW(out, k, row, value) out.rows[pc.row_base[k] + (row)] = row_words(value)
-#elif defined(VKINTERP_STORAGE_OUTPUT)
-layout(set = 0, binding = 6) writeonly buffer position_rows {
-  vec4 rows[];
-}
-out_position;
-layout(set = 0, binding = 7) writeonly buffer first_rows {
-  vec4 rows[];
-}
-out_first;
-layout(set = 0, binding = 8) writeonly buffer second_rows {
-  vec4 rows[];
-}
-out_second;
-#define STORE_ROW(out, k, row, value) out.rows[pc.row_base[k] + (row)] = (value)
+#define STORE_ROW(out, k, row, value) out.rows[pc.row_base[k] + (row)] = ROW_VALUE(value)
 #else
 layout(set = 0, binding = 6, rgba32f) uniform writeonly imageBuffer out_position;
 layout(set = 0, binding = 7, rgba32f) uniform writeonly imageBuffer out_first;

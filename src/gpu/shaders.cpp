@@ -31,76 +31,42 @@
 
 namespace vkinterp::detail {
 
+namespace {
+
+// Indexed by shader_id. The colour kernels have one build, and the natural-spline solve writes
+// through its storage-buffer build on the 64-bit path.
+constexpr std::span<const std::uint32_t> texel_builds[shader_count] = {
+    {vkinterp_spv_linear},   {vkinterp_spv_cardinal},         {vkinterp_spv_hermite},  {vkinterp_spv_bspline},
+    {vkinterp_spv_matrix},   {vkinterp_spv_kochanek_bartels}, {vkinterp_spv_monotone}, {vkinterp_spv_natural},
+    {vkinterp_spv_gradient}, {vkinterp_spv_upscale},
+};
+constexpr std::span<const std::uint32_t> storage_builds[shader_count] = {
+    {vkinterp_spv_linear_storage},   {vkinterp_spv_cardinal_storage}, {vkinterp_spv_hermite_storage},
+    {vkinterp_spv_bspline_storage},  {vkinterp_spv_matrix_storage},   {vkinterp_spv_kochanek_bartels_storage},
+    {vkinterp_spv_monotone_storage}, {vkinterp_spv_natural_storage},  {vkinterp_spv_gradient},
+    {vkinterp_spv_upscale},
+};
+constexpr std::span<const std::uint32_t> storage64_builds[shader_count] = {
+    {vkinterp_spv_linear_storage64},   {vkinterp_spv_cardinal_storage64},
+    {vkinterp_spv_hermite_storage64},  {vkinterp_spv_bspline_storage64},
+    {vkinterp_spv_matrix_storage64},   {vkinterp_spv_kochanek_bartels_storage64},
+    {vkinterp_spv_monotone_storage64}, {vkinterp_spv_natural_storage},
+    {vkinterp_spv_gradient},           {vkinterp_spv_upscale},
+};
+
+}  // namespace
+
 std::span<const std::uint32_t> shader_code(shader_id id, output_binding output) noexcept {
-  if (output == output_binding::storage_buffer_64) {
-    switch (id) {
-      case shader_id::linear:
-        return vkinterp_spv_linear_storage64;
-      case shader_id::cardinal:
-        return vkinterp_spv_cardinal_storage64;
-      case shader_id::hermite:
-        return vkinterp_spv_hermite_storage64;
-      case shader_id::bspline:
-        return vkinterp_spv_bspline_storage64;
-      case shader_id::matrix:
-        return vkinterp_spv_matrix_storage64;
-      case shader_id::kochanek_bartels:
-        return vkinterp_spv_kochanek_bartels_storage64;
-      case shader_id::monotone:
-        return vkinterp_spv_monotone_storage64;
-      case shader_id::natural:
-        return vkinterp_spv_natural_storage;
-      case shader_id::gradient:
-      case shader_id::upscale:
-        break;
-    }
+  const auto i = static_cast<std::size_t>(id);
+  switch (output) {
+    case output_binding::storage_buffer:
+      return storage_builds[i];
+    case output_binding::storage_buffer_64:
+      return storage64_builds[i];
+    case output_binding::texel_buffer:
+      break;
   }
-  if (output == output_binding::storage_buffer) {
-    switch (id) {
-      case shader_id::linear:
-        return vkinterp_spv_linear_storage;
-      case shader_id::cardinal:
-        return vkinterp_spv_cardinal_storage;
-      case shader_id::hermite:
-        return vkinterp_spv_hermite_storage;
-      case shader_id::bspline:
-        return vkinterp_spv_bspline_storage;
-      case shader_id::matrix:
-        return vkinterp_spv_matrix_storage;
-      case shader_id::kochanek_bartels:
-        return vkinterp_spv_kochanek_bartels_storage;
-      case shader_id::monotone:
-        return vkinterp_spv_monotone_storage;
-      case shader_id::natural:
-        return vkinterp_spv_natural_storage;
-      case shader_id::gradient:
-      case shader_id::upscale:
-        break;
-    }
-  }
-  switch (id) {
-    case shader_id::linear:
-      return vkinterp_spv_linear;
-    case shader_id::cardinal:
-      return vkinterp_spv_cardinal;
-    case shader_id::hermite:
-      return vkinterp_spv_hermite;
-    case shader_id::bspline:
-      return vkinterp_spv_bspline;
-    case shader_id::matrix:
-      return vkinterp_spv_matrix;
-    case shader_id::kochanek_bartels:
-      return vkinterp_spv_kochanek_bartels;
-    case shader_id::monotone:
-      return vkinterp_spv_monotone;
-    case shader_id::natural:
-      return vkinterp_spv_natural;
-    case shader_id::gradient:
-      return vkinterp_spv_gradient;
-    case shader_id::upscale:
-      return vkinterp_spv_upscale;
-  }
-  return {};
+  return texel_builds[i];
 }
 
 }  // namespace vkinterp::detail
