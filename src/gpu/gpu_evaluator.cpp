@@ -325,15 +325,22 @@ detail::cache_identity identity_of(const detail::context_state& st) {
   return id;
 }
 
-// The pipeline cache file's data and tuning: true when there is no file (nothing read) or it was
-// made for this device and is intact; false with the reason otherwise.
-bool read_cache_file(const detail::context_state& st, const std::string& path, std::vector<char>& data,
-                     std::uint32_t& tuning, std::string& why) {
+// The pipeline cache file as read once, before the engine is made: the driver's data and the
+// measured output path when it was made for this device and is intact; otherwise nothing, and
+// the reason (empty where there is no file).
+struct cache_file {
+  std::vector<char> data;
+  std::uint32_t tuning = 0;
+  std::string why;
+};
+
+cache_file read_cache_file(const detail::context_state& st, const std::string& path) {
+  cache_file out;
   std::ifstream in(path, std::ios::binary);
-  if (!in) return true;
+  if (!in) return out;
   const std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  data = detail::unwrap_pipeline_cache(file, identity_of(st), why, &tuning);
-  return !data.empty();
+  out.data = detail::unwrap_pipeline_cache(file, identity_of(st), out.why, &out.tuning);
+  return out;
 }
 
 output_binding public_binding(detail::output_binding b) {
@@ -350,7 +357,8 @@ output_binding public_binding(detail::output_binding b) {
 
 class gpu_evaluator final : public gpu_engine {
  public:
-  gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options, detail::output_binding output)
+  gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options, detail::output_binding output,
+                cache_file file = {})
       : ctx_(std::move(ctx)), st_(ctx_->state()), vk_(st_.vk), device_(st_.device), out_(output) {
     const device_limits& lim = st_.info.limits;
     local_size_ =
@@ -363,7 +371,7 @@ class gpu_evaluator final : public gpu_engine {
     input_type_ = detail::choose_memory_type(st_, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
     create_layouts();
     create_slots();
-    open_pipeline_cache(options);
+    open_pipeline_cache(options, std::move(file));
     // Stage where the host-visible memory the kernels would read is not device-local but the
     // device has device-local memory: a discrete GPU without mappable video memory.
     bool device_local_exists = false;
@@ -1192,16 +1200,12 @@ class gpu_evaluator final : public gpu_engine {
     if (warning_) warning_(message);
   }
 
-  void open_pipeline_cache(const gpu_options& options) {
+  void open_pipeline_cache(const gpu_options& options, cache_file file) {
     cache_path_ = options.pipeline_cache;
     warning_ = options.warning;
-    std::vector<char> data;
-    if (!cache_path_.empty()) {
-      std::string why;
-      if (!read_cache_file(st_, cache_path_, data, file_tuning_, why)) {
-        warn(fmt::format("pipeline cache '{}' ignored: {}", cache_path_, why));
-      }
-    }
+    if (!file.why.empty()) warn(fmt::format("pipeline cache '{}' ignored: {}", cache_path_, file.why));
+    file_tuning_ = file.tuning;
+    const std::vector<char>& data = file.data;
     VkPipelineCacheCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
     info.initialDataSize = data.size();
     info.pInitialData = data.empty() ? nullptr : data.data();
@@ -1491,6 +1495,8 @@ std::unique_ptr<gpu_engine> make_gpu_evaluator(std::shared_ptr<context> ctx, con
   detail::context_state& st = ctx->state();
   detail::throw_if_lost(st);
   return detail::watch_device(st, [&] {
+    // Read once: its tuning may decide the path, its data goes to the driver.
+    cache_file file = options.pipeline_cache.empty() ? cache_file{} : read_cache_file(st, options.pipeline_cache);
     detail::output_binding path = detail::output_binding::texel_buffer;
     switch (options.output_binding) {
       case output_binding::texel_buffer:
@@ -1509,21 +1515,16 @@ std::unique_ptr<gpu_engine> make_gpu_evaluator(std::shared_ptr<context> ctx, con
         break;
       case output_binding::measured: {
         std::lock_guard lock(st.tuning_mutex);
-        if (st.measured_output == 0 && !options.pipeline_cache.empty()) {
-          std::vector<char> data;
-          std::uint32_t tuning = 0;
-          std::string why;  // the engine reports it when it opens the file
-          // A path this context cannot run (64-bit words without shaderInt64) is measured again.
-          if (read_cache_file(st, options.pipeline_cache, data, tuning, why) && (tuning != 3 || st.int64)) {
-            st.measured_output = static_cast<std::uint8_t>(tuning);
-          }
+        // A path this context cannot run (64-bit words without shaderInt64) is measured again.
+        if (st.measured_output == 0 && !file.data.empty() && (file.tuning != 3 || st.int64)) {
+          st.measured_output = static_cast<std::uint8_t>(file.tuning);
         }
         if (st.measured_output == 0) st.measured_output = static_cast<std::uint8_t>(measure_output(ctx)) + 1;
         path = static_cast<detail::output_binding>(st.measured_output - 1);
         break;
       }
     }
-    return std::make_unique<gpu_evaluator>(ctx, options, path);
+    return std::make_unique<gpu_evaluator>(ctx, options, path, std::move(file));
   });
 }
 
