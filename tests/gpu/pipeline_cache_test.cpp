@@ -126,6 +126,17 @@ class PipelineCache : public gpu_test {
     o.warning = [&warnings](const std::string& w) { warnings.push_back(w); };
     return o;
   }
+  // The identity a file made on this device must carry, from the device's own properties.
+  static detail::cache_identity this_device() {
+    VkPhysicalDeviceProperties props{};
+    ctx_->state().vk.vkGetPhysicalDeviceProperties(ctx_->state().physical_device, &props);
+    detail::cache_identity id;
+    id.vendor_id = props.vendorID;
+    id.device_id = props.deviceID;
+    id.driver_version = props.driverVersion;
+    std::copy(std::begin(props.pipelineCacheUUID), std::end(props.pipelineCacheUUID), id.uuid.begin());
+    return id;
+  }
   std::vector<char> file() const {
     std::ifstream in(dir_ / "pipelines.bin", std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -153,13 +164,7 @@ TEST_F(PipelineCache, IsWrittenAndReusedAndABadFileIsIgnoredWithAWarning) {
   ASSERT_GT(first.size(), detail::cache_header_bytes);
   std::string why;
   // The file names this device and driver, and holds data.
-  VkPhysicalDeviceProperties props{};
-  ctx_->state().vk.vkGetPhysicalDeviceProperties(ctx_->state().physical_device, &props);
-  detail::cache_identity id;
-  id.vendor_id = props.vendorID;
-  id.device_id = props.deviceID;
-  id.driver_version = props.driverVersion;
-  std::copy(std::begin(props.pipelineCacheUUID), std::end(props.pipelineCacheUUID), id.uuid.begin());
+  const detail::cache_identity id = this_device();
   EXPECT_FALSE(detail::unwrap_pipeline_cache(first, id, why).empty()) << why;
 
   evaluate_with(with_cache(warnings), b, want);  // reused: the driver gets the file's data
@@ -227,13 +232,7 @@ TEST_F(PipelineCache, KeepsTheMeasuredOutputPathSoThatLaterProcessesDoNotMeasure
   }
   std::uint32_t tuning = 0;
   std::string why;
-  VkPhysicalDeviceProperties props{};
-  ctx_->state().vk.vkGetPhysicalDeviceProperties(ctx_->state().physical_device, &props);
-  detail::cache_identity id;
-  id.vendor_id = props.vendorID;
-  id.device_id = props.deviceID;
-  id.driver_version = props.driverVersion;
-  std::copy(std::begin(props.pipelineCacheUUID), std::end(props.pipelineCacheUUID), id.uuid.begin());
+  const detail::cache_identity id = this_device();
   ASSERT_FALSE(detail::unwrap_pipeline_cache(file(), id, why, &tuning).empty()) << why;
   EXPECT_EQ(tuning, static_cast<std::uint32_t>(measured));  // 1, 2, 3: the paths in order
   {
