@@ -18,16 +18,20 @@ layout(set = 0, binding = 6) buffer tangent_rows {
 }
 tangents;
 layout(set = 0, binding = 7) buffer scratch_rows {
-  vec4 rows[];
+  vec2 rows[];
 }
 scratch;
 #define LOAD(b, i) b.rows[i]
 #define STORE(b, i, value) b.rows[i] = (value)
+#define LOAD2(b, i) b.rows[i]
+#define STORE2(b, i, value) b.rows[i] = (value)
 #else
 layout(set = 0, binding = 6, rgba32f) uniform imageBuffer tangents;
 layout(set = 0, binding = 7, rgba32f) uniform imageBuffer scratch;
 #define LOAD(b, i) imageLoad(b, int(i))
 #define STORE(b, i, value) imageStore(b, int(i), (value))
+#define LOAD2(b, i) imageLoad(b, int(i)).xy
+#define STORE2(b, i, value) imageStore(b, int(i), vec4((value), 0.0, 0.0))
 #endif
 
 // clang-format off
@@ -41,8 +45,11 @@ layout(push_constant) uniform chunk_constants {
 const uint flag_start_tangent = 1u;
 const uint flag_closed = 4u;
 
+// P[i] for i in -1..n: the neighbours of a closed curve wrap around by a comparison (an integer
+// division costs SIMD drivers a scalar divide per lane).
 vec4 point(uint base, uint n, int i) {
-  return texelFetch(points, int(base) + (i + int(n)) % int(n));
+  int j = i < 0 ? i + int(n) : (i >= int(n) ? i - int(n) : i);
+  return texelFetch(points, int(base) + j);
 }
 
 void main() {
@@ -62,11 +69,15 @@ void main() {
   precise float cprev = 0.0;
   precise vec4 dprev = vec4(0.0);
   precise float zprev = 0.0;
+  // The sweep's window P[i-1], P[i], P[i+1]: one fetch a step.
+  vec4 previous = point(base, n, -1);
+  vec4 current = point(base, n, 0);
   for (int i = 0; i <= last; ++i) {
+    vec4 following = point(base, n, i + 1);
     float lower = i == 0 ? 0.0 : 1.0;
     float upper = i == last ? 0.0 : 1.0;
     float diag = 4.0;
-    precise vec4 rhs = 3.0 * (point(base, n, i + 1) - point(base, n, i - 1));
+    precise vec4 rhs = 3.0 * (following - previous);
     float zrhs = 0.0;
     if (closed) {
       if (i == 0) diag = 4.0 - gamma, zrhs = gamma;
@@ -78,43 +89,45 @@ void main() {
       rhs = texelFetch(params, int(a.w) + (i == 0 ? 0 : 1));
     } else if (i == 0) {
       diag = 2.0;
-      rhs = 3.0 * (point(base, n, 1) - point(base, n, 0));
+      rhs = 3.0 * (following - current);
     } else if (i == last) {
       diag = 2.0;
-      rhs = 3.0 * (point(base, n, last) - point(base, n, last - 1));
+      rhs = 3.0 * (current - previous);
     }
     precise float m = diag - lower * cprev;
     precise float c = upper / m;
     precise vec4 d = (rhs - lower * dprev) / m;
     precise float z = (zrhs - lower * zprev) / m;
-    STORE(scratch, base + uint(i), vec4(c, z, 0.0, 0.0));
+    STORE2(scratch, base + uint(i), vec2(c, z));
     STORE(tangents, base + uint(i), d);
     cprev = c;
     dprev = d;
     zprev = z;
+    previous = current;
+    current = following;
   }
   // Back substitution.
   precise vec4 x = dprev;
   precise float zx = zprev;
   for (int i = last - 1; i >= 0; --i) {
-    vec4 sc = LOAD(scratch, base + uint(i));
+    vec2 sc = LOAD2(scratch, base + uint(i));
     precise vec4 xi = LOAD(tangents, base + uint(i)) - sc.x * x;
     precise float zi = sc.y - sc.x * zx;
     STORE(tangents, base + uint(i), xi);
-    if (closed) STORE(scratch, base + uint(i), vec4(sc.x, zi, 0.0, 0.0));
+    if (closed) STORE2(scratch, base + uint(i), vec2(sc.x, zi));
     x = xi;
     zx = zi;
   }
   if (!closed) return;
-  STORE(scratch, base + uint(last), vec4(0.0, zprev, 0.0, 0.0));
+  STORE2(scratch, base + uint(last), vec2(0.0, zprev));
   // x -= (x0 + x[n-1] / gamma) / (1 + z0 + z[n-1] / gamma) z
   vec4 x0 = LOAD(tangents, base);
   vec4 xl = LOAD(tangents, base + uint(last));
-  float z0 = LOAD(scratch, base).y;
-  float zl = LOAD(scratch, base + uint(last)).y;
+  float z0 = LOAD2(scratch, base).y;
+  float zl = LOAD2(scratch, base + uint(last)).y;
   precise vec4 factor = (x0 + xl / gamma) / (1.0 + z0 + zl / gamma);
   for (int i = 0; i <= last; ++i) {
-    precise vec4 xi = LOAD(tangents, base + uint(i)) - factor * LOAD(scratch, base + uint(i)).y;
+    precise vec4 xi = LOAD(tangents, base + uint(i)) - factor * LOAD2(scratch, base + uint(i)).y;
     STORE(tangents, base + uint(i), xi);
   }
 }

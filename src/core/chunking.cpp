@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -206,24 +207,6 @@ glm::vec4 extended_point(const curve& c, std::int64_t i) {
   return 2.0f * e - load(c.points, c.components, i < 0 ? 1 : n - 2);
 }
 
-// `count` points of `components` floats into vec4s, zero-padded.
-void copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
-  switch (components) {
-    case 1:
-      for (std::uint64_t i = 0; i < count; ++i) to[i] = glm::vec4(from[i], 0.0f, 0.0f, 0.0f);
-      break;
-    case 2:
-      for (std::uint64_t i = 0; i < count; ++i) to[i] = glm::vec4(from[2 * i], from[2 * i + 1], 0.0f, 0.0f);
-      break;
-    case 3:
-      for (std::uint64_t i = 0; i < count; ++i) to[i] = glm::vec4(from[3 * i], from[3 * i + 1], from[3 * i + 2], 0.0f);
-      break;
-    default:
-      std::memcpy(to, from, count * sizeof(glm::vec4));
-      break;
-  }
-}
-
 // Whether the kernels read per-point data for this family.
 bool has_point_data(curve_type t) {
   return t == curve_type::hermite || t == curve_type::natural || t == curve_type::kochanek_bartels;
@@ -245,6 +228,19 @@ glm::vec4 extended_data(const curve& c, const prepared_inputs& prepared, std::si
   }
 }
 
+// The per-point data array of a curve that has one, and its floats per point.
+std::pair<const float*, std::uint32_t> point_data_source(const curve& c, const prepared_inputs& prepared,
+                                                         std::size_t ci) {
+  switch (c.type) {
+    case curve_type::hermite:
+      return {c.tangents.data(), c.components};
+    case curve_type::natural:
+      return {prepared.natural_tangents[ci].data(), c.components};
+    default:  // Kochanek-Bartels: (t, c, b)
+      return {c.tcb.data(), 3u};
+  }
+}
+
 // The flags of a table entry: the curve's first / last segment, and whether a given tangent
 // replaces the computed one there.
 std::uint32_t entry_bits(bool first, bool last, bool end_tangents) {
@@ -253,6 +249,41 @@ std::uint32_t entry_bits(bool first, bool last, bool end_tangents) {
 }
 
 }  // namespace
+
+void copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
+  switch (components) {
+    case 1:
+      for (std::uint64_t i = 0; i < count; ++i) to[i] = glm::vec4(from[i], 0.0f, 0.0f, 0.0f);
+      break;
+    case 2:
+      for (std::uint64_t i = 0; i < count; ++i) to[i] = glm::vec4(from[2 * i], from[2 * i + 1], 0.0f, 0.0f);
+      break;
+    case 3:
+      for (std::uint64_t i = 0; i < count; ++i) to[i] = glm::vec4(from[3 * i], from[3 * i + 1], from[3 * i + 2], 0.0f);
+      break;
+    default:
+      std::memcpy(to, from, count * sizeof(glm::vec4));
+      break;
+  }
+}
+
+void copy_components(const glm::vec4* from, std::uint32_t components, std::uint64_t count, float* to) {
+  switch (components) {
+    case 1:
+      for (std::uint64_t i = 0; i < count; ++i) to[i] = from[i].x;
+      break;
+    case 2:
+      for (std::uint64_t i = 0; i < count; ++i) to[2 * i] = from[i].x, to[2 * i + 1] = from[i].y;
+      break;
+    case 3:
+      for (std::uint64_t i = 0; i < count; ++i)
+        to[3 * i] = from[i].x, to[3 * i + 1] = from[i].y, to[3 * i + 2] = from[i].z;
+      break;
+    default:
+      std::memcpy(to, from, count * sizeof(glm::vec4));
+      break;
+  }
+}
 
 void explicit_row_parameters(const batch& b, const prepared_inputs& prepared, const chunk& c, sample_parameter* out) {
   for (std::size_t ci = c.first_curve; ci < c.end_curve; ++ci) {
@@ -345,7 +376,17 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
     }
     if (has_point_data(cv.type)) {
       std::uint64_t at = pt - static_cast<std::uint64_t>(last - first + 1);
-      for (std::int64_t i = first; i <= last; ++i) out.point_data[at++] = extended_data(cv, prepared, ci, i);
+      const auto [data, stride] = point_data_source(cv, prepared, ci);
+      for (std::int64_t i = first; i <= last; ++i) {
+        if (i == inner_first) {
+          const auto inner = static_cast<std::uint64_t>(inner_last - inner_first + 1);
+          copy_points(data + inner_first * stride, stride, inner, out.point_data + at);
+          at += inner;
+          i = inner_last;
+          continue;
+        }
+        out.point_data[at++] = extended_data(cv, prepared, ci, i);
+      }
     }
 
     if (cv.type == curve_type::matrix) {

@@ -170,6 +170,11 @@ struct kernel_ranges {
 // The (segment, u) of every row of an explicit chunk, in row order.
 void explicit_row_parameters(const batch& b, const prepared_inputs& prepared, const chunk& c, sample_parameter* out);
 
+// `count` points of `components` floats into vec4s, zero-padded; and back (the first
+// `components` of each vec4).
+void copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to);
+void copy_components(const glm::vec4* from, std::uint32_t components, std::uint64_t count, float* to);
+
 // Writes chunk `c` of run `r` into the packed arrays.
 kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const run& r, const chunk& c,
                          const packed_chunk& out);

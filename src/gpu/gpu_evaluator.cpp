@@ -472,7 +472,7 @@ class gpu_evaluator final : public gpu_engine {
         const auto lc = static_cast<std::uint32_t>(k - next);
         table[2 * lc] = glm::uvec4(0, at, 0, 2 * lc);
         table[2 * lc + 1] = glm::uvec4(0, 0, n, (clamped ? 3u : 0u) | (c.closed ? 4u : 0u));
-        for (std::uint32_t i = 0; i < n; ++i) pts[at + i] = load(c.points, c.components, i);
+        detail::copy_points(c.points.data(), c.components, n, pts + at);
         if (clamped) {
           params[2 * lc] = load(c.end_tangents, c.components, 0);
           params[2 * lc + 1] = load(c.end_tangents, c.components, 1);
@@ -495,9 +495,7 @@ class gpu_evaluator final : public gpu_engine {
         const curve& c = b.curves[curves[k]];
         std::vector<float>& t = out[k];
         t.resize(c.points.size());
-        for (std::uint64_t i = 0; i < c.point_count(); ++i) {
-          for (std::uint32_t q = 0; q < c.components; ++q) t[i * c.components + q] = tangents[at + i][q];
-        }
+        detail::copy_components(tangents + at, c.components, c.point_count(), t.data());
         at += static_cast<std::uint32_t>(c.point_count());
       }
       next = end;
