@@ -87,12 +87,12 @@ vkinterp_compile_shaders(vkinterp
   SUFFIX _storage DEFINES VKINTERP_STORAGE_OUTPUT=1
   SOURCES shaders/linear.comp shaders/cardinal.comp shaders/hermite.comp shaders/bspline.comp
           shaders/matrix.comp shaders/kochanek_bartels.comp shaders/monotone.comp shaders/natural.comp)
-# And writing each row as two 64-bit words (the natural-spline solve keeps its storage build).
+# And writing each row as two 64-bit words.
 vkinterp_compile_shaders(vkinterp
   INCLUDE_DIR "${PROJECT_SOURCE_DIR}/shaders"
   SUFFIX _storage64 DEFINES VKINTERP_STORAGE_OUTPUT=1 VKINTERP_STORE_64=1
   SOURCES shaders/linear.comp shaders/cardinal.comp shaders/hermite.comp shaders/bspline.comp
-          shaders/matrix.comp shaders/kochanek_bartels.comp shaders/monotone.comp)
+          shaders/matrix.comp shaders/kochanek_bartels.comp shaders/monotone.comp shaders/natural.comp)
 
 if(VKINTERP_BUILD_CLI)
   find_package(CLI11 REQUIRED)

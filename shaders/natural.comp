@@ -11,20 +11,38 @@ layout(set = 0, binding = 1) uniform usamplerBuffer curves;  // (_, p0, _, q0), 
 layout(set = 0, binding = 2) uniform samplerBuffer points;
 layout(set = 0, binding = 4) uniform samplerBuffer params;  // given end tangents
 // The tangents, and the scratch (x: c', y: z of the cyclic solve): storage texel buffers, or
-// storage buffers in the build with VKINTERP_STORAGE_OUTPUT (as in common/chunk.glsl).
+// storage buffers in the builds with VKINTERP_STORAGE_OUTPUT (as in common/chunk.glsl).
 #ifdef VKINTERP_STORAGE_OUTPUT
+#ifdef VKINTERP_STORE_64
+// The same bits in 64-bit words: two a tangent, one a scratch pair (half the stores and loads on
+// drivers that move each component separately).
+#extension GL_ARB_gpu_shader_int64 : require
+#define TANGENT u64vec2
+#define PAIR uint64_t
+#define TO_TANGENT(v) u64vec2(packUint2x32(floatBitsToUint((v).xy)), packUint2x32(floatBitsToUint((v).zw)))
+#define FROM_TANGENT(w) vec4(uintBitsToFloat(unpackUint2x32((w).x)), uintBitsToFloat(unpackUint2x32((w).y)))
+#define TO_PAIR(v) packUint2x32(floatBitsToUint(v))
+#define FROM_PAIR(w) uintBitsToFloat(unpackUint2x32(w))
+#else
+#define TANGENT vec4
+#define PAIR vec2
+#define TO_TANGENT(v) (v)
+#define FROM_TANGENT(w) (w)
+#define TO_PAIR(v) (v)
+#define FROM_PAIR(w) (w)
+#endif
 layout(set = 0, binding = 6) buffer tangent_rows {
-  vec4 rows[];
+  TANGENT rows[];
 }
 tangents;
 layout(set = 0, binding = 7) buffer scratch_rows {
-  vec2 rows[];
+  PAIR rows[];
 }
 scratch;
-#define LOAD(b, i) b.rows[i]
-#define STORE(b, i, value) b.rows[i] = (value)
-#define LOAD2(b, i) b.rows[i]
-#define STORE2(b, i, value) b.rows[i] = (value)
+#define LOAD(b, i) FROM_TANGENT(b.rows[i])
+#define STORE(b, i, value) b.rows[i] = TO_TANGENT(value)
+#define LOAD2(b, i) FROM_PAIR(b.rows[i])
+#define STORE2(b, i, value) b.rows[i] = TO_PAIR(value)
 #else
 layout(set = 0, binding = 6, rgba32f) uniform imageBuffer tangents;
 layout(set = 0, binding = 7, rgba32f) uniform imageBuffer scratch;

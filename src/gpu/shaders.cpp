@@ -27,14 +27,14 @@
 #include "monotone_storage64.spv.h"
 #include "natural.spv.h"
 #include "natural_storage.spv.h"
+#include "natural_storage64.spv.h"
 #include "upscale.spv.h"
 
 namespace vkinterp::detail {
 
 namespace {
 
-// Indexed by shader_id. The colour kernels have one build, and the natural-spline solve writes
-// through its storage-buffer build on the 64-bit path.
+// Indexed by shader_id. The colour kernels have one build.
 constexpr std::span<const std::uint32_t> texel_builds[shader_count] = {
     {vkinterp_spv_linear},   {vkinterp_spv_cardinal},         {vkinterp_spv_hermite},  {vkinterp_spv_bspline},
     {vkinterp_spv_matrix},   {vkinterp_spv_kochanek_bartels}, {vkinterp_spv_monotone}, {vkinterp_spv_natural},
@@ -50,7 +50,7 @@ constexpr std::span<const std::uint32_t> storage64_builds[shader_count] = {
     {vkinterp_spv_linear_storage64},   {vkinterp_spv_cardinal_storage64},
     {vkinterp_spv_hermite_storage64},  {vkinterp_spv_bspline_storage64},
     {vkinterp_spv_matrix_storage64},   {vkinterp_spv_kochanek_bartels_storage64},
-    {vkinterp_spv_monotone_storage64}, {vkinterp_spv_natural_storage},
+    {vkinterp_spv_monotone_storage64}, {vkinterp_spv_natural_storage64},
     {vkinterp_spv_gradient},           {vkinterp_spv_upscale},
 };
 

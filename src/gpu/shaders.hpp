@@ -23,8 +23,8 @@ enum class shader_id : std::uint8_t {
 inline constexpr std::size_t shader_count = 10;
 
 // How the curve kernels and the natural-spline solve write their results: storage texel buffers
-// (imageStore), storage buffers, or storage buffers in 64-bit words (the curve kernels; the
-// natural-spline solve uses its storage-buffer build there). The colour kernels have one build.
+// (imageStore), storage buffers, or storage buffers in 64-bit words. The colour kernels have one
+// build.
 enum class output_binding : std::uint8_t { texel_buffer, storage_buffer, storage_buffer_64 };
 
 std::span<const std::uint32_t> shader_code(shader_id id, output_binding output = output_binding::texel_buffer) noexcept;
