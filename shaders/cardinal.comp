@@ -1,6 +1,8 @@
 #version 450
 // Cardinal spline with the seed's tension a (MATH.md section 1) and knot exponent e (section 4:
-// 0 uniform, 0.5 centripetal, 1 chordal), as a Hermite segment per invocation block.
+// 0 uniform, 0.5 centripetal, 1 chordal), as a Hermite segment per invocation block. VARIANT:
+// 0 uniform, 1 any other exponent, 2 centripetal, 3 chordal (compile-time, so that no curve pays
+// for another exponent's arithmetic).
 // CPU twin: src/cpu/cardinal.cpp.
 #extension GL_GOOGLE_include_directive : require
 #include "common/chunk.glsl"
@@ -8,18 +10,19 @@
 #include "common/sample.glsl"
 
 // |v|^e for a knot interval: sqrt for the chordal and centripetal exponents, ieee_pow (basic
-// operations only, so that every device rounds it like the CPU twin) for the others. |v| is scaled by its largest
-// component first, so that neither huge (1e30) nor tiny coordinates overflow or underflow the squares.
+// operations only, so that every device rounds it like the CPU twin) for the others. v is scaled
+// by the reciprocal of its largest component (at least 1e-37, so that the reciprocal is finite)
+// first, so that neither huge (1e30) nor tiny coordinates overflow or underflow the squares.
 float knot_interval(vec4 v, float e) {
   vec4 a = abs(v);
   float m = max(max(a.x, a.y), max(a.z, a.w));
-  if (m == 0.0) return 0.0;
-  precise vec4 q = v / m;
+  precise float r = 1.0 / max(m, 1e-37);
+  precise vec4 q = v * r;
   precise float dd = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
-  precise float d = m * sqrt(dd);
-  if (e == 1.0) return d;
+  precise float d = sqrt(dd) / r;
+  if (VARIANT == 3u) return d;
   precise float c = sqrt(d);
-  if (e == 0.5) return c;
+  if (VARIANT == 2u) return c;
   return ieee_pow(d, e);
 }
 
@@ -59,6 +62,8 @@ void main() {
         p2 = 2.0 * p1 - p0;
         d2 = d1;
       }
+      // Divisions, not products with reciprocals or ratios of intervals: with intervals 1e-40
+      // and 1e20 apart those overflow where these quotients do not.
       precise float scale = 2.0 * a * d1;
       m0 = scale * ((p0 - pm1) / d0 - (p1 - pm1) / (d0 + d1) + (p1 - p0) / d1);
       m1 = scale * ((p1 - p0) / d1 - (p2 - p0) / (d1 + d2) + (p2 - p1) / d2);

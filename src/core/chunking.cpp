@@ -18,7 +18,10 @@ kernel_id kernel_for(const curve& c) noexcept {
     case curve_type::linear:
       return kernel_id::linear;
     case curve_type::cardinal:
-      return c.exponent == 0.0f ? kernel_id::cardinal : kernel_id::cardinal_knots;
+      if (c.exponent == 0.0f) return kernel_id::cardinal;
+      if (c.exponent == 0.5f) return kernel_id::cardinal_centripetal;
+      if (c.exponent == 1.0f) return kernel_id::cardinal_chordal;
+      return kernel_id::cardinal_knots;
     case curve_type::hermite:
     case curve_type::natural:
       return kernel_id::hermite;

@@ -42,20 +42,23 @@
 namespace vkinterp::detail {
 
 // The kernels, one shader and one CPU twin each. Natural curves are evaluated by the Hermite
-// kernel once their tangents are solved; cardinal curves with knot exponents other than 0 by a
-// variant of the cardinal shader (a specialization constant: a runtime branch would cost every
-// uniform curve the knot arithmetic on SIMD drivers such as lavapipe, which run both sides).
+// kernel once their tangents are solved; cardinal curves with knot exponents other than 0 by
+// variants of the cardinal shader, one for the centripetal exponent (0.5), one for the chordal
+// (1) and one for any other (specialization constants: a runtime branch would cost every curve
+// the arithmetic of all of them on SIMD drivers such as lavapipe, which run both sides).
 enum class kernel_id : std::uint8_t {
   linear,
   cardinal,
   cardinal_knots,
+  cardinal_centripetal,
+  cardinal_chordal,
   hermite,
   bspline,
   matrix,
   kochanek_bartels,
   monotone
 };
-inline constexpr std::size_t kernel_count = 8;
+inline constexpr std::size_t kernel_count = 10;
 kernel_id kernel_for(const curve& c) noexcept;
 // Kernels that read P[j-1]..P[j+2] for segment j; the others read P[j], P[j+1].
 bool reads_neighbours(kernel_id k) noexcept;

@@ -14,22 +14,25 @@ namespace vkinterp::detail::cpu {
 
 namespace {
 
+// VARIANT: 1 any knot exponent, 2 centripetal, 3 chordal.
+template <int variant>
 float knot_interval(glm::vec4 v, float e) {
   const glm::vec4 a = glm::abs(v);
   const float m = glm::max(glm::max(a.x, a.y), glm::max(a.z, a.w));
-  if (m == 0.0f) return 0.0f;
-  const glm::vec4 q = v / m;
+  const float r = 1.0f / glm::max(m, 1e-37f);
+  const glm::vec4 q = v * r;
   const float dd = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
-  const float d = m * std::sqrt(dd);
-  if (e == 1.0f) return d;
+  const float d = std::sqrt(dd) / r;
+  if constexpr (variant == 3) return d;
   const float c = std::sqrt(d);
-  if (e == 0.5f) return c;
+  if constexpr (variant == 2) return c;
   return ieee_pow(d, e);
 }
 
 }  // namespace
 
-template <bool knots>
+// variant 0: uniform knots.
+template <int variant>
 void cardinal_kernel(const chunk_view& in, const chunk_output& out) {
   for (std::uint32_t l = 0; l < in.table_count; ++l) {
     const segment_ref s = locate_segment(in, l);
@@ -40,14 +43,14 @@ void cardinal_kernel(const chunk_view& in, const chunk_output& out) {
     glm::vec4 p2 = in.points[p + 3];
     const float a = s.tension;
     glm::vec4 m0, m1;
-    if constexpr (!knots) {
+    if constexpr (variant == 0) {
       m0 = a * (p1 - pm1);
       m1 = a * (p2 - p0);
     } else {
       const float e = knot_exponent(in, s);
-      float d0 = knot_interval(p0 - pm1, e);
-      const float d1 = knot_interval(p1 - p0, e);
-      float d2 = knot_interval(p2 - p1, e);
+      float d0 = knot_interval<variant>(p0 - pm1, e);
+      const float d1 = knot_interval<variant>(p1 - p0, e);
+      float d2 = knot_interval<variant>(p2 - p1, e);
       if (d1 == 0.0f) {
         m0 = glm::vec4(0.0f);
         m1 = glm::vec4(0.0f);
@@ -72,10 +75,16 @@ void cardinal_kernel(const chunk_view& in, const chunk_output& out) {
 }
 
 void cardinal(const chunk_view& in, const chunk_output& out) {
-  cardinal_kernel<false>(in, out);
+  cardinal_kernel<0>(in, out);
 }
 void cardinal_knots(const chunk_view& in, const chunk_output& out) {
-  cardinal_kernel<true>(in, out);
+  cardinal_kernel<1>(in, out);
+}
+void cardinal_centripetal(const chunk_view& in, const chunk_output& out) {
+  cardinal_kernel<2>(in, out);
+}
+void cardinal_chordal(const chunk_view& in, const chunk_output& out) {
+  cardinal_kernel<3>(in, out);
 }
 
 }  // namespace vkinterp::detail::cpu

@@ -163,18 +163,21 @@ VKINTERP_HOT void emit_matrix(const chunk_view& in, const chunk_output& out, con
 }
 
 // The kernels, one per shader, indexed by kernel_id.
-void linear(const chunk_view& in, const chunk_output& out);            // shaders/linear.comp
-void cardinal(const chunk_view& in, const chunk_output& out);          // shaders/cardinal.comp
-void cardinal_knots(const chunk_view& in, const chunk_output& out);    // shaders/cardinal.comp, VARIANT 1
-void hermite(const chunk_view& in, const chunk_output& out);           // shaders/hermite.comp
-void bspline(const chunk_view& in, const chunk_output& out);           // shaders/bspline.comp
-void matrix(const chunk_view& in, const chunk_output& out);            // shaders/matrix.comp
-void kochanek_bartels(const chunk_view& in, const chunk_output& out);  // shaders/kochanek_bartels.comp
-void monotone(const chunk_view& in, const chunk_output& out);          // shaders/monotone.comp
+void linear(const chunk_view& in, const chunk_output& out);                // shaders/linear.comp
+void cardinal(const chunk_view& in, const chunk_output& out);              // shaders/cardinal.comp
+void cardinal_knots(const chunk_view& in, const chunk_output& out);        // shaders/cardinal.comp, VARIANT 1
+void cardinal_centripetal(const chunk_view& in, const chunk_output& out);  // VARIANT 2
+void cardinal_chordal(const chunk_view& in, const chunk_output& out);      // VARIANT 3
+void hermite(const chunk_view& in, const chunk_output& out);               // shaders/hermite.comp
+void bspline(const chunk_view& in, const chunk_output& out);               // shaders/bspline.comp
+void matrix(const chunk_view& in, const chunk_output& out);                // shaders/matrix.comp
+void kochanek_bartels(const chunk_view& in, const chunk_output& out);      // shaders/kochanek_bartels.comp
+void monotone(const chunk_view& in, const chunk_output& out);              // shaders/monotone.comp
 
 using kernel_fn = void (*)(const chunk_view&, const chunk_output&);
-inline constexpr kernel_fn kernels[kernel_count] = {&linear,  &cardinal, &cardinal_knots,   &hermite,
-                                                    &bspline, &matrix,   &kochanek_bartels, &monotone};
+inline constexpr kernel_fn kernels[kernel_count] = {
+    &linear,  &cardinal, &cardinal_knots, &cardinal_centripetal, &cardinal_chordal,
+    &hermite, &bspline,  &matrix,         &kochanek_bartels,     &monotone};
 
 // shaders/natural.comp: the tangents of the natural spline through `points` (n of them, 4
 // floats each), written to `tangents`, with `scratch` of n vec4. end_tangents is null unless

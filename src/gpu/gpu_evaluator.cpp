@@ -256,6 +256,8 @@ detail::shader_id shader_for(kernel_id k) {
       return detail::shader_id::linear;
     case kernel_id::cardinal:
     case kernel_id::cardinal_knots:
+    case kernel_id::cardinal_centripetal:
+    case kernel_id::cardinal_chordal:
       return detail::shader_id::cardinal;
     case kernel_id::hermite:
       return detail::shader_id::hermite;
@@ -271,8 +273,18 @@ detail::shader_id shader_for(kernel_id k) {
   return detail::shader_id::cardinal;
 }
 
+// shaders/cardinal.comp: 0 uniform, 1 any knot exponent, 2 centripetal, 3 chordal.
 std::uint32_t variant_of(kernel_id k) {
-  return k == kernel_id::cardinal_knots ? 1 : 0;
+  switch (k) {
+    case kernel_id::cardinal_knots:
+      return 1;
+    case kernel_id::cardinal_centripetal:
+      return 2;
+    case kernel_id::cardinal_chordal:
+      return 3;
+    default:
+      return 0;
+  }
 }
 
 struct gpu_buffer {
