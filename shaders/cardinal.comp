@@ -1,6 +1,6 @@
 #version 450
 // Cardinal spline with the seed's tension a (MATH.md section 1) and knot exponent e (section 4:
-// 0 uniform, 0.5 centripetal, 1 chordal), as a Hermite segment per invocation block. VARIANT:
+// 0 uniform, 0.5 centripetal, 1 chordal), as a Hermite segment per invocation block. KERNEL_VARIANT:
 // 0 uniform, 1 any other exponent, 2 centripetal, 3 chordal (compile-time, so that no curve pays
 // for another exponent's arithmetic).
 // CPU twin: src/cpu/cardinal.cpp.
@@ -20,9 +20,9 @@ float knot_interval(vec4 v, float e) {
   precise vec4 q = v * r;
   precise float dd = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
   precise float d = sqrt(dd) / r;
-  if (VARIANT == 3u) return d;
+  if (KERNEL_VARIANT == 3u) return d;
   precise float c = sqrt(d);
-  if (VARIANT == 2u) return c;
+  if (KERNEL_VARIANT == 2u) return c;
   return ieee_pow(d, e);
 }
 
@@ -36,7 +36,7 @@ void main() {
   vec4 p2 = texelFetch(points, p + 3);
   float a = s.tension;
   precise vec4 m0, m1;
-  if (VARIANT == 0u) {
+  if (KERNEL_VARIANT == 0u) {
     // Uniform knots: the seed's formula, m0 = a (P1 - P-1), m1 = a (P2 - P0).
     m0 = a * (p1 - pm1);
     m1 = a * (p2 - p0);

@@ -8,8 +8,12 @@ layout(constant_id = 1) const uint S = 8u;
 layout(constant_id = 2) const uint B = 8u;
 layout(constant_id = 3) const uint DERIVATIVES = 0u;
 layout(constant_id = 4) const uint MODE = 0u;
-// A kernel's compile-time variant (cardinal.comp: 1 = knot exponents other than 0).
+// A kernel's compile-time variant: bits 0-1 its own (cardinal.comp: the knot exponent), bit 2 set
+// where an entry of the dispatch takes a given end tangent. SIMD drivers such as lavapipe run
+// both sides of a branch, so what no entry needs is left out of the build.
 layout(constant_id = 5) const uint VARIANT = 0u;
+const uint KERNEL_VARIANT = VARIANT & 3u;
+const bool END_TANGENTS = (VARIANT & 4u) != 0u;
 const uint BLOCKS = (S + B - 1u) / B;
 
 layout(set = 0, binding = 0) uniform usamplerBuffer table;   // (point, row, lc | bits, tension)
@@ -111,6 +115,7 @@ uint curve_params(segment_ref s) {
 
 // The given tangents at the ends of an open curve replace the computed ones.
 void apply_end_tangents(segment_ref s, inout vec4 m0, inout vec4 m1) {
+  if (!END_TANGENTS) return;
   if ((s.flags & entry_start_tangent) != 0u) m0 = texelFetch(params, int(curve_params(s)));
   if ((s.flags & entry_end_tangent) != 0u) m1 = texelFetch(params, int(curve_params(s) + 1u));
 }

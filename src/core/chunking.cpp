@@ -331,6 +331,7 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
     const std::uint64_t segments = cv.segment_count();
     const auto [ib, ie] = item_range(ci);
     const bool end_tangents = effective_end(cv.type, cv.end) == end_condition::tangents;
+    if (end_tangents && ib < ie) ranges.end_tangents[k] = true;
     out.curves[2 * lc] = glm::uvec4(next[k], static_cast<std::uint32_t>(pt), static_cast<std::uint32_t>(row),
                                     static_cast<std::uint32_t>(q));
     const auto tension = std::bit_cast<std::uint32_t>(cv.tension);

@@ -164,10 +164,12 @@ struct packed_chunk {
   glm::vec4* params = nullptr;
 };
 
-// Where each kernel's entries lie in the table: [begin[K], end[K]).
+// Where each kernel's entries lie in the table: [begin[K], end[K]); and whether any of them
+// takes a given end tangent (the shaders read those only in a build that may need them).
 struct kernel_ranges {
   std::uint32_t begin[kernel_count] = {};
   std::uint32_t end[kernel_count] = {};
+  bool end_tangents[kernel_count] = {};
 };
 
 // The (segment, u) of every row of an explicit chunk, in row order.

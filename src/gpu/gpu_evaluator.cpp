@@ -273,17 +273,20 @@ detail::shader_id shader_for(kernel_id k) {
   return detail::shader_id::cardinal;
 }
 
-// shaders/cardinal.comp: 0 uniform, 1 any knot exponent, 2 centripetal, 3 chordal.
-std::uint32_t variant_of(kernel_id k) {
+// The VARIANT of kernel k's dispatch (shaders/common/chunk.glsl): for shaders/cardinal.comp, 0
+// uniform, 1 any knot exponent, 2 centripetal, 3 chordal; plus 4 where an entry of the dispatch
+// takes a given end tangent.
+std::uint32_t variant_of(kernel_id k, const detail::kernel_ranges& ranges) {
+  const std::uint32_t end_tangents = ranges.end_tangents[static_cast<std::size_t>(k)] ? 4u : 0u;
   switch (k) {
     case kernel_id::cardinal_knots:
-      return 1;
+      return 1 | end_tangents;
     case kernel_id::cardinal_centripetal:
-      return 2;
+      return 2 | end_tangents;
     case kernel_id::cardinal_chordal:
-      return 3;
+      return 3 | end_tangents;
     default:
-      return 0;
+      return end_tangents;
   }
 }
 
@@ -760,7 +763,8 @@ class gpu_evaluator final : public gpu_engine {
     const std::uint32_t mode = r.explicit_samples() ? 1 : 0;
     for (std::size_t k = 0; k < detail::kernel_count; ++k) {
       if (ranges.end[k] == ranges.begin[k]) continue;
-      get_pipeline(shader_for(static_cast<kernel_id>(k)), spec_S, d, mode, variant_of(static_cast<kernel_id>(k)));
+      get_pipeline(shader_for(static_cast<kernel_id>(k)), spec_S, d, mode,
+                   variant_of(static_cast<kernel_id>(k), ranges));
     }
   }
 
@@ -898,9 +902,9 @@ class gpu_evaluator final : public gpu_engine {
       const std::uint32_t section[5] = {ranges.begin[k], ranges.end[k] - ranges.begin[k], row_base[0], row_base[1],
                                         row_base[2]};
       if (section[1] == 0) continue;
-      vk_.vkCmdBindPipeline(
-          cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
-          get_pipeline(shader_for(static_cast<kernel_id>(k)), spec_S, d, mode, variant_of(static_cast<kernel_id>(k))));
+      vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
+                            get_pipeline(shader_for(static_cast<kernel_id>(k)), spec_S, d, mode,
+                                         variant_of(static_cast<kernel_id>(k), ranges)));
       vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(section), section);
       const std::uint64_t invocations = std::uint64_t{section[1]} * blocks;
       vk_.vkCmdDispatch(cmd, static_cast<std::uint32_t>((invocations + local_size_ - 1) / local_size_), 1, 1);
