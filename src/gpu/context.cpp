@@ -20,12 +20,19 @@ constexpr const char* validation_layer = "VK_LAYER_KHRONOS_validation";
 VKAPI_ATTR VkBool32 VKAPI_CALL record_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                               VkDebugUtilsMessageTypeFlagsEXT /*types*/,
                                               const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+  // Nothing may unwind through the driver's C frames: the message is recorded first, and an
+  // exception from the caller's callback (or from running out of memory) is dropped.
   auto* state = static_cast<context_state*>(user);
-  const char* level = severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT ? "error" : "warning";
-  std::string message = fmt::format("validation {}: {}", level, data && data->pMessage ? data->pMessage : "?");
-  if (state->message_callback) state->message_callback(message);
-  std::lock_guard lock(state->messages_mutex);
-  state->messages.push_back(std::move(message));
+  try {
+    const char* level = severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT ? "error" : "warning";
+    std::string message = fmt::format("validation {}: {}", level, data && data->pMessage ? data->pMessage : "?");
+    {
+      std::lock_guard lock(state->messages_mutex);
+      state->messages.push_back(message);
+    }
+    if (state->message_callback) state->message_callback(message);
+  } catch (...) {
+  }
   return VK_FALSE;
 }
 

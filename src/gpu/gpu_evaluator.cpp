@@ -14,6 +14,7 @@
 #include <map>
 #include <mutex>
 #include <tuple>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -1213,6 +1214,15 @@ class gpu_evaluator final : public gpu_engine {
   void warn(const std::string& message) const {
     if (warning_) warning_(message);
   }
+  // For the destructor's path: an exception from the caller's callback (or from formatting the
+  // message) is dropped, since nothing may leave a noexcept function.
+  template <typename... Args>
+  void warn_noexcept(fmt::format_string<Args...> format, Args&&... args) const noexcept {
+    try {
+      warn(fmt::format(format, std::forward<Args>(args)...));
+    } catch (...) {
+    }
+  }
 
   void open_pipeline_cache(const gpu_options& options, cache_file file) {
     cache_path_ = options.pipeline_cache;
@@ -1251,7 +1261,7 @@ class gpu_evaluator final : public gpu_engine {
         out.close();
         if (!out) {
           std::remove(temp.c_str());
-          warn(fmt::format("pipeline cache '{}' not written: cannot write '{}'", cache_path_, temp));
+          warn_noexcept("pipeline cache '{}' not written: cannot write '{}'", cache_path_, temp);
           return;
         }
       }
@@ -1259,10 +1269,12 @@ class gpu_evaluator final : public gpu_engine {
       std::filesystem::rename(temp, cache_path_, ec);
       if (ec) {
         std::remove(temp.c_str());
-        warn(fmt::format("pipeline cache '{}' not written: {}", cache_path_, ec.message()));
+        warn_noexcept("pipeline cache '{}' not written: {}", cache_path_, ec.message());
       }
     } catch (const std::exception& e) {
-      warn(fmt::format("pipeline cache '{}' not written: {}", cache_path_, e.what()));
+      warn_noexcept("pipeline cache '{}' not written: {}", cache_path_, e.what());
+    } catch (...) {
+      warn_noexcept("pipeline cache '{}' not written", cache_path_);
     }
   }
 

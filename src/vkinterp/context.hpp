@@ -22,7 +22,9 @@ struct context_options {
   // message it emits; creation throws input_error when the layer is not installed.
   bool validation = false;
   // Also called with each validation message, from whichever thread Vulkan reports it on,
-  // until the context is destroyed (messages about leaks come during destruction).
+  // until the context is destroyed (messages about leaks come during destruction). The message
+  // is recorded before the call; an exception the callback throws is caught and dropped (it
+  // cannot cross Vulkan's C frames).
   std::function<void(const std::string&)> validation_callback;
   // Which device; nullopt = the VKINTERP_DEVICE environment variable if set, else "auto".
   std::optional<device_choice> device;

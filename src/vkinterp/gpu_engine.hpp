@@ -46,7 +46,9 @@ struct gpu_options {
   // device and driver made it and it is intact (otherwise ignored, with a warning), written back
   // when the engine is destroyed, through a temporary renamed into place. Empty: no file.
   std::string pipeline_cache;
-  // Receives warnings: a cache file ignored or not written. Empty: they are dropped.
+  // Receives warnings: a cache file ignored or not written. Empty: they are dropped. An
+  // exception it throws leaves make_gpu_evaluator (a file ignored at creation) but is dropped
+  // when the file is written at destruction, which cannot throw.
   std::function<void(const std::string&)> warning;
   // The kernels' output path, measured or chosen.
   vkinterp::output_binding output_binding = output_binding::measured;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -197,6 +198,25 @@ TEST_F(PipelineCache, AnUnwritableFileIsAWarningNotAnError) {
   evaluate_with(o, b, make_cpu_evaluator()->evaluate(b));
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("not written"), std::string::npos) << warnings[0];
+  EXPECT_FALSE(fs::exists(dir_ / "missing-dir"));
+}
+
+// The file is written while the engine is destroyed: a callback that throws there must not end
+// the process (std::terminate from a noexcept destructor); the warning still reaches it.
+TEST_F(PipelineCache, AWarningCallbackThatThrowsAtDestructionIsContained) {
+  int calls = 0;
+  gpu_options o;
+  o.pipeline_cache = (dir_ / "missing-dir" / "pipelines.bin").string();
+  o.warning = [&calls](const std::string& w) {
+    ++calls;
+    throw std::runtime_error("callback refused: " + w);
+  };
+  const batch b = random_batch(10);
+  {
+    auto engine = make_gpu_evaluator(ctx_, o);
+    EXPECT_EQ(engine->evaluate(b).position.size(), make_cpu_evaluator()->evaluate(b).position.size());
+  }
+  EXPECT_EQ(calls, 1);
   EXPECT_FALSE(fs::exists(dir_ / "missing-dir"));
 }
 
