@@ -23,31 +23,30 @@ const char* nan_or_inf(float v) {
   return std::isnan(v) ? "NaN" : "infinite";
 }
 
-// Whether every value is finite (its exponent bits not all ones): one branch-free pass in blocks
-// of sixteen, which the compiler vectorizes; validation reads every point of every job.
-bool all_finite(const std::vector<float>& values) {
-  const auto infinite = [](float v) {
-    return static_cast<std::uint32_t>((std::bit_cast<std::uint32_t>(v) & 0x7f800000u) == 0x7f800000u);
-  };
+// The largest |x| of `values` (exact), once every value is known to be finite; otherwise an
+// input_error naming the first that is not. One pass of integer maxima over the bits with the
+// sign cleared, in blocks of sixteen that the compiler vectorizes: finite floats order like those
+// bits, and NaN and the infinities lie at or above 0x7f800000. Validation reads every point of
+// every job, and this is its one pass over them.
+double checked_max_abs(const std::vector<float>& values, std::uint32_t components, std::uint64_t index,
+                       const char* what) {
+  const auto magnitude = [](float v) { return std::bit_cast<std::uint32_t>(v) & 0x7fffffffu; };
   std::uint32_t lanes[16] = {};
   std::size_t i = 0;
   for (; i + 16 <= values.size(); i += 16) {
-    for (std::size_t k = 0; k < 16; ++k) lanes[k] |= infinite(values[i + k]);
+    for (std::size_t k = 0; k < 16; ++k) lanes[k] = std::max(lanes[k], magnitude(values[i + k]));
   }
-  std::uint32_t bad = 0;
-  for (const std::uint32_t x : lanes) bad |= x;
-  for (; i < values.size(); ++i) bad |= infinite(values[i]);
-  return bad == 0;
-}
-
-void check_finite(const std::vector<float>& values, std::uint32_t components, std::uint64_t index, const char* what) {
-  if (all_finite(values)) return;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (!std::isfinite(values[i])) {
-      throw input_error(fmt::format("curve {}, {} {}: coordinate {} is {}", index, what, i / components,
-                                    component_name[i % components], nan_or_inf(values[i])));
+  std::uint32_t largest = 0;
+  for (const std::uint32_t x : lanes) largest = std::max(largest, x);
+  for (; i < values.size(); ++i) largest = std::max(largest, magnitude(values[i]));
+  if (largest < 0x7f800000u) return std::bit_cast<float>(largest);
+  for (std::size_t j = 0; j < values.size(); ++j) {
+    if (!std::isfinite(values[j])) {
+      throw input_error(fmt::format("curve {}, {} {}: coordinate {} is {}", index, what, j / components,
+                                    component_name[j % components], nan_or_inf(values[j])));
     }
   }
+  return 0;  // not reached: some value was not finite
 }
 
 [[noreturn]] void fail(std::uint64_t index, const std::string& what) {
@@ -62,25 +61,11 @@ std::string list(const std::vector<end_condition>& ends) {
   return out;
 }
 
-// The largest |x| (exact: neither |x| nor max rounds). Sixteen running maxima, so that the
-// compiler vectorizes the inner loop instead of waiting on one maximum per value.
-double max_abs(const std::vector<float>& v) {
-  float lanes[16] = {};
-  std::size_t i = 0;
-  for (; i + 16 <= v.size(); i += 16) {
-    for (std::size_t k = 0; k < 16; ++k) lanes[k] = std::max(lanes[k], std::fabs(v[i + k]));
-  }
-  float m = 0;
-  for (const float x : lanes) m = std::max(m, x);
-  for (; i < v.size(); ++i) m = std::max(m, std::fabs(v[i]));
-  return m;
-}
-
 // Rejects finite inputs whose evaluation could still overflow float32: ghost points (up to
 // 3 max|P|), tangents (up to a family's coefficients times 6 max|P|), and basis weights of up to
 // 12 for second derivatives over four vectors.
-void check_magnitudes(const curve& c, std::uint64_t index) {
-  const double p = max_abs(c.points);
+// The largest |x| of the points (p), the tangents and the end tangents.
+void check_magnitudes(const curve& c, std::uint64_t index, double p, double tangents, double end_tangents) {
   double coefficient = 1;  // tangents relative to the largest chord, 2 max|P| (3 with ghosts)
   switch (c.type) {
     case curve_type::cardinal:
@@ -105,12 +90,12 @@ void check_magnitudes(const curve& c, std::uint64_t index) {
     default:
       break;
   }
-  const double vectors = std::max({3 * p, coefficient * 6 * p, max_abs(c.tangents), max_abs(c.end_tangents)});
+  const double vectors = std::max({3 * p, coefficient * 6 * p, tangents, end_tangents});
   constexpr double limit = std::numeric_limits<float>::max() / 64;
   if (vectors > limit) {
     fail(index, fmt::format("its coordinates (up to {:.3g}) and {} parameters can overflow float32 while it is "
                             "evaluated (intermediate values up to {:.3g}, limit {:.3g})",
-                            std::max(p, max_abs(c.tangents)), to_string(c.type), vectors, limit));
+                            std::max(p, tangents), to_string(c.type), vectors, limit));
   }
 }
 
@@ -154,7 +139,8 @@ void validate(const curve& c, std::uint64_t index) {
     fail(index, fmt::format("has {} point{}; {} {} curve needs at least {}", n, n == 1 ? "" : "s",
                             c.closed ? "a closed" : "an open", to_string(c.type), needed));
   }
-  check_finite(c.points, c.components, index, "point");
+  const double point_max = checked_max_abs(c.points, c.components, index, "point");
+  double tangent_max = 0, end_tangent_max = 0;
 
   const bool has_tangents = !c.tangents.empty();
   if (c.type == curve_type::hermite) {
@@ -163,7 +149,7 @@ void validate(const curve& c, std::uint64_t index) {
       fail(index, fmt::format("{} tangent{} for {} points", c.tangents.size() / c.components,
                               c.tangents.size() / c.components == 1 ? "" : "s", n));
     }
-    check_finite(c.tangents, c.components, index, "tangent");
+    tangent_max = checked_max_abs(c.tangents, c.components, index, "tangent");
   } else if (has_tangents) {
     fail(index, fmt::format("tangents are given but type is {}", to_string(c.type)));
   }
@@ -201,12 +187,12 @@ void validate(const curve& c, std::uint64_t index) {
       fail(index, fmt::format("end_tangents must be 2 tangents of {} component{}", c.components,
                               c.components == 1 ? "" : "s"));
     }
-    check_finite(c.end_tangents, c.components, index, "end tangent");
+    end_tangent_max = checked_max_abs(c.end_tangents, c.components, index, "end tangent");
   } else if (!c.end_tangents.empty()) {
     fail(index, "end_tangents are given but end is not \"tangents\"");
   }
 
-  check_magnitudes(c, index);
+  check_magnitudes(c, index, point_max, tangent_max, end_tangent_max);
 
   if (!c.at.empty() && c.arc_length_samples > 0) fail(index, "give \"at\" or \"arc_length_samples\", not both");
   if (c.at.empty() && c.arc_length_samples == 0 &&
