@@ -48,9 +48,8 @@ struct context_state {
   bool host_import = false;
   VkDeviceSize import_alignment = 0;
 
-  // The kernels' output path measured on this device (output_binding: 1 texel buffer, 2 storage
-  // buffer, 3 storage buffer in 64-bit words), 0 before the first measurement; the mutex
-  // serializes measuring.
+  // The kernels' output path measured on this device, as detail::tuning_of(path)
+  // (gpu/shaders.hpp), 0 before the first measurement; the mutex serializes measuring.
   std::mutex tuning_mutex;
   std::uint8_t measured_output = 0;
 

@@ -1465,8 +1465,8 @@ class gpu_evaluator final : public gpu_engine {
 };
 
 // The kernel time of a uniform Catmull-Rom job (S = 8, 3-D, 64 curves of 1024 segments: half a
-// million rows) on an engine of each output path, best of three warm runs each, the two paths taking
-// turns (a shared machine's speed drifts); the faster path.
+// million rows) on an engine of each output path the device can run, best of three warm runs
+// each, the paths taking turns (a shared machine's speed drifts); the fastest path.
 detail::output_binding measure_output(const std::shared_ptr<context>& ctx) {
   batch b;
   for (std::uint32_t c = 0; c < 64; ++c) {
@@ -1542,11 +1542,13 @@ std::unique_ptr<gpu_engine> make_gpu_evaluator(std::shared_ptr<context> ctx, con
       case output_binding::measured: {
         std::lock_guard lock(st.tuning_mutex);
         // A path this context cannot run (64-bit words without shaderInt64) is measured again.
-        if (st.measured_output == 0 && !file.data.empty() && (file.tuning != 3 || st.int64)) {
+        if (st.measured_output == 0 && !file.data.empty() &&
+            (file.tuning != detail::tuning_of(detail::output_binding::storage_buffer_64) || st.int64)) {
           st.measured_output = static_cast<std::uint8_t>(file.tuning);
         }
-        if (st.measured_output == 0) st.measured_output = static_cast<std::uint8_t>(measure_output(ctx)) + 1;
-        path = static_cast<detail::output_binding>(st.measured_output - 1);
+        if (st.measured_output == 0)
+          st.measured_output = static_cast<std::uint8_t>(detail::tuning_of(measure_output(ctx)));
+        path = detail::binding_of_tuning(st.measured_output);
         break;
       }
     }

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "gpu/shaders.hpp"
+
 namespace vkinterp::detail {
 
 namespace {
@@ -86,8 +88,8 @@ std::vector<char> unwrap_pipeline_cache(const std::vector<char>& file, const cac
     why = "damaged: the data does not match its checksum";
     return {};
   }
-  if (tune > 3) {
-    why = fmt::format("damaged: tuning {} is not 0 to 3", tune);
+  if (tune > largest_tuning) {
+    why = fmt::format("damaged: tuning {} is not 0 to {}", tune, largest_tuning);
     return {};
   }
   if (tuning) *tuning = tune;

@@ -27,6 +27,16 @@ inline constexpr std::size_t shader_count = 10;
 // build.
 enum class output_binding : std::uint8_t { texel_buffer, storage_buffer, storage_buffer_64 };
 
+// An output path as the context and the pipeline cache file keep a measurement of it: 0 none
+// yet, else 1 + the path.
+inline constexpr std::uint32_t tuning_of(output_binding b) noexcept {
+  return static_cast<std::uint32_t>(b) + 1;
+}
+inline constexpr std::uint32_t largest_tuning = tuning_of(output_binding::storage_buffer_64);
+inline constexpr output_binding binding_of_tuning(std::uint32_t tuning) noexcept {
+  return static_cast<output_binding>(tuning - 1);
+}
+
 std::span<const std::uint32_t> shader_code(shader_id id, output_binding output = output_binding::texel_buffer) noexcept;
 
 }  // namespace vkinterp::detail
