@@ -9,11 +9,13 @@ layout(constant_id = 2) const uint B = 8u;
 layout(constant_id = 3) const uint DERIVATIVES = 0u;
 layout(constant_id = 4) const uint MODE = 0u;
 // A kernel's compile-time variant: bits 0-1 its own (cardinal.comp: the knot exponent), bit 2 set
-// where an entry of the dispatch takes a given end tangent. SIMD drivers such as lavapipe run
-// both sides of a branch, so what no entry needs is left out of the build.
+// where an entry of the dispatch takes a given end tangent, bit 3 for a dispatch of group
+// records (below). SIMD drivers such as lavapipe run both sides of a branch, so what no entry
+// needs is left out of the build.
 layout(constant_id = 5) const uint VARIANT = 0u;
 const uint KERNEL_VARIANT = VARIANT & 3u;
 const bool END_TANGENTS = (VARIANT & 4u) != 0u;
+const bool GROUPED = (VARIANT & 8u) != 0u;
 const uint BLOCKS = (S + B - 1u) / B;
 
 layout(set = 0, binding = 0) uniform usamplerBuffer table;   // (point, row, lc | bits, tension)
@@ -87,6 +89,24 @@ struct segment_ref {
 
 // False for the invocations past the end of the section.
 bool locate_segment(out segment_ref s) {
+  if (GROUPED) {
+    // One record per work group: its invocations take the consecutive segments of one curve
+    // that follow the record's (points and rows one segment apart), none of them the curve's
+    // last or one with a given tangent, and every invocation has one (no bounds test, no
+    // closing sample, no fetch per invocation beyond the record).
+    uvec4 e = texelFetch(table, int(pc.table_begin + gl_WorkGroupID.x));
+    uint i = gl_LocalInvocationID.x;
+    s.point = e.x + i;
+    s.row = e.y + i * S;
+    s.block = 0u;
+    s.curve = e.z & entry_curve_mask;
+    s.flags = 0u;
+    s.first = false;
+    s.last = false;
+    s.tension = uintBitsToFloat(e.w);
+    s.u = 0.0;
+    return true;
+  }
   uint invocation = gl_GlobalInvocationID.x;
   uint l = MODE == 0u ? invocation / BLOCKS : invocation;
   s.block = invocation - l * (MODE == 0u ? BLOCKS : 1u);

@@ -251,6 +251,20 @@ std::uint32_t entry_bits(bool first, bool last, bool end_tangents) {
          (last && end_tangents ? entry_end_tangent : 0u);
 }
 
+// The segments of [ib, ie) (of a curve with `segments`) that group records cover: from the
+// first that is neither the last nor one with a given start tangent, whole groups only.
+struct grouped_span {
+  std::uint64_t first = 0;  // the first grouped segment
+  std::uint64_t groups = 0;
+};
+grouped_span grouped(std::uint64_t ib, std::uint64_t ie, std::uint64_t segments, bool end_tangents,
+                     std::uint32_t group) {
+  if (group == 0 || ie <= ib) return {};
+  const std::uint64_t gb = ib == 0 && end_tangents ? 1 : ib;
+  const std::uint64_t ge = ie == segments ? ie - 1 : ie;
+  return {gb, ge > gb ? (ge - gb) / group : 0};
+}
+
 }  // namespace
 
 void copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
@@ -298,9 +312,13 @@ void explicit_row_parameters(const batch& b, const prepared_inputs& prepared, co
 }
 
 kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const run& r, const chunk& c,
-                         const packed_chunk& out) {
+                         const packed_chunk& out, std::uint32_t group) {
   const bool explicit_mode = r.explicit_samples();
   const std::uint64_t S = r.samples_per_segment;
+  if (explicit_mode) group = 0;
+  auto span_of = [&](const curve& cv, std::uint64_t ib, std::uint64_t ie) {
+    return grouped(ib, ie, cv.segment_count(), effective_end(cv.type, cv.end) == end_condition::tangents, group);
+  };
   auto item_range = [&](std::size_t ci) {
     const curve& cv = b.curves[ci];
     const std::uint64_t end = explicit_mode ? cv.sample_count() : cv.segment_count();
@@ -310,16 +328,22 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
 
   // Each kernel's entries are contiguous; count them to place the sections.
   kernel_ranges ranges;
-  std::uint32_t count[kernel_count] = {};
+  std::uint32_t count[kernel_count] = {}, groups[kernel_count] = {};
   for (std::size_t ci = c.first_curve; ci < c.end_curve; ++ci) {
+    const curve& cv = b.curves[ci];
     const auto [ib, ie] = item_range(ci);
-    count[static_cast<int>(kernel_for(b.curves[ci]))] += static_cast<std::uint32_t>(ie - ib);
+    const auto k = static_cast<int>(kernel_for(cv));
+    const grouped_span g = span_of(cv, ib, ie);
+    count[k] += static_cast<std::uint32_t>(ie - ib - g.groups * group);
+    groups[k] += static_cast<std::uint32_t>(g.groups);
   }
-  std::uint32_t next[kernel_count];
+  std::uint32_t next[kernel_count], next_group[kernel_count];
   for (std::size_t k = 0, at = 0; k < kernel_count; ++k) {
     ranges.begin[k] = next[k] = static_cast<std::uint32_t>(at);
     at += count[k];
-    ranges.end[k] = static_cast<std::uint32_t>(at);
+    ranges.end[k] = ranges.group_begin[k] = next_group[k] = static_cast<std::uint32_t>(at);
+    at += groups[k];
+    ranges.group_end[k] = static_cast<std::uint32_t>(at);
   }
 
   std::uint64_t pt = 0, row = 0, q = 0;
@@ -353,10 +377,19 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
       jb = 0;
       je = segments;
     } else {
+      const grouped_span g = span_of(cv, ib, ie);
+      const std::uint64_t grouped_end = g.first + g.groups * group;
+      auto entry = [&](std::uint64_t j, std::uint32_t bits) {
+        return glm::uvec4(static_cast<std::uint32_t>(pt + j - ib), static_cast<std::uint32_t>(row + (j - ib) * S),
+                          lc | bits, tension);
+      };
       for (std::uint64_t j = ib; j < ie; ++j) {
-        out.table[next[k]++] =
-            glm::uvec4(static_cast<std::uint32_t>(pt + j - ib), static_cast<std::uint32_t>(row + (j - ib) * S),
-                       lc | entry_bits(j == 0, j + 1 == segments, end_tangents), tension);
+        if (j == g.first && g.groups > 0) {
+          for (std::uint64_t i = 0; i < g.groups; ++i) out.table[next_group[k]++] = entry(j + i * group, 0u);
+          j = grouped_end - 1;
+          continue;
+        }
+        out.table[next[k]++] = entry(j, entry_bits(j == 0, j + 1 == segments, end_tangents));
       }
       row += (ie - ib) * S + (ie == segments ? 1 : 0);
     }

@@ -166,10 +166,17 @@ struct packed_chunk {
 
 // Where each kernel's entries lie in the table: [begin[K], end[K]); and whether any of them
 // takes a given end tangent (the shaders read those only in a build that may need them).
+// Packed with a group size G, each kernel's section is followed by its group records
+// [group_begin[K], group_end[K]): one per G consecutive segments of one curve, none of them the
+// curve's last segment nor a segment with a given tangent, laid out as an entry of the first of
+// them with no flag bits. A work group of G invocations evaluates each; everything else stays in
+// the entries.
 struct kernel_ranges {
   std::uint32_t begin[kernel_count] = {};
   std::uint32_t end[kernel_count] = {};
   bool end_tangents[kernel_count] = {};
+  std::uint32_t group_begin[kernel_count] = {};
+  std::uint32_t group_end[kernel_count] = {};
 };
 
 // The (segment, u) of every row of an explicit chunk, in row order.
@@ -180,8 +187,10 @@ void explicit_row_parameters(const batch& b, const prepared_inputs& prepared, co
 void copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to);
 void copy_components(const glm::vec4* from, std::uint32_t components, std::uint64_t count, float* to);
 
-// Writes chunk `c` of run `r` into the packed arrays.
+// Writes chunk `c` of run `r` into the packed arrays, with group records of `group` segments
+// where `group` is not 0 (S samples per segment only; explicit runs never group). The table
+// needs at most c.entries elements either way.
 kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const run& r, const chunk& c,
-                         const packed_chunk& out);
+                         const packed_chunk& out, std::uint32_t group = 0);
 
 }  // namespace vkinterp::detail

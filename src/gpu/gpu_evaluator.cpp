@@ -43,6 +43,7 @@ struct job_plan {
   struct chunk_layout {
     run r;
     std::uint32_t blocks = 1;
+    std::uint32_t group = 0;  // segments per group record (detail::pack_chunk)
     chunk c;
     kernel_ranges ranges;                // set by packing
     VkDeviceSize at[9] = {};             // byte offset of each binding in its region
@@ -276,9 +277,9 @@ detail::shader_id shader_for(kernel_id k) {
 
 // The VARIANT of kernel k's dispatch (shaders/common/chunk.glsl): for shaders/cardinal.comp, 0
 // uniform, 1 any knot exponent, 2 centripetal, 3 chordal; plus 4 where an entry of the dispatch
-// takes a given end tangent.
-std::uint32_t variant_of(kernel_id k, const detail::kernel_ranges& ranges) {
-  const std::uint32_t end_tangents = ranges.end_tangents[static_cast<std::size_t>(k)] ? 4u : 0u;
+// takes a given end tangent, or 8 for the dispatch of its group records (which never do).
+std::uint32_t variant_of(kernel_id k, const detail::kernel_ranges& ranges, bool grouped = false) {
+  const std::uint32_t end_tangents = grouped ? 8u : ranges.end_tangents[static_cast<std::size_t>(k)] ? 4u : 0u;
   switch (k) {
     case kernel_id::cardinal_knots:
       return 1 | end_tangents;
@@ -613,7 +614,8 @@ class gpu_evaluator final : public gpu_engine {
                                 static_cast<glm::uvec4*>(s.buffers[b_curves].storage.mapped),
                                 static_cast<glm::vec4*>(s.buffers[b_points].storage.mapped),
                                 static_cast<glm::vec4*>(s.buffers[b_point_data].storage.mapped),
-                                static_cast<glm::vec4*>(s.buffers[b_params].storage.mapped)});
+                                static_cast<glm::vec4*>(s.buffers[b_params].storage.mapped)},
+                               group_size(r, blocks));
         flush_inputs(s);
         s.work = c;
         s.derivatives = d;
@@ -652,6 +654,7 @@ class gpu_evaluator final : public gpu_engine {
         detail::job_plan::chunk_layout l;
         l.r = rp.r;
         l.blocks = rp.blocks;
+        l.group = group_size(rp.r, rp.blocks);
         l.c = c;
         const bool explicit_rows = rp.r.explicit_samples();
         std::uint64_t elements[binding_count] = {};
@@ -695,7 +698,8 @@ class gpu_evaluator final : public gpu_engine {
           b, prepared, l.r, l.c,
           {reinterpret_cast<glm::uvec4*>(at(b_table)), reinterpret_cast<sample_parameter*>(at(b_at)),
            reinterpret_cast<glm::uvec4*>(at(b_curves)), reinterpret_cast<glm::vec4*>(at(b_points)),
-           reinterpret_cast<glm::vec4*>(at(b_point_data)), reinterpret_cast<glm::vec4*>(at(b_params))});
+           reinterpret_cast<glm::vec4*>(at(b_point_data)), reinterpret_cast<glm::vec4*>(at(b_params))},
+          l.group);
       if (l.r.explicit_samples()) {
         l.rows.resize(l.c.samples);
         detail::explicit_row_parameters(b, prepared, l.c, l.rows.data());
@@ -763,10 +767,18 @@ class gpu_evaluator final : public gpu_engine {
     const std::uint32_t spec_S = r.explicit_samples() ? 1 : r.samples_per_segment;
     const std::uint32_t mode = r.explicit_samples() ? 1 : 0;
     for (std::size_t k = 0; k < detail::kernel_count; ++k) {
-      if (ranges.end[k] == ranges.begin[k]) continue;
-      get_pipeline(shader_for(static_cast<kernel_id>(k)), spec_S, d, mode,
-                   variant_of(static_cast<kernel_id>(k), ranges));
+      const auto id = static_cast<kernel_id>(k);
+      if (ranges.end[k] != ranges.begin[k]) get_pipeline(shader_for(id), spec_S, d, mode, variant_of(id, ranges));
+      if (ranges.group_end[k] != ranges.group_begin[k]) {
+        get_pipeline(shader_for(id), spec_S, d, mode, variant_of(id, ranges, true));
+      }
     }
+  }
+
+  // Segments a group record covers in a run: one work group's, where each invocation takes one
+  // whole segment; 0 (no records) otherwise.
+  std::uint32_t group_size(const detail::run& r, std::uint32_t blocks) const {
+    return !r.explicit_samples() && blocks == 1 ? local_size_ : 0;
   }
 
   recorded_job prepare_record(const batch& b, const eval_options& options) override {
@@ -894,21 +906,27 @@ class gpu_evaluator final : public gpu_engine {
     vk_.vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 1, &barrier, 0, nullptr, 0, nullptr);
   }
 
-  // One dispatch per kernel present in the chunk; their writes are disjoint.
+  // Up to two dispatches per kernel present in the chunk, its entries and its group records;
+  // their writes are disjoint.
   void record_dispatches(VkCommandBuffer cmd, const detail::run& r, const detail::kernel_ranges& ranges, int d,
                          std::uint32_t blocks, const std::array<std::uint32_t, 3>& row_base) {
     const std::uint32_t spec_S = r.explicit_samples() ? 1 : r.samples_per_segment;
     const std::uint32_t mode = r.explicit_samples() ? 1 : 0;
     for (std::size_t k = 0; k < detail::kernel_count; ++k) {
-      const std::uint32_t section[5] = {ranges.begin[k], ranges.end[k] - ranges.begin[k], row_base[0], row_base[1],
-                                        row_base[2]};
-      if (section[1] == 0) continue;
-      vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
-                            get_pipeline(shader_for(static_cast<kernel_id>(k)), spec_S, d, mode,
-                                         variant_of(static_cast<kernel_id>(k), ranges)));
-      vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(section), section);
-      const std::uint64_t invocations = std::uint64_t{section[1]} * blocks;
-      vk_.vkCmdDispatch(cmd, static_cast<std::uint32_t>((invocations + local_size_ - 1) / local_size_), 1, 1);
+      const auto id = static_cast<kernel_id>(k);
+      for (const bool grouped : {false, true}) {
+        const std::uint32_t begin = grouped ? ranges.group_begin[k] : ranges.begin[k];
+        const std::uint32_t count = (grouped ? ranges.group_end[k] : ranges.end[k]) - begin;
+        if (count == 0) continue;
+        const std::uint32_t section[5] = {begin, count, row_base[0], row_base[1], row_base[2]};
+        vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
+                              get_pipeline(shader_for(id), spec_S, d, mode, variant_of(id, ranges, grouped)));
+        vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(section), section);
+        // A work group per record, or enough for every entry's blocks.
+        const std::uint64_t invocations = std::uint64_t{count} * blocks;
+        vk_.vkCmdDispatch(
+            cmd, grouped ? count : static_cast<std::uint32_t>((invocations + local_size_ - 1) / local_size_), 1, 1);
+      }
     }
   }
 

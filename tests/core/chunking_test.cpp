@@ -112,6 +112,60 @@ TEST(Chunking, PackingGroupsEntriesByKernelAndAddsGhostPoints) {
   EXPECT_FALSE(planner.next(c));
 }
 
+TEST(Chunking, GroupRecordsCoverWholeGroupsOfInnerSegments) {
+  // Curve 0: 11 points, 10 segments, S = 2. Groups of 4 may take segments 0..8 (not the last):
+  // two records (segments 0-3 and 4-7); segments 8 and 9 stay entries. Curve 1: 7 points,
+  // 6 segments, given end tangents: segment 0 (start tangent) and 5 (last) stay entries, one
+  // record takes 1-4.
+  batch b;
+  curve c0;
+  c0.components = 1;
+  for (int i = 0; i < 11; ++i) c0.points.push_back(static_cast<float>(i));
+  c0.samples_per_segment = 2;
+  curve c1 = c0;
+  c1.points.resize(7);
+  c1.end = end_condition::tangents;
+  c1.end_tangents = {1, 1};
+  c1.tension = 0.25f;
+  b.curves = {c0, c1};
+  const batch_layout layout(b);
+  const auto runs = detail::split_runs(b);
+  ASSERT_EQ(runs.size(), 1u);
+  detail::chunk_planner planner(b, layout, runs[0], {100, 100, 100, 100});
+  chunk c;
+  ASSERT_TRUE(planner.next(c));
+  std::vector<glm::uvec4> table(c.entries, glm::uvec4(~0u));
+  std::vector<glm::uvec4> curves(2 * c.curves);
+  std::vector<glm::vec4> points(c.points), data(c.points), params(4 * c.curves);
+  const detail::prepared_inputs none;
+  const auto ranges = detail::pack_chunk(
+      b, none, runs[0], c, {table.data(), nullptr, curves.data(), points.data(), data.data(), params.data()}, 4);
+  const auto k = static_cast<int>(detail::kernel_id::cardinal);
+  EXPECT_EQ(ranges.begin[k], 0u);
+  EXPECT_EQ(ranges.end[k], 4u);
+  EXPECT_EQ(ranges.group_begin[k], 4u);
+  EXPECT_EQ(ranges.group_end[k], 7u);
+  EXPECT_TRUE(ranges.end_tangents[k]);
+  // Curve 0's points are 0..12 (a ghost either side), rows 0..20; curve 1's points start at 13,
+  // its rows at 21. Entries: (first point, first row, lc | bits, tension).
+  const std::uint32_t half = std::bit_cast<std::uint32_t>(0.5f), quarter = std::bit_cast<std::uint32_t>(0.25f);
+  const std::uint32_t last = 1u << 31, first = 1u << 30, start_tangent = 1u << 28, end_tangent = 1u << 29;
+  // The table holds c.entries (16) elements; 7 are used.
+  EXPECT_EQ(std::vector<glm::uvec4>(table.begin(), table.begin() + 7),
+            (std::vector<glm::uvec4>{{8, 16, 0, half},
+                                     {9, 18, last, half},
+                                     {13, 21, 1u | first | start_tangent, quarter},
+                                     {18, 31, 1u | last | end_tangent, quarter},
+                                     {0, 0, 0, half},
+                                     {4, 8, 0, half},
+                                     {14, 23, 1u, quarter}}));
+  // Without a group size the same chunk packs one entry a segment, as before.
+  const auto plain = detail::pack_chunk(
+      b, none, runs[0], c, {table.data(), nullptr, curves.data(), points.data(), data.data(), params.data()});
+  EXPECT_EQ(plain.end[k], 16u);
+  EXPECT_EQ(plain.group_begin[k], plain.group_end[k]);
+}
+
 TEST(Chunking, TheCpuReferenceGivesTheSameBitsForAnyChunkSize) {
   const batch b = random_batch(5, {.curves = 30, .samples_per_segment = 7});
   eval_options o;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 #include <tuple>
 
 #include "gpu/context_state.hpp"
@@ -108,6 +109,40 @@ TEST_F(MixedGpu, ArcLengthsAndEqualSpacingMatchTheCpu) {
   for (curve& c : b.curves) c.arc_length_samples = 25;
   const samples g = e->evaluate(b), c = cpu->evaluate(b);
   EXPECT_LE(compare(b, c, g).max_ulps, gpu_ulp_budget);
+}
+
+// Curves long enough for group records (whole work groups of one curve's segments, one table
+// record each) next to lengths around the group boundaries. Work groups have at most 64
+// invocations, so chunks of 63 segments never hold a group: they take the one-entry-a-segment
+// path that the tests above cover. Both must give the same bits, and agree with the CPU
+// reference.
+TEST_F(MixedGpu, GroupRecordsGiveTheBitsOfOneEntryPerSegment) {
+  auto e = gpu();
+  auto cpu = make_cpu_evaluator();
+  for (std::uint32_t S : {1u, 8u, 16u}) {
+    batch_shape shape = every_family(0);
+    shape.at_fraction = 0;
+    shape.samples_per_segment = S;
+    shape.end_tangent_fraction = 0.5;
+    batch b;
+    std::uint32_t seed = 700 + S;
+    for (int points : {2, 3, 63, 64, 65, 66, 67, 129, 130, 131, 200, 300}) {
+      shape.curves = 8;
+      shape.min_points = shape.max_points = points;
+      for (curve& c : random_batch(seed++, shape).curves) b.curves.push_back(std::move(c));
+    }
+    eval_options o;
+    o.derivatives = 2;
+    const samples grouped = e->evaluate(b, o);
+    o.max_chunk_segments = 63;
+    const samples single = e->evaluate(b, o);
+    ASSERT_EQ(grouped.position.size(), single.position.size());
+    EXPECT_EQ(std::memcmp(grouped.position.data(), single.position.data(), grouped.position.size() * 16), 0) << S;
+    EXPECT_EQ(std::memcmp(grouped.derivative.data(), single.derivative.data(), grouped.derivative.size() * 16), 0) << S;
+    EXPECT_EQ(std::memcmp(grouped.second.data(), single.second.data(), grouped.second.size() * 16), 0) << S;
+    o.max_chunk_segments = 0;
+    EXPECT_LE(compare(b, cpu->evaluate(b, o), grouped).max_ulps, gpu_ulp_budget) << S;
+  }
 }
 
 TEST_F(MixedGpu, NaturalSplinesSolveInGroupsWhenTheBudgetIsSmall) {
