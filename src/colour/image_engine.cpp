@@ -37,12 +37,12 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 constexpr float min_length = 1.0f / 1024;  // of a linear gradient's axis, or a radius
 
-void check_coordinate(const std::optional<glm::vec2>& p, const char* option) {
+void check_coordinate(const std::optional<glm::vec2>& p, const char* field) {
   if (!p) return;
   for (float v : {p->x, p->y}) {
     if (!(std::fabs(v) <= max_gradient_coordinate)) {
-      throw input_error(fmt::format("gradient: {} {},{}: coordinates must be finite and at most {} in magnitude",
-                                    option, p->x, p->y, max_gradient_coordinate));
+      throw input_error(fmt::format("gradient: {} {},{}: coordinates must be finite and at most {} in magnitude", field,
+                                    p->x, p->y, max_gradient_coordinate));
     }
   }
 }
@@ -92,29 +92,28 @@ void image_engine::gradient(const gradient_spec& spec, image_result& out) {
   job.table = detail::build_stop_table(spec.stops, spec.method, spec.space);
   const float w = static_cast<float>(spec.width), h = static_cast<float>(spec.height);
   if (spec.shape == gradient_shape::linear) {
-    if (spec.center || spec.radius) throw input_error("gradient: --center and --radius are for --shape radial");
-    if (spec.from.has_value() != spec.to.has_value())
-      throw input_error("gradient: give both --from and --to, or neither");
-    check_coordinate(spec.from, "--from");
-    check_coordinate(spec.to, "--to");
+    if (spec.center || spec.radius) throw input_error("gradient: center and radius are for the radial shape");
+    if (spec.from.has_value() != spec.to.has_value()) throw input_error("gradient: give both from and to, or neither");
+    check_coordinate(spec.from, "from");
+    check_coordinate(spec.to, "to");
     const glm::vec2 from = spec.from.value_or(glm::vec2(0, h / 2)), to = spec.to.value_or(glm::vec2(w, h / 2));
     const glm::vec2 d = to - from;
     const float length2 = d.x * d.x + d.y * d.y;
     if (!(length2 >= min_length * min_length)) {
       throw input_error(
-          fmt::format("gradient: --from {},{} and --to {},{} must be two different points (at least 1/1024 of a "
+          fmt::format("gradient: from {},{} and to {},{} must be two different points (at least 1/1024 of a "
                       "pixel apart)",
                       from.x, from.y, to.x, to.y));
     }
     job.origin = from;
     job.axis = d / length2;
   } else {
-    if (spec.from || spec.to) throw input_error("gradient: --from and --to are for --shape linear");
-    check_coordinate(spec.center, "--center");
+    if (spec.from || spec.to) throw input_error("gradient: from and to are for the linear shape");
+    check_coordinate(spec.center, "center");
     const glm::vec2 centre = spec.center.value_or(glm::vec2(w / 2, h / 2));
     if (spec.radius && !(*spec.radius >= min_length && *spec.radius <= max_gradient_coordinate)) {
-      throw input_error(fmt::format("gradient: --radius {} must be positive, from 1/1024 of a pixel to {}",
-                                    *spec.radius, max_gradient_coordinate));
+      throw input_error(fmt::format("gradient: radius {} must be positive, from 1/1024 of a pixel to {}", *spec.radius,
+                                    max_gradient_coordinate));
     }
     const float dx = std::max(centre.x, w - centre.x), dy = std::max(centre.y, h - centre.y);
     const float radius = spec.radius.value_or(std::sqrt(dx * dx + dy * dy));
@@ -137,14 +136,14 @@ void image_engine::upscale(const image& in, const upscale_spec& spec, image_resu
   if (spec.method > upscale_method::artifact_free || spec.space > colour_space::oklab)
     throw input_error("upscale: the method or space is not one of its enumeration's values");
   if (!(spec.scale > 0.0f) || !std::isfinite(spec.scale)) {
-    throw input_error(fmt::format("--scale {} must be a positive number", spec.scale));
+    throw input_error(fmt::format("upscale: scale {} must be a positive number", spec.scale));
   }
   const double ow = std::round(static_cast<double>(in.width) * spec.scale),
                oh = std::round(static_cast<double>(in.height) * spec.scale);
   if (ow < 1 || oh < 1 || ow > max_image_side || oh > max_image_side ||
       ow * oh > static_cast<double>(max_image_pixels)) {
     throw input_error(
-        fmt::format("--scale {}: the output would be {:.0f} x {:.0f} pixels; at most {} on a side and {} "
+        fmt::format("upscale: scale {}: the output would be {:.0f} x {:.0f} pixels; at most {} on a side and {} "
                     "in all are supported",
                     spec.scale, ow, oh, max_image_side, max_image_pixels));
   }

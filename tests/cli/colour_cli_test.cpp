@@ -140,9 +140,9 @@ INSTANTIATE_TEST_SUITE_P(
                        "must be two different points"},
         bad_colour_run{"gradient --stops 0:#ff0000,1:#00ff00 --size 8x8 --shape radial --center 1e20,0 "
                        "--spread repeat --out g.png",
-                       "--center 1e+20,0: coordinates must be finite and at most 16777216"},
+                       "gradient: center 1e+20,0: coordinates must be finite and at most 16777216"},
         bad_colour_run{"gradient --stops 0:#ff0000,1:#00ff00 --size 8x8 --shape radial --radius 0 --out g.png",
-                       "--radius 0 must be positive"},
+                       "gradient: radius 0 must be positive"},
         bad_colour_run{"gradient --stops 0:#ff0000,1:#00ff00 --size 8x8 --out g.png --raw g.png",
                        "--raw 'g.png': the floats go to a .npy file"}));
 
@@ -174,7 +174,8 @@ TEST_F(ColourCli, AnUpscaleTooLargeIsRefusedBeforeAnyWork) {
   ASSERT_EQ(run("gradient --stops 0:#000000,1:#ffffff --size 64x64 -q --out small.png").status, 0);
   const result r = run("upscale --in small.png --scale 2000 --out big.png");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.output.find("--scale 2000: the output would be 128000 x 128000 pixels"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("upscale: scale 2000: the output would be 128000 x 128000 pixels"), std::string::npos)
+      << r.output;
   expect_only({"small.png"});
 }
 

@@ -571,15 +571,15 @@ TEST(ColourEngine, RejectsBadArguments) {
   cases.push_back({"negative radius", base(), "radius"});
   cases.back().spec.shape = gradient_shape::radial;
   cases.back().spec.radius = -1;
-  cases.push_back({"linear from without to", base(), "both --from and --to"});
+  cases.push_back({"linear from without to", base(), "both from and to"});
   cases.back().spec.from = glm::vec2(1, 1);
   cases.push_back({"radial radius 1e30", base(), "radius"});
   cases.back().spec.shape = gradient_shape::radial;
   cases.back().spec.radius = 1e30f;
-  cases.push_back({"radial centre NaN", base(), "--center"});
+  cases.push_back({"radial centre NaN", base(), "center nan,0"});
   cases.back().spec.shape = gradient_shape::radial;
   cases.back().spec.center = glm::vec2(std::nanf(""), 0);
-  cases.push_back({"linear with a radius", base(), "--radius are for --shape radial"});
+  cases.push_back({"linear with a radius", base(), "center and radius are for the radial shape"});
   cases.back().spec.radius = 3;
   auto engine = make_cpu_image_engine();
   for (const bad& c : cases) {
