@@ -93,7 +93,7 @@ chunk_capacity compute_capacity(const run& r, int derivatives, const capacity_li
   const double per_samples = 1.25 * static_cast<double>(r.samples) / entries_total;
   const double per_entry = static_cast<double>(entry_bytes + (explicit_mode ? parameter_bytes : 0)) +
                            per_curves * curve_bytes + per_points * point_bytes +
-                           per_samples * sizeof(glm::vec4) * (1.0 + derivatives);
+                           (limits.outputs ? per_samples * sizeof(glm::vec4) * (1.0 + derivatives) : 0.0);
   std::uint64_t entries = static_cast<std::uint64_t>(static_cast<double>(limits.budget_bytes) / per_entry);
   entries = std::clamp<std::uint64_t>(entries, 1, std::max<std::uint64_t>(r.entries, 1));
   entries = std::min(entries, std::max<std::uint64_t>(1, limits.max_entries));

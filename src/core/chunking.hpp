@@ -104,6 +104,9 @@ struct capacity_limits {
   std::uint64_t max_elements = 0;        // largest array one binding can address
   std::uint64_t max_entries = 0;         // largest dispatch, in table entries
   std::uint64_t max_chunk_segments = 0;  // caller's cap on entries, 0 = none
+  // Whether the chunk's output rows are among its buffers; not where the back end writes them
+  // into the caller's memory.
+  bool outputs = true;
 };
 
 // The capacity of one chunk for a run: its buffers take about budget_bytes in all, shared in

@@ -535,7 +535,8 @@ class gpu_evaluator final : public gpu_engine {
   };
 
   // Every run's chunk capacity, checked against the device before any work is submitted.
-  std::vector<run_plan> plan_runs(const batch& b, const eval_options& options) {
+  // `direct`: the rows go straight into the caller's arrays, so they take none of the budget.
+  std::vector<run_plan> plan_runs(const batch& b, const eval_options& options, bool direct = false) {
     const device_limits& lim = st_.info.limits;
     const std::uint64_t budget = options.memory_budget ? options.memory_budget : default_budget();
     const int d = options.derivatives;
@@ -556,6 +557,7 @@ class gpu_evaluator final : public gpu_engine {
       limits.max_elements = max_elements_;
       limits.max_entries = std::uint64_t{lim.max_compute_work_group_count[0]} * local_size_ / p.blocks;
       limits.max_chunk_segments = options.max_chunk_segments;
+      limits.outputs = !direct;
       p.cap = detail::compute_capacity(r, d, limits);
       if (r.explicit_samples() && r.largest_curve_points > p.cap.points) {
         throw input_error(
@@ -581,12 +583,15 @@ class gpu_evaluator final : public gpu_engine {
                      sample_sink& sink) {
     const batch_layout layout(b);
     const int d = options.derivatives;
-    const std::vector<run_plan> plans = plan_runs(b, options);
-    // Write into the caller's arrays when it offers them and the device can import them; the
-    // guard, declared after the imports, waits for the device before they are released.
+    // Every run is checked against the device first (plan_runs throws before anything is
+    // imported or submitted). Then write into the caller's arrays when it offers them and the
+    // device can import them; the guard, declared after the imports, waits for the device
+    // before they are released.
+    std::vector<run_plan> plans = plan_runs(b, options);
     std::array<host_column, 3> columns;
     const bool direct =
         import_destination(sink.destination(layout.total_samples()), layout.total_samples(), d, columns);
+    if (direct) plans = plan_runs(b, options, true);
     struct drain {
       gpu_evaluator& e;
       ~drain() { e.release_borrowed(); }
