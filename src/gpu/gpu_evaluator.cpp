@@ -245,7 +245,8 @@ static_assert(b_position == detail::first_output_binding && b_first == b_positio
 constexpr std::uint32_t first_output = b_position;
 
 constexpr std::uint32_t preferred_local_size = 64;
-constexpr std::uint32_t max_block = 16;  // samples per invocation
+constexpr std::uint64_t min_grouped_chunk = 16384;  // segments; see group_size()
+constexpr std::uint32_t max_block = 16;             // samples per invocation
 
 std::uint32_t block_size(std::uint32_t S) {
   return std::min(S, max_block);
@@ -620,7 +621,7 @@ class gpu_evaluator final : public gpu_engine {
                                 static_cast<glm::vec4*>(s.buffers[b_points].storage.mapped),
                                 static_cast<glm::vec4*>(s.buffers[b_point_data].storage.mapped),
                                 static_cast<glm::vec4*>(s.buffers[b_params].storage.mapped)},
-                               group_size(r, blocks));
+                               group_size(r, blocks, c));
         flush_inputs(s);
         s.work = c;
         s.derivatives = d;
@@ -659,7 +660,7 @@ class gpu_evaluator final : public gpu_engine {
         detail::job_plan::chunk_layout l;
         l.r = rp.r;
         l.blocks = rp.blocks;
-        l.group = group_size(rp.r, rp.blocks);
+        l.group = group_size(rp.r, rp.blocks, c);
         l.c = c;
         const bool explicit_rows = rp.r.explicit_samples();
         std::uint64_t elements[binding_count] = {};
@@ -780,10 +781,12 @@ class gpu_evaluator final : public gpu_engine {
     }
   }
 
-  // Segments a group record covers in a run: one work group's, where each invocation takes one
-  // whole segment; 0 (no records) otherwise.
-  std::uint32_t group_size(const detail::run& r, std::uint32_t blocks) const {
-    return !r.explicit_samples() && blocks == 1 ? local_size_ : 0;
+  // Segments a group record of chunk c covers: one work group's, where each invocation takes
+  // one whole segment and the chunk is large enough; 0 (no records) otherwise. The records'
+  // dispatch costs about 20 us on lavapipe and saves about 2 ns a segment, so smaller chunks
+  // (a small job's) keep one dispatch of entries.
+  std::uint32_t group_size(const detail::run& r, std::uint32_t blocks, const detail::chunk& c) const {
+    return !r.explicit_samples() && blocks == 1 && c.entries >= min_grouped_chunk ? local_size_ : 0;
   }
 
   recorded_job prepare_record(const batch& b, const eval_options& options) override {

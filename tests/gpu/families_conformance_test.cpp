@@ -112,10 +112,10 @@ TEST_F(MixedGpu, ArcLengthsAndEqualSpacingMatchTheCpu) {
 }
 
 // Curves long enough for group records (whole work groups of one curve's segments, one table
-// record each) next to lengths around the group boundaries. Work groups have at most 64
-// invocations, so chunks of 63 segments never hold a group: they take the one-entry-a-segment
-// path that the tests above cover. Both must give the same bits, and agree with the CPU
-// reference.
+// record each) next to lengths around the group boundaries, about 19,000 segments: records are
+// packed for chunks of 16384 segments and more. Work groups have at most 64 invocations, so
+// chunks of 63 segments never hold a group: they take the one-entry-a-segment path that the
+// tests above cover. Both must give the same bits, and agree with the CPU reference.
 TEST_F(MixedGpu, GroupRecordsGiveTheBitsOfOneEntryPerSegment) {
   auto e = gpu();
   auto cpu = make_cpu_evaluator();
@@ -127,7 +127,7 @@ TEST_F(MixedGpu, GroupRecordsGiveTheBitsOfOneEntryPerSegment) {
     batch b;
     std::uint32_t seed = 700 + S;
     for (int points : {2, 3, 63, 64, 65, 66, 67, 129, 130, 131, 200, 300}) {
-      shape.curves = 8;
+      shape.curves = 16;
       shape.min_points = shape.max_points = points;
       for (curve& c : random_batch(seed++, shape).curves) b.curves.push_back(std::move(c));
     }
