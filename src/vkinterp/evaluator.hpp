@@ -24,7 +24,8 @@ struct eval_options {
   // budget decide. Tests set it tiny to exercise chunking on small inputs.
   std::uint64_t max_chunk_segments = 0;
   // Bytes of buffer memory the chunks in flight may use; 0 picks a share of the device heap.
-  // A job of any size streams through this much memory.
+  // A job of any size streams through this much memory. Rows the GPU back end writes straight
+  // into the sink's arrays (sample_sink::destination, imported host memory) take none of it.
   std::uint64_t memory_budget = 0;
   // When set and it becomes true, the evaluation stops between chunks with cancelled_error.
   const std::atomic<bool>* cancel = nullptr;
