@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <random>
@@ -181,46 +182,93 @@ void run_parallel(benchmark::State& state, cpu_parallel& e, std::uint32_t S, int
 // Boost.Math's catmull_rom (alpha 0: uniform, 0.5: centripetal) on the same curves, sampled at
 // the same S parameters per segment between its knots, positions (and prime() with derivatives)
 // into the same kind of buffer. One thread, as its users call it.
-void run_boost(benchmark::State& state, std::uint32_t S, float alpha, int derivatives) {
-  using point = std::array<float, 3>;
-  const std::uint64_t samples = static_cast<std::uint64_t>(state.range(0));
-  const batch b = catmull_rom_3d(std::max<std::uint64_t>(1, samples / S), S);
-  std::vector<boost::math::catmull_rom<point>> curves;
-  std::uint64_t rows = 0;
-  for (const curve& c : b.curves) {
-    std::vector<point> pts(c.point_count());
-    for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = {c.points[3 * i], c.points[3 * i + 1], c.points[3 * i + 2]};
-    curves.emplace_back(std::move(pts), false, alpha);
-    rows += (c.point_count() - 1) * S + 1;
+// Boost.Math's catmull_rom over the curves of a batch, sampled at the S parameters of each
+// segment between its knots, into a buffer of vec4 rows.
+class boost_curves {
+ public:
+  boost_curves(const batch& b, std::uint32_t S, float alpha, int derivatives)
+      : b_(b), S_(S), derivatives_(derivatives) {
+    for (const curve& c : b.curves) {
+      std::vector<point> pts(c.point_count());
+      for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = {c.points[3 * i], c.points[3 * i + 1], c.points[3 * i + 2]};
+      curves_.emplace_back(std::move(pts), false, alpha);
+      rows_ += (c.point_count() - 1) * S + 1;
+    }
+    position_.resize(rows_);
+    derivative_.resize(derivatives >= 1 ? rows_ : 0);
   }
-  std::vector<glm::vec4> position(rows), derivative(derivatives >= 1 ? rows : 0);
-  auto pass = [&] {
+  std::uint64_t rows() const { return rows_; }
+  void pass() {
     std::uint64_t row = 0;
-    for (std::size_t k = 0; k < curves.size(); ++k) {
-      const auto& cr = curves[k];
-      const std::size_t n = b.curves[k].point_count();
+    for (std::size_t k = 0; k < curves_.size(); ++k) {
+      const auto& cr = curves_[k];
+      const std::size_t n = b_.curves[k].point_count();
       for (std::size_t j = 0; j + 1 < n; ++j) {
         const float s0 = cr.parameter_at_point(j), s1 = cr.parameter_at_point(j + 1);
-        for (std::uint32_t i = 0; i < S + (j + 2 == n ? 1u : 0u); ++i) {
+        for (std::uint32_t i = 0; i < S_ + (j + 2 == n ? 1u : 0u); ++i) {
           const float s =
-              std::min(s0 + (s1 - s0) * (static_cast<float>(i) / static_cast<float>(S)), cr.max_parameter());
+              std::min(s0 + (s1 - s0) * (static_cast<float>(i) / static_cast<float>(S_)), cr.max_parameter());
           const point p = cr(s);
-          position[row] = glm::vec4(p[0], p[1], p[2], 0);
-          if (derivatives >= 1) {
+          position_[row] = glm::vec4(p[0], p[1], p[2], 0);
+          if (derivatives_ >= 1) {
             const point d = cr.prime(s);
-            derivative[row] = glm::vec4(d[0], d[1], d[2], 0);
+            derivative_[row] = glm::vec4(d[0], d[1], d[2], 0);
           }
           ++row;
         }
       }
     }
-  };
-  pass();
-  for (auto _ : state) {
-    pass();
-    benchmark::DoNotOptimize(position.data());
+    benchmark::DoNotOptimize(position_.data());
   }
-  set_rates(state, rows, derivatives);
+
+ private:
+  using point = std::array<float, 3>;
+  const batch& b_;
+  std::uint32_t S_;
+  int derivatives_;
+  std::vector<boost::math::catmull_rom<point>> curves_;
+  std::uint64_t rows_ = 0;
+  std::vector<glm::vec4> position_, derivative_;
+};
+
+void run_boost(benchmark::State& state, std::uint32_t S, float alpha, int derivatives) {
+  const std::uint64_t samples = static_cast<std::uint64_t>(state.range(0));
+  const batch b = catmull_rom_3d(std::max<std::uint64_t>(1, samples / S), S);
+  boost_curves curves(b, S, alpha, derivatives);
+  curves.pass();
+  for (auto _ : state) curves.pass();
+  set_rates(state, curves.rows(), derivatives);
+}
+
+// The GPU and another back end on the same batch in turn, the order alternating: each pair runs
+// within a few tens of milliseconds (a Boost pass within a quarter of a second), so the ratio of
+// its two times is not moved by the machine's drift between runs seconds apart. Reports the
+// median of the pairs' ratios (other's time over the GPU's) as paired_ratio.
+void run_paired(benchmark::State& state, evaluator& gpu,
+                const std::function<std::function<void()>(const batch&)>& other, std::uint32_t S, workload w) {
+  const std::uint64_t samples = static_cast<std::uint64_t>(state.range(0));
+  const batch b = catmull_rom_3d(std::max<std::uint64_t>(1, samples / S), S, w.type, w.exponent);
+  const std::uint64_t rows = batch_layout(b).total_samples();
+  buffer_sink sink(rows, false);
+  const std::function<void()> other_pass = other(b);
+  const auto gpu_pass = [&] { gpu.evaluate(b, {}, sink); };
+  gpu_pass();  // warm both
+  other_pass();
+  const auto seconds = [](const auto& f) {
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::vector<double> ratios;
+  for (auto _ : state) {
+    const bool gpu_first = ratios.size() % 2 == 0;
+    const double t0 = gpu_first ? seconds(gpu_pass) : seconds(other_pass);
+    const double t1 = gpu_first ? seconds(other_pass) : seconds(gpu_pass);
+    ratios.push_back(gpu_first ? t1 / t0 : t0 / t1);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  state.counters["paired_ratio"] = ratios.empty() ? 0.0 : ratios[ratios.size() / 2];
+  state.counters["pairs"] = static_cast<double>(ratios.size());
 }
 
 // GLM's catmullRom(v1, v2, v3, v4, s) (uniform) on the same curves, ends duplicated, into the
@@ -563,6 +611,31 @@ void register_all() {
       "catmull_rom_3d/glm_catmullRom", [](benchmark::State& s) { run_glm(s, 8); }, million_x8);
   reg(
       "centripetal_3d/boost_catmull_rom", [](benchmark::State& s) { run_boost(s, 8, 0.5f, 0); }, million_x8);
+  // The targets' ratios again, from pairs of runs taken in turn (paired_ratio; the reporter
+  // prints them at the end).
+  if (gpu) {
+    const auto reference = [cpu](const batch& b) -> std::function<void()> {
+      auto sink = std::make_shared<buffer_sink>(batch_layout(b).total_samples(), false);
+      return [cpu, &b, sink] { cpu->evaluate(b, {}, *sink); };
+    };
+    const auto boost = [](float alpha) {
+      return [alpha](const batch& b) -> std::function<void()> {
+        auto peer = std::make_shared<boost_curves>(b, 8, alpha, 0);
+        return [peer] { peer->pass(); };
+      };
+    };
+    const auto paired = [&](const std::string& name, auto other, workload w) {
+      benchmark::RegisterBenchmark(name.c_str(),
+                                   [gpu, other, w](benchmark::State& s) { run_paired(s, *gpu, other, 8, w); })
+          ->Arg(million_x8)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime()
+          ->MinTime(2.0);
+    };
+    paired("paired_catmull_rom_3d/gpu_vs_cpu_reference", reference, uniform);
+    paired("paired_centripetal_3d/gpu_vs_cpu_reference", reference, centripetal);
+    paired("paired_centripetal_3d/gpu_vs_boost_catmull_rom", boost(0.5f), centripetal);
+  }
   reg(
       "catmull_rom_3d_d1/cpu_reference", [cpu](benchmark::State& s) { run(s, *cpu, 8, 1); }, million_x8);
   reg(
@@ -624,6 +697,8 @@ class ratio_reporter final : public benchmark::ConsoleReporter {
       add("items_per_second", f.rate);
       add("bytes_per_second", f.bytes);
       add("kernel_items_per_second", f.kernel);
+      add("paired_ratio", f.paired);
+      add("pairs", f.pairs);
     }
   }
   void Finalize() override {
@@ -646,6 +721,16 @@ class ratio_reporter final : public benchmark::ConsoleReporter {
         fmt::print("  {:<44} gpu / {:<20} {:7.2f}x\n", prefix + "*" + suffix, peer,
                    median(runs_[name].rate) / median(runs_[other].rate));
       }
+    }
+    header = false;
+    for (const std::string& name : order_) {
+      const figures& f = runs_[name];
+      if (f.paired.empty()) continue;
+      if (!header) fmt::print("\npaired ratios, the median of back-to-back pairs ({}):\n", of_what);
+      header = true;
+      const auto slash = name.find('/'), vs = name.find("_vs_");
+      fmt::print("  {:<44} gpu / {:<20} {:7.2f}x  ({:.0f} pairs)\n", name.substr(7, slash - 7),
+                 name.substr(vs + 4, name.find('/', vs) - vs - 4), median(f.paired), median(f.pairs));
     }
     if (!sweep_svg_.empty()) write_sweep_svg();
     double memcpy = 0;
@@ -746,6 +831,7 @@ class ratio_reporter final : public benchmark::ConsoleReporter {
 
   struct figures {
     std::vector<double> rate, bytes, kernel;  // one per repetition, or the repetitions' median
+    std::vector<double> paired, pairs;        // run_paired's
     std::int64_t repetitions = 0;
     bool aggregate = false;  // the figures are the median Google Benchmark reported
   };
