@@ -379,9 +379,10 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
     } else {
       const grouped_span g = span_of(cv, ib, ie);
       const std::uint64_t grouped_end = g.first + g.groups * group;
-      auto entry = [&](std::uint64_t j, std::uint32_t bits) {
-        return glm::uvec4(static_cast<std::uint32_t>(pt + j - ib), static_cast<std::uint32_t>(row + (j - ib) * S),
-                          lc | bits, tension);
+      // (An init-capture: clang 14 cannot capture a structured binding.)
+      auto entry = [&, first_segment = ib](std::uint64_t j, std::uint32_t bits) {
+        return glm::uvec4(static_cast<std::uint32_t>(pt + j - first_segment),
+                          static_cast<std::uint32_t>(row + (j - first_segment) * S), lc | bits, tension);
       };
       for (std::uint64_t j = ib; j < ie; ++j) {
         if (j == g.first && g.groups > 0) {

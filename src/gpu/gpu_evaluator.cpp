@@ -280,16 +280,16 @@ detail::shader_id shader_for(kernel_id k) {
 // uniform, 1 any knot exponent, 2 centripetal, 3 chordal; plus 4 where an entry of the dispatch
 // takes a given end tangent, or 8 for the dispatch of its group records (which never do).
 std::uint32_t variant_of(kernel_id k, const detail::kernel_ranges& ranges, bool grouped = false) {
-  const std::uint32_t end_tangents = grouped ? 8u : ranges.end_tangents[static_cast<std::size_t>(k)] ? 4u : 0u;
+  const std::uint32_t dispatch = grouped ? 8u : ranges.end_tangents[static_cast<std::size_t>(k)] ? 4u : 0u;
   switch (k) {
     case kernel_id::cardinal_knots:
-      return 1 | end_tangents;
+      return 1 | dispatch;
     case kernel_id::cardinal_centripetal:
-      return 2 | end_tangents;
+      return 2 | dispatch;
     case kernel_id::cardinal_chordal:
-      return 3 | end_tangents;
+      return 3 | dispatch;
     default:
-      return end_tangents;
+      return dispatch;
   }
 }
 
