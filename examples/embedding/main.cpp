@@ -153,6 +153,7 @@ int main() try {
   app_vulkan app;
   vkinterp::borrowed_device lent;
   lent.instance = app.instance;
+  lent.api_version = VK_API_VERSION_1_2;  // as app_vulkan creates it
   lent.physical_device = app.physical;
   lent.device = app.device;
   lent.queue_family = app.family;

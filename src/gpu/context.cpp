@@ -275,6 +275,12 @@ std::shared_ptr<context> context::borrow(const borrowed_device& from) {
   if (static_cast<bool>(from.lock_queue) != static_cast<bool>(from.unlock_queue)) {
     throw input_error("context::borrow: give both lock_queue and unlock_queue, or neither");
   }
+  if (from.api_version != 0 && from.api_version < VK_API_VERSION_1_1) {
+    throw input_error(
+        fmt::format("context::borrow: the instance was created for Vulkan {}.{} (api_version); "
+                    "vkinterp needs 1.1 or later",
+                    VK_API_VERSION_MAJOR(from.api_version), VK_API_VERSION_MINOR(from.api_version)));
+  }
 
   auto state = std::make_unique<detail::context_state>();
   detail::vk_dispatch& vk = state->vk;

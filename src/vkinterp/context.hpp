@@ -34,6 +34,10 @@ struct context_options {
 // destroys none of them; they must outlive the context and every engine made from it.
 struct borrowed_device {
   VkInstance instance = VK_NULL_HANDLE;  // created for Vulkan 1.1 or later
+  // The apiVersion `instance` was created with (VkApplicationInfo::apiVersion), which Vulkan
+  // cannot be asked: below VK_API_VERSION_1_1, borrow() refuses the instance, whose 1.1 entry
+  // points it may not call. 0: not stated (borrow() then checks only that they load).
+  std::uint32_t api_version = 0;
   VkPhysicalDevice physical_device = VK_NULL_HANDLE;
   VkDevice device = VK_NULL_HANDLE;
   std::uint32_t queue_family = 0;  // must support compute

@@ -317,6 +317,7 @@ class Application {
   borrowed_device handles() const {
     borrowed_device b;
     b.instance = instance;
+    b.api_version = VK_API_VERSION_1_2;  // as created above
     b.physical_device = physical;
     b.device = device;
     b.queue_family = family;
@@ -616,6 +617,8 @@ TEST(Borrowed, WhatIsMissingIsNamed) {
       {[](borrowed_device& b) { b.physical_device = VK_NULL_HANDLE; }, "context::borrow: physical_device is null"},
       {[](borrowed_device& b) { b.queue_family = 99; }, "context::borrow: queue family 99 does not exist"},
       {[](borrowed_device& b) { b.lock_queue = [] {}; }, "give both lock_queue and unlock_queue, or neither"},
+      {[](borrowed_device& b) { b.api_version = VK_API_VERSION_1_0; },
+       "context::borrow: the instance was created for Vulkan 1.0 (api_version); vkinterp needs 1.1 or later"},
   };
   for (const bad& c : cases) {
     borrowed_device b = app.handles();
