@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "core/evaluator_support.hpp"
 #include "vkinterp/error.hpp"
 
 namespace vkinterp::detail {
@@ -265,9 +266,7 @@ grouped_span grouped(std::uint64_t ib, std::uint64_t ie, std::uint64_t segments,
   return {gb, ge > gb ? (ge - gb) / group : 0};
 }
 
-}  // namespace
-
-void copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
+void copy_block(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
   switch (components) {
     case 1:
       for (std::uint64_t i = 0; i < count; ++i) to[i] = glm::vec4(from[i], 0.0f, 0.0f, 0.0f);
@@ -282,6 +281,20 @@ void copy_points(const float* from, std::uint32_t components, std::uint64_t coun
       std::memcpy(to, from, count * sizeof(glm::vec4));
       break;
   }
+}
+
+}  // namespace
+
+std::uint32_t copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
+  // Blocks small enough that the scan reads what the copy just brought into the cache.
+  constexpr std::uint64_t block = 1024;
+  std::uint32_t largest = 0;
+  for (std::uint64_t at = 0; at < count; at += block) {
+    const std::uint64_t n = std::min(block, count - at);
+    copy_block(from + at * components, components, n, to + at);
+    largest = std::max(largest, max_magnitude_bits(from + at * components, n * components));
+  }
+  return largest;
 }
 
 void copy_components(const glm::vec4* from, std::uint32_t components, std::uint64_t count, float* to) {
@@ -312,7 +325,7 @@ void explicit_row_parameters(const batch& b, const prepared_inputs& prepared, co
 }
 
 kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const run& r, const chunk& c,
-                         const packed_chunk& out, std::uint32_t group) {
+                         const packed_chunk& out, std::uint32_t group, std::uint32_t* point_bits) {
   const bool explicit_mode = r.explicit_samples();
   const std::uint64_t S = r.samples_per_segment;
   if (explicit_mode) group = 0;
@@ -402,10 +415,13 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
     const auto n = static_cast<std::int64_t>(cv.point_count());
     const std::int64_t inner_first = cv.closed ? last + 1 : std::max<std::int64_t>(first, 0);
     const std::int64_t inner_last = cv.closed ? last : std::min<std::int64_t>(last, n - 1);
+    if (point_bits) point_bits[lc] = ~0u;
     for (std::int64_t i = first; i <= last; ++i) {
       if (i == inner_first) {
-        copy_points(cv.points.data() + inner_first * cv.components, cv.components,
-                    static_cast<std::uint64_t>(inner_last - inner_first + 1), out.points + pt);
+        const std::uint32_t bits =
+            copy_points(cv.points.data() + inner_first * cv.components, cv.components,
+                        static_cast<std::uint64_t>(inner_last - inner_first + 1), out.points + pt);
+        if (point_bits && inner_first == 0 && inner_last == n - 1) point_bits[lc] = bits;
         pt += static_cast<std::uint64_t>(inner_last - inner_first + 1);
         i = inner_last;
         continue;

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "core/evaluator_support.hpp"
 #include "vkinterp/error.hpp"
 
 namespace vkinterp {
@@ -30,15 +31,7 @@ const char* nan_or_inf(float v) {
 // every job, and this is its one pass over them.
 double checked_max_abs(const std::vector<float>& values, std::uint32_t components, std::uint64_t index,
                        const char* what) {
-  const auto magnitude = [](float v) { return std::bit_cast<std::uint32_t>(v) & 0x7fffffffu; };
-  std::uint32_t lanes[16] = {};
-  std::size_t i = 0;
-  for (; i + 16 <= values.size(); i += 16) {
-    for (std::size_t k = 0; k < 16; ++k) lanes[k] = std::max(lanes[k], magnitude(values[i + k]));
-  }
-  std::uint32_t largest = 0;
-  for (const std::uint32_t x : lanes) largest = std::max(largest, x);
-  for (; i < values.size(); ++i) largest = std::max(largest, magnitude(values[i]));
+  const std::uint32_t largest = detail::max_magnitude_bits(values.data(), values.size());
   if (largest < 0x7f800000u) return std::bit_cast<float>(largest);
   for (std::size_t j = 0; j < values.size(); ++j) {
     if (!std::isfinite(values[j])) {
@@ -126,6 +119,12 @@ end_condition effective_end(curve_type t, end_condition e) {
 }
 
 void validate(const curve& c, std::uint64_t index) {
+  detail::validate_curve(c, index, true);
+}
+
+namespace detail {
+
+void validate_curve(const curve& c, std::uint64_t index, bool values) {
   if (c.components < 1 || c.components > 4) {
     fail(index, fmt::format("points have {} components; 1 to 4 are supported", c.components));
   }
@@ -139,7 +138,7 @@ void validate(const curve& c, std::uint64_t index) {
     fail(index, fmt::format("has {} point{}; {} {} curve needs at least {}", n, n == 1 ? "" : "s",
                             c.closed ? "a closed" : "an open", to_string(c.type), needed));
   }
-  const double point_max = checked_max_abs(c.points, c.components, index, "point");
+  const double point_max = values ? checked_max_abs(c.points, c.components, index, "point") : 0;
   double tangent_max = 0, end_tangent_max = 0;
 
   const bool has_tangents = !c.tangents.empty();
@@ -149,7 +148,7 @@ void validate(const curve& c, std::uint64_t index) {
       fail(index, fmt::format("{} tangent{} for {} points", c.tangents.size() / c.components,
                               c.tangents.size() / c.components == 1 ? "" : "s", n));
     }
-    tangent_max = checked_max_abs(c.tangents, c.components, index, "tangent");
+    if (values) tangent_max = checked_max_abs(c.tangents, c.components, index, "tangent");
   } else if (has_tangents) {
     fail(index, fmt::format("tangents are given but type is {}", to_string(c.type)));
   }
@@ -187,12 +186,12 @@ void validate(const curve& c, std::uint64_t index) {
       fail(index, fmt::format("end_tangents must be 2 tangents of {} component{}", c.components,
                               c.components == 1 ? "" : "s"));
     }
-    end_tangent_max = checked_max_abs(c.end_tangents, c.components, index, "end tangent");
+    if (values) end_tangent_max = checked_max_abs(c.end_tangents, c.components, index, "end tangent");
   } else if (!c.end_tangents.empty()) {
     fail(index, "end_tangents are given but end is not \"tangents\"");
   }
 
-  check_magnitudes(c, index, point_max, tangent_max, end_tangent_max);
+  if (values) check_magnitudes(c, index, point_max, tangent_max, end_tangent_max);
 
   if (!c.at.empty() && c.arc_length_samples > 0) fail(index, "give \"at\" or \"arc_length_samples\", not both");
   if (c.at.empty() && c.arc_length_samples == 0 &&
@@ -207,6 +206,19 @@ void validate(const curve& c, std::uint64_t index) {
     }
   }
 }
+
+void check_values(const curve& c, std::uint64_t index, std::uint32_t point_bits) {
+  const double point_max = point_bits < 0x7f800000u ? std::bit_cast<float>(point_bits)
+                                                    : checked_max_abs(c.points, c.components, index, "point");
+  const double tangent_max =
+      c.type == curve_type::hermite ? checked_max_abs(c.tangents, c.components, index, "tangent") : 0;
+  const double end_tangent_max = effective_end(c.type, c.end) == end_condition::tangents
+                                     ? checked_max_abs(c.end_tangents, c.components, index, "end tangent")
+                                     : 0;
+  check_magnitudes(c, index, point_max, tangent_max, end_tangent_max);
+}
+
+}  // namespace detail
 
 std::string_view to_string(curve_type t) noexcept {
   return type_names[static_cast<int>(t)];

@@ -129,16 +129,22 @@ detail::prepared_inputs evaluator::checked_prepare(const batch& b, const eval_op
   return prepare(b, options);
 }
 
-void evaluator::evaluate(const batch& b, const eval_options& options, sample_sink& sink) {
-  check_options(options);
+bool evaluator::validate_for_run(const batch& b) {
   validate(b);
-  run_validated(b, options, sink);
+  return false;
 }
 
-void evaluator::run_validated(const batch& b, const eval_options& options, sample_sink& sink) {
+void evaluator::evaluate(const batch& b, const eval_options& options, sample_sink& sink) {
+  check_options(options);
+  const bool unchecked = validate_for_run(b);
+  run_validated(b, options, sink, unchecked);
+}
+
+void evaluator::run_validated(const batch& b, const eval_options& options, sample_sink& sink, bool values_unchecked) {
   const auto start = std::chrono::steady_clock::now();
   stats_ = {};
-  const detail::prepared_inputs prepared = prepare(b, options);
+  detail::prepared_inputs prepared = prepare(b, options);
+  prepared.values_unchecked = values_unchecked;
   run(b, prepared, options, sink);
   stats_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   stats_.samples = batch_layout(b).total_samples();
@@ -146,10 +152,10 @@ void evaluator::run_validated(const batch& b, const eval_options& options, sampl
 
 samples evaluator::evaluate(const batch& b, const eval_options& options) {
   check_options(options);
-  validate(b);
+  const bool unchecked = validate_for_run(b);
   samples out;
   samples_sink sink(out, batch_layout(b).total_samples(), options.derivatives);
-  run_validated(b, options, sink);
+  run_validated(b, options, sink, unchecked);
   return out;
 }
 

@@ -424,6 +424,21 @@ class gpu_evaluator final : public gpu_engine {
   }
 
  protected:
+  // Packing reads every point, so the structure is checked first and the values (finite, not
+  // too large) as the first chunk is packed: validation's own pass over the points, 1 ms for a
+  // million segments on this project's machine, goes. Natural and arc-length curves are prepared
+  // from their points before anything is packed, so batches with them are checked whole first.
+  bool validate_for_run(const batch& b) override {
+    for (const curve& c : b.curves) {
+      if (c.type == curve_type::natural || c.arc_length_samples > 0) {
+        validate(b);
+        return false;
+      }
+    }
+    detail::validate_structure(b);
+    return true;
+  }
+
   void run(const batch& b, const detail::prepared_inputs& prepared, const eval_options& options,
            sample_sink& sink) override {
     std::lock_guard lock(mutex_);
@@ -588,7 +603,17 @@ class gpu_evaluator final : public gpu_engine {
     // imported or submitted). Then write into the caller's arrays when it offers them and the
     // device can import them; the guard, declared after the imports, waits for the device
     // before they are released.
-    std::vector<run_plan> plans = plan_runs(b, options);
+    std::vector<run_plan> plans;
+    try {
+      plans = plan_runs(b, options);
+    } catch (const input_error&) {
+      if (prepared.values_unchecked) detail::check_values(b, {});  // a bad value is named first
+      throw;
+    }
+    // Each curve's largest point magnitude, where packing copied all its points, until the
+    // values are checked before the first submission (prepared.values_unchecked).
+    bool unchecked = prepared.values_unchecked;
+    std::vector<std::uint32_t> point_bits(unchecked ? b.curves.size() : 0, ~0u);
     std::array<host_column, 3> columns;
     const bool direct =
         import_destination(sink.destination(layout.total_samples()), layout.total_samples(), d, columns);
@@ -621,7 +646,11 @@ class gpu_evaluator final : public gpu_engine {
                                 static_cast<glm::vec4*>(s.buffers[b_points].storage.mapped),
                                 static_cast<glm::vec4*>(s.buffers[b_point_data].storage.mapped),
                                 static_cast<glm::vec4*>(s.buffers[b_params].storage.mapped)},
-                               group_size(r, blocks, c));
+                               group_size(r, blocks, c), unchecked ? point_bits.data() + c.first_curve : nullptr);
+        if (unchecked) {
+          detail::check_values(b, point_bits);  // the other curves' points are read now
+          unchecked = false;
+        }
         flush_inputs(s);
         s.work = c;
         s.derivatives = d;

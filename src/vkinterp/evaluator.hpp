@@ -79,10 +79,15 @@ class evaluator {
   // Checks `options` and `b` and prepares them as evaluate() does, for a back end's own entry
   // points (submit).
   detail::prepared_inputs checked_prepare(const batch& b, const eval_options& options);
+  // Validates `b` for evaluate(): validate(b) here. A back end that reads every point while
+  // packing may check only the structure (detail::validate_structure) and return true; run() then
+  // gets prepared.values_unchecked and must call detail::check_values before it submits or
+  // delivers anything, so that a bad batch still fails with validate(b)'s error and nothing done.
+  virtual bool validate_for_run(const batch& b);
   eval_stats stats_;
 
  private:
-  void run_validated(const batch& b, const eval_options& options, sample_sink& sink);
+  void run_validated(const batch& b, const eval_options& options, sample_sink& sink, bool values_unchecked);
   detail::prepared_inputs prepare(const batch& b, const eval_options& options);
   std::vector<detail::arc_table> arc_tables(const batch& b, const std::vector<std::size_t>& which,
                                             const std::vector<std::vector<float>>& natural_tangents,

@@ -7,9 +7,13 @@
 #include <sanitizer/lsan_interface.h>
 #endif
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
+#include <limits>
+#include <string>
 
 #include "gpu/context_state.hpp"
 #include "support/gpu_fixture.hpp"
@@ -136,6 +140,96 @@ TEST_F(Engine, InvalidInputIsRejectedBeforeAnyWork) {
   bad.derivatives = 3;
   EXPECT_THROW(e->evaluate(random_batch(321, {.curves = 2}), bad, sink), input_error);
   EXPECT_THROW(e->evaluate(batch{}, {}, sink), input_error);
+}
+
+// The GPU engine checks the values of points, tangents and end tangents while it packs them
+// (validate_for_run). Every fault must still fail with validate(b)'s message, the first bad
+// curve's, before anything is delivered or written into the caller's arrays: in one chunk, in
+// chunks of five segments, and next to faults of other kinds in earlier or later curves.
+TEST_F(Engine, ValuesCheckedWhilePackingFailAsValidationDoes) {
+  auto e = gpu();
+  constexpr float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  auto first_of = [](const batch& b, curve_type t) {
+    for (std::size_t i = 0; i < b.curves.size(); ++i) {
+      if (b.curves[i].type == t) return i;
+    }
+    return b.curves.size();
+  };
+  struct fault {
+    const char* what;
+    std::function<void(batch&)> make;
+  };
+  const fault faults[] = {
+      {"a NaN point", [](batch& b) { b.curves[7].points[4] = nan; }},
+      {"an infinite point of a closed curve",
+       [](batch& b) {
+         b.curves[3].closed = true;
+         b.curves[3].end = end_condition::automatic;
+         b.curves[3].end_tangents.clear();
+         b.curves[3].points[1] = -inf;
+       }},
+      {"points large enough to overflow", [](batch& b) { b.curves[9].points[2] = 1e37f; }},
+      {"a NaN tangent",
+       [&](batch& b) {
+         const std::size_t h = first_of(b, curve_type::hermite);
+         ASSERT_LT(h, b.curves.size());
+         b.curves[h].tangents.back() = nan;
+       }},
+      {"a NaN end tangent",
+       [&](batch& b) {
+         const std::size_t k = first_of(b, curve_type::cardinal);
+         ASSERT_LT(k, b.curves.size());
+         b.curves[k].closed = false;
+         b.curves[k].end = end_condition::tangents;
+         b.curves[k].end_tangents.assign(2 * b.curves[k].components, 1.0f);
+         b.curves[k].end_tangents[1] = nan;
+       }},
+      {"a NaN point after a curve with a bad sample count",
+       [](batch& b) {
+         b.curves[8].points[0] = nan;
+         b.curves[2].samples_per_segment = 0;
+       }},
+      {"a NaN point before a curve with a bad sample count",
+       [](batch& b) {
+         b.curves[1].points[2] = nan;
+         b.curves[6].samples_per_segment = 0;
+       }},
+  };
+  for (const fault& f : faults) {
+    for (std::uint64_t chunk : {0ull, 5ull}) {
+      batch b = random_batch(322, {.curves = 12, .min_points = 4, .max_points = 30, .samples_per_segment = 3});
+      f.make(b);
+      std::string expected;
+      try {
+        validate(b);
+      } catch (const input_error& err) {
+        expected = err.what();
+      }
+      ASSERT_FALSE(expected.empty()) << f.what;
+      // A sink that offers its arrays, filled with a value no evaluation writes.
+      struct offered final : sample_sink {
+        std::vector<glm::vec4> rows;
+        std::size_t calls = 0;
+        sample_destination destination(std::uint64_t n) override {
+          rows.assign(n, glm::vec4(-7.25f));
+          return {rows.data(), nullptr, nullptr};
+        }
+        void consume(std::uint64_t, std::uint64_t, const sample_columns&) override { ++calls; }
+      } sink;
+      eval_options o;
+      o.max_chunk_segments = chunk;
+      try {
+        e->evaluate(b, o, sink);
+        ADD_FAILURE() << f.what << ": accepted";
+      } catch (const input_error& err) {
+        EXPECT_EQ(std::string(err.what()), expected) << f.what << ", chunks of " << chunk;
+      }
+      EXPECT_EQ(sink.calls, 0u) << f.what;
+      EXPECT_TRUE(
+          std::all_of(sink.rows.begin(), sink.rows.end(), [](const glm::vec4& v) { return v == glm::vec4(-7.25f); }))
+          << f.what << ": the caller's rows were written";
+    }
+  }
 }
 
 TEST_F(Engine, CancellationStopsBetweenChunksAndLeavesTheEvaluatorUsable) {
