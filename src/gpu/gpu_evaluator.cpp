@@ -663,6 +663,7 @@ class gpu_evaluator final : public gpu_engine {
         ++stats_.chunks;
       }
     }
+    if (unchecked) detail::check_values(b, point_bits);  // no chunk was packed
     // Deliver what is still in flight, oldest first.
     std::array<slot*, 2> order{&slots_[0], &slots_[1]};
     std::sort(order.begin(), order.end(), [](slot* x, slot* y) { return x->sequence < y->sequence; });
