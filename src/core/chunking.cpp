@@ -266,7 +266,9 @@ grouped_span grouped(std::uint64_t ib, std::uint64_t ie, std::uint64_t segments,
   return {gb, ge > gb ? (ge - gb) / group : 0};
 }
 
-void copy_block(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
+}  // namespace
+
+void copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
   switch (components) {
     case 1:
       for (std::uint64_t i = 0; i < count; ++i) to[i] = glm::vec4(from[i], 0.0f, 0.0f, 0.0f);
@@ -283,15 +285,13 @@ void copy_block(const float* from, std::uint32_t components, std::uint64_t count
   }
 }
 
-}  // namespace
-
-std::uint32_t copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
+std::uint32_t copy_points_checked(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
   // Blocks small enough that the scan reads what the copy just brought into the cache.
   constexpr std::uint64_t block = 1024;
   std::uint32_t largest = 0;
   for (std::uint64_t at = 0; at < count; at += block) {
     const std::uint64_t n = std::min(block, count - at);
-    copy_block(from + at * components, components, n, to + at);
+    copy_points(from + at * components, components, n, to + at);
     largest = std::max(largest, max_magnitude_bits(from + at * components, n * components));
   }
   return largest;
@@ -418,11 +418,15 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
     if (point_bits) point_bits[lc] = ~0u;
     for (std::int64_t i = first; i <= last; ++i) {
       if (i == inner_first) {
-        const std::uint32_t bits =
-            copy_points(cv.points.data() + inner_first * cv.components, cv.components,
-                        static_cast<std::uint64_t>(inner_last - inner_first + 1), out.points + pt);
-        if (point_bits && inner_first == 0 && inner_last == n - 1) point_bits[lc] = bits;
-        pt += static_cast<std::uint64_t>(inner_last - inner_first + 1);
+        const float* from = cv.points.data() + inner_first * cv.components;
+        const auto inner = static_cast<std::uint64_t>(inner_last - inner_first + 1);
+        if (!point_bits) {
+          copy_points(from, cv.components, inner, out.points + pt);
+        } else {
+          const std::uint32_t bits = copy_points_checked(from, cv.components, inner, out.points + pt);
+          if (inner_first == 0 && inner_last == n - 1) point_bits[lc] = bits;
+        }
+        pt += inner;
         i = inner_last;
         continue;
       }

@@ -190,14 +190,15 @@ void explicit_row_parameters(const batch& b, const prepared_inputs& prepared, co
 
 // `count` points of `components` floats into vec4s, zero-padded; and back (the first
 // `components` of each vec4).
-// copy_points returns the largest magnitude of the values it copied, as max_magnitude_bits.
-std::uint32_t copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to);
+void copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to);
+// copy_points, returning the largest magnitude of the values it copied (max_magnitude_bits).
+std::uint32_t copy_points_checked(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to);
 void copy_components(const glm::vec4* from, std::uint32_t components, std::uint64_t count, float* to);
 
 // Writes chunk `c` of run `r` into the packed arrays, with group records of `group` segments
 // where `group` is not 0 (S samples per segment only; explicit runs never group). The table
 // needs at most c.entries elements either way. With `point_bits`, point_bits[lc] is the largest
-// magnitude of chunk curve lc's points (max_magnitude_bits) where the chunk copied every one
+// magnitude of chunk curve lc's points (copy_points_checked) where the chunk copied every one
 // of them, ~0u where it did not (a window of the curve, or a closed curve).
 kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const run& r, const chunk& c,
                          const packed_chunk& out, std::uint32_t group = 0, std::uint32_t* point_bits = nullptr);

@@ -293,6 +293,17 @@ std::uint32_t variant_of(kernel_id k, const detail::kernel_ranges& ranges, bool 
   }
 }
 
+// Kernel k's dispatches in a chunk, its entries then its group records: f(begin, count, grouped)
+// for each that is not empty.
+template <class F>
+void for_each_section(const detail::kernel_ranges& ranges, std::size_t k, F&& f) {
+  for (const bool grouped : {false, true}) {
+    const std::uint32_t begin = grouped ? ranges.group_begin[k] : ranges.begin[k];
+    const std::uint32_t count = (grouped ? ranges.group_end[k] : ranges.end[k]) - begin;
+    if (count != 0) f(begin, count, grouped);
+  }
+}
+
 struct gpu_buffer {
   detail::mapped_buffer storage;
   detail::unique_buffer_view view;  // destroyed first
@@ -804,10 +815,9 @@ class gpu_evaluator final : public gpu_engine {
     const std::uint32_t mode = r.explicit_samples() ? 1 : 0;
     for (std::size_t k = 0; k < detail::kernel_count; ++k) {
       const auto id = static_cast<kernel_id>(k);
-      if (ranges.end[k] != ranges.begin[k]) get_pipeline(shader_for(id), spec_S, d, mode, variant_of(id, ranges));
-      if (ranges.group_end[k] != ranges.group_begin[k]) {
-        get_pipeline(shader_for(id), spec_S, d, mode, variant_of(id, ranges, true));
-      }
+      for_each_section(ranges, k, [&](std::uint32_t, std::uint32_t, bool grouped) {
+        get_pipeline(shader_for(id), spec_S, d, mode, variant_of(id, ranges, grouped));
+      });
     }
   }
 
@@ -952,10 +962,7 @@ class gpu_evaluator final : public gpu_engine {
     const std::uint32_t mode = r.explicit_samples() ? 1 : 0;
     for (std::size_t k = 0; k < detail::kernel_count; ++k) {
       const auto id = static_cast<kernel_id>(k);
-      for (const bool grouped : {false, true}) {
-        const std::uint32_t begin = grouped ? ranges.group_begin[k] : ranges.begin[k];
-        const std::uint32_t count = (grouped ? ranges.group_end[k] : ranges.end[k]) - begin;
-        if (count == 0) continue;
+      for_each_section(ranges, k, [&](std::uint32_t begin, std::uint32_t count, bool grouped) {
         const std::uint32_t section[5] = {begin, count, row_base[0], row_base[1], row_base[2]};
         vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
                               get_pipeline(shader_for(id), spec_S, d, mode, variant_of(id, ranges, grouped)));
@@ -964,7 +971,7 @@ class gpu_evaluator final : public gpu_engine {
         const std::uint64_t invocations = std::uint64_t{count} * blocks;
         vk_.vkCmdDispatch(
             cmd, grouped ? count : static_cast<std::uint32_t>((invocations + local_size_ - 1) / local_size_), 1, 1);
-      }
+      });
     }
   }
 
