@@ -158,23 +158,27 @@ TEST_F(Engine, ValuesCheckedWhilePackingFailAsValidationDoes) {
   struct fault {
     const char* what;
     std::function<void(batch&)> make;
+    const char* datum;  // what the message must name, written here independently of validate()
   };
   const fault faults[] = {
-      {"a NaN point", [](batch& b) { b.curves[7].points[4] = nan; }},
+      {"a NaN point", [](batch& b) { b.curves[7].points[4] = nan; }, "curve 7, point "},
       {"an infinite point of a closed curve",
        [](batch& b) {
          b.curves[3].closed = true;
          b.curves[3].end = end_condition::automatic;
          b.curves[3].end_tangents.clear();
          b.curves[3].points[1] = -inf;
-       }},
-      {"points large enough to overflow", [](batch& b) { b.curves[9].points[2] = 1e37f; }},
+       },
+       "curve 3, point "},
+      {"points large enough to overflow", [](batch& b) { b.curves[9].points[2] = 1e37f; },
+       "curve 9: its coordinates (up to 1e+37)"},
       {"a NaN tangent",
        [&](batch& b) {
          const std::size_t h = first_of(b, curve_type::hermite);
          ASSERT_LT(h, b.curves.size());
          b.curves[h].tangents.back() = nan;
-       }},
+       },
+       ", tangent "},
       {"a NaN end tangent",
        [&](batch& b) {
          const std::size_t k = first_of(b, curve_type::cardinal);
@@ -183,17 +187,20 @@ TEST_F(Engine, ValuesCheckedWhilePackingFailAsValidationDoes) {
          b.curves[k].end = end_condition::tangents;
          b.curves[k].end_tangents.assign(2 * b.curves[k].components, 1.0f);
          b.curves[k].end_tangents[1] = nan;
-       }},
+       },
+       ", end tangent 0: coordinate "},
       {"a NaN point after a curve with a bad sample count",
        [](batch& b) {
          b.curves[8].points[0] = nan;
          b.curves[2].samples_per_segment = 0;
-       }},
+       },
+       "curve 2: samples_per_segment 0"},
       {"a NaN point before a curve with a bad sample count",
        [](batch& b) {
          b.curves[1].points[2] = nan;
          b.curves[6].samples_per_segment = 0;
-       }},
+       },
+       "curve 1, point "},
   };
   for (const fault& f : faults) {
     for (std::uint64_t chunk : {0ull, 5ull}) {
@@ -205,7 +212,7 @@ TEST_F(Engine, ValuesCheckedWhilePackingFailAsValidationDoes) {
       } catch (const input_error& err) {
         expected = err.what();
       }
-      ASSERT_FALSE(expected.empty()) << f.what;
+      ASSERT_NE(expected.find(f.datum), std::string::npos) << f.what << ": " << expected;
       // A sink that offers its arrays, filled with a value no evaluation writes.
       struct offered final : sample_sink {
         std::vector<glm::vec4> rows;
