@@ -7,6 +7,10 @@
 #include <limits>
 #include <utility>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <fmt/format.h>
 
 #include "core/evaluator_support.hpp"
@@ -268,6 +272,78 @@ grouped_span grouped(std::uint64_t ib, std::uint64_t ie, std::uint64_t segments,
 
 }  // namespace
 
+// The copies and scans below run over every point of a job (the GPU path copies and scans in
+// one pass while packing; validate() scans), so they are written for SSE2, the x86-64 baseline,
+// with plain loops elsewhere. With the sign bit cleared no value reaches 2^31, so a signed
+// maximum (pcmpgtd) orders the bits as an unsigned one would.
+namespace {
+
+std::uint32_t magnitude_bits(float v) {
+  return std::bit_cast<std::uint32_t>(v) & 0x7fffffffu;
+}
+
+#if defined(__SSE2__)
+__m128i max_epi32(__m128i a, __m128i b) {
+  const __m128i greater = _mm_cmpgt_epi32(b, a);
+  return _mm_or_si128(_mm_and_si128(greater, b), _mm_andnot_si128(greater, a));
+}
+__m128i magnitudes(__m128 v) {
+  return _mm_and_si128(_mm_castps_si128(v), _mm_set1_epi32(0x7fffffff));
+}
+std::uint32_t largest_lane(__m128i v) {
+  alignas(16) std::int32_t lanes[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(lanes), v);
+  return static_cast<std::uint32_t>(std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3])));
+}
+
+// Three-float points into vec4 rows, four points (three loads) at a time, and with `Scan` the
+// largest magnitude of the values loaded. Returns the points done (a multiple of four).
+template <bool Scan>
+std::uint64_t copy_xyz(const float* from, std::uint64_t count, glm::vec4* to, std::uint32_t& largest) {
+  const __m128 keep_xyz = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+  __m128i m0 = _mm_setzero_si128(), m1 = m0, m2 = m0;  // three chains, not one long one
+  std::uint64_t i = 0;
+  for (; i + 4 <= count; i += 4) {
+    const float* f = from + 3 * i;
+    const __m128 a = _mm_loadu_ps(f);                                 // x0 y0 z0 x1
+    const __m128 b = _mm_loadu_ps(f + 4);                             // y1 z1 x2 y2
+    const __m128 c = _mm_loadu_ps(f + 8);                             // z2 x3 y3 z3
+    const __m128 x1 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 3, 3));  // x1 x1 y1 z1
+    float* t = &to[i].x;
+    _mm_storeu_ps(t, _mm_and_ps(a, keep_xyz));
+    _mm_storeu_ps(t + 4, _mm_and_ps(_mm_shuffle_ps(x1, x1, _MM_SHUFFLE(0, 3, 2, 0)), keep_xyz));
+    _mm_storeu_ps(t + 8, _mm_and_ps(_mm_shuffle_ps(b, c, _MM_SHUFFLE(0, 0, 3, 2)), keep_xyz));
+    _mm_storeu_ps(t + 12, _mm_and_ps(_mm_shuffle_ps(c, c, _MM_SHUFFLE(0, 3, 2, 1)), keep_xyz));
+    if constexpr (Scan) {
+      m0 = max_epi32(m0, magnitudes(a));
+      m1 = max_epi32(m1, magnitudes(b));
+      m2 = max_epi32(m2, magnitudes(c));
+    }
+  }
+  if constexpr (Scan) largest = std::max(largest, largest_lane(max_epi32(max_epi32(m0, m1), m2)));
+  return i;
+}
+#endif
+
+}  // namespace
+
+std::uint32_t max_magnitude_bits(const float* v, std::uint64_t count) {
+  std::uint32_t largest = 0;
+  std::uint64_t i = 0;
+#if defined(__SSE2__)
+  __m128i m0 = _mm_setzero_si128(), m1 = m0, m2 = m0, m3 = m0;
+  for (; i + 16 <= count; i += 16) {
+    m0 = max_epi32(m0, magnitudes(_mm_loadu_ps(v + i)));
+    m1 = max_epi32(m1, magnitudes(_mm_loadu_ps(v + i + 4)));
+    m2 = max_epi32(m2, magnitudes(_mm_loadu_ps(v + i + 8)));
+    m3 = max_epi32(m3, magnitudes(_mm_loadu_ps(v + i + 12)));
+  }
+  largest = largest_lane(max_epi32(max_epi32(m0, m1), max_epi32(m2, m3)));
+#endif
+  for (; i < count; ++i) largest = std::max(largest, magnitude_bits(v[i]));
+  return largest;
+}
+
 void copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
   switch (components) {
     case 1:
@@ -276,9 +352,15 @@ void copy_points(const float* from, std::uint32_t components, std::uint64_t coun
     case 2:
       for (std::uint64_t i = 0; i < count; ++i) to[i] = glm::vec4(from[2 * i], from[2 * i + 1], 0.0f, 0.0f);
       break;
-    case 3:
-      for (std::uint64_t i = 0; i < count; ++i) to[i] = glm::vec4(from[3 * i], from[3 * i + 1], from[3 * i + 2], 0.0f);
+    case 3: {
+      std::uint64_t i = 0;
+#if defined(__SSE2__)
+      std::uint32_t unused = 0;
+      i = copy_xyz<false>(from, count, to, unused);
+#endif
+      for (; i < count; ++i) to[i] = glm::vec4(from[3 * i], from[3 * i + 1], from[3 * i + 2], 0.0f);
       break;
+    }
     default:
       std::memcpy(to, from, count * sizeof(glm::vec4));
       break;
@@ -286,6 +368,19 @@ void copy_points(const float* from, std::uint32_t components, std::uint64_t coun
 }
 
 std::uint32_t copy_points_checked(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
+#if defined(__SSE2__)
+  if (components == 3) {
+    // One pass: the scan takes the values the copy loaded.
+    std::uint32_t largest = 0;
+    std::uint64_t i = copy_xyz<true>(from, count, to, largest);
+    for (; i < count; ++i) {
+      to[i] = glm::vec4(from[3 * i], from[3 * i + 1], from[3 * i + 2], 0.0f);
+      largest = std::max(
+          {largest, magnitude_bits(from[3 * i]), magnitude_bits(from[3 * i + 1]), magnitude_bits(from[3 * i + 2])});
+    }
+    return largest;
+  }
+#endif
   // Blocks small enough that the scan reads what the copy just brought into the cache.
   constexpr std::uint64_t block = 1024;
   std::uint32_t largest = 0;

@@ -26,8 +26,8 @@ const char* nan_or_inf(float v) {
 
 // The largest |x| of `values` (exact), once every value is known to be finite; otherwise an
 // input_error naming the first that is not. One pass of integer maxima over the bits with the
-// sign cleared, in blocks of sixteen that the compiler vectorizes: finite floats order like those
-// bits, and NaN and the infinities lie at or above 0x7f800000. validate() reads every point of
+// sign cleared (detail::max_magnitude_bits): finite floats order like those bits, and NaN and
+// the infinities lie at or above 0x7f800000. validate() reads every point of
 // every job, and this is its one pass over them (the GPU path's evaluate() has the points'
 // magnitudes from packing instead: detail::check_values).
 double checked_max_abs(const std::vector<float>& values, std::uint32_t components, std::uint64_t index,

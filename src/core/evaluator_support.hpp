@@ -24,21 +24,8 @@ void validate_structure(const batch& b);
 void check_values(const batch& b, const std::vector<std::uint32_t>& point_bits);
 
 // The largest |x| of `count` floats as bits with the sign cleared: finite floats order like those
-// bits, and NaN and the infinities lie at or above 0x7f800000. In blocks of sixteen lanes that
-// the compiler vectorizes.
-inline std::uint32_t max_magnitude_bits(const float* v, std::uint64_t count) {
-  std::uint32_t lanes[16] = {};
-  std::uint64_t i = 0;
-  for (; i + 16 <= count; i += 16) {
-    for (std::size_t k = 0; k < 16; ++k) {
-      lanes[k] = std::max(lanes[k], std::bit_cast<std::uint32_t>(v[i + k]) & 0x7fffffffu);
-    }
-  }
-  std::uint32_t largest = 0;
-  for (const std::uint32_t x : lanes) largest = std::max(largest, x);
-  for (; i < count; ++i) largest = std::max(largest, std::bit_cast<std::uint32_t>(v[i]) & 0x7fffffffu);
-  return largest;
-}
+// bits, and NaN and the infinities lie at or above 0x7f800000 (core/chunking.cpp).
+std::uint32_t max_magnitude_bits(const float* v, std::uint64_t count);
 
 inline void throw_if_cancelled(const eval_options& options) {
   if (options.cancel && options.cancel->load(std::memory_order_relaxed)) throw cancelled_error();

@@ -2,9 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
 
 #include "core/chunking.hpp"
+#include "core/evaluator_support.hpp"
 #include "support/random_batch.hpp"
 #include "support/recording_sink.hpp"
 #include "vkinterp/evaluator.hpp"
@@ -180,6 +185,54 @@ TEST(Chunking, TheCpuReferenceGivesTheSameBitsForAnyChunkSize) {
     EXPECT_EQ(std::memcmp(sink.out.position.data(), whole.position.data(), whole.position.size() * 16), 0);
     EXPECT_EQ(std::memcmp(sink.out.derivative.data(), whole.derivative.data(), whole.derivative.size() * 16), 0);
     EXPECT_GT(cpu->last_stats().chunks, 1u);
+  }
+}
+
+// The point copies and magnitude scans run in SIMD blocks with a scalar tail: every length from
+// 0 to 41 (blocks of four points and of sixteen floats, and every remainder), for 1 to 4
+// components, with the largest magnitude, a negative zero, an infinity or a NaN in each position
+// in turn. The expected values are the plain definitions, one element at a time.
+TEST(Chunking, PointCopiesAndScansMatchTheirDefinitionAtEveryLengthAndPosition) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> coord(-4.0f, 4.0f);
+  const float specials[] = {-1e30f,
+                            -0.0f,
+                            std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(),
+                            std::numeric_limits<float>::quiet_NaN(),
+                            std::numeric_limits<float>::denorm_min()};
+  const auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v) & 0x7fffffffu; };
+  for (std::uint32_t components = 1; components <= 4; ++components) {
+    for (std::uint64_t count = 0; count <= 41; ++count) {
+      std::vector<float> values(count * components);
+      for (float& v : values) v = coord(rng);
+      // No special value, then each special at each position.
+      for (std::size_t at = 0; at <= values.size(); ++at) {
+        for (const float special : specials) {
+          std::vector<float> v = values;
+          if (at < v.size()) v[at] = special;
+          std::uint32_t expected = 0;
+          for (const float x : v) expected = std::max(expected, bits(x));
+          ASSERT_EQ(detail::max_magnitude_bits(v.data(), v.size()), expected) << count << " values, " << at;
+          std::vector<glm::vec4> copied(count + 1, glm::vec4(7.0f)), checked(count + 1, glm::vec4(7.0f));
+          detail::copy_points(v.data(), components, count, copied.data());
+          ASSERT_EQ(detail::copy_points_checked(v.data(), components, count, checked.data()), expected)
+              << components << " components, " << count << " points, value " << at;
+          for (std::uint64_t i = 0; i < count; ++i) {
+            for (std::uint32_t k = 0; k < 4; ++k) {
+              const float want = k < components ? v[i * components + k] : 0.0f;
+              ASSERT_EQ(std::bit_cast<std::uint32_t>(copied[i][k]), std::bit_cast<std::uint32_t>(want))
+                  << components << " components, point " << i << " of " << count << ", component " << k;
+              ASSERT_EQ(std::bit_cast<std::uint32_t>(checked[i][k]), std::bit_cast<std::uint32_t>(want))
+                  << components << " components, point " << i << " of " << count << ", component " << k;
+            }
+          }
+          EXPECT_EQ(copied[count], glm::vec4(7.0f)) << "wrote past the end";
+          EXPECT_EQ(checked[count], glm::vec4(7.0f)) << "wrote past the end";
+          if (at == v.size()) break;  // no special placed: once is enough
+        }
+      }
+    }
   }
 }
 
