@@ -362,7 +362,8 @@ void copy_points(const float* from, std::uint32_t components, std::uint64_t coun
       break;
     }
     default:
-      std::memcpy(to, from, count * sizeof(glm::vec4));
+      // memcpy's pointers may not be null even for no bytes, and an empty vector's data() may be.
+      if (count > 0) std::memcpy(to, from, count * sizeof(glm::vec4));
       break;
   }
 }
@@ -405,7 +406,8 @@ void copy_components(const glm::vec4* from, std::uint32_t components, std::uint6
         to[3 * i] = from[i].x, to[3 * i + 1] = from[i].y, to[3 * i + 2] = from[i].z;
       break;
     default:
-      std::memcpy(to, from, count * sizeof(glm::vec4));
+      // memcpy's pointers may not be null even for no bytes, and an empty vector's data() may be.
+      if (count > 0) std::memcpy(to, from, count * sizeof(glm::vec4));
       break;
   }
 }
