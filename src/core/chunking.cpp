@@ -369,23 +369,16 @@ void copy_points(const float* from, std::uint32_t components, std::uint64_t coun
 }
 
 std::uint32_t copy_points_checked(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
-#if defined(__SSE2__)
-  if (components == 3) {
-    // One pass: the scan takes the values the copy loaded.
-    std::uint32_t largest = 0;
-    std::uint64_t i = copy_xyz<true>(from, count, to, largest);
-    for (; i < count; ++i) {
-      to[i] = glm::vec4(from[3 * i], from[3 * i + 1], from[3 * i + 2], 0.0f);
-      largest = std::max(
-          {largest, magnitude_bits(from[3 * i]), magnitude_bits(from[3 * i + 1]), magnitude_bits(from[3 * i + 2])});
-    }
-    return largest;
-  }
-#endif
-  // Blocks small enough that the scan reads what the copy just brought into the cache.
-  constexpr std::uint64_t block = 1024;
   std::uint32_t largest = 0;
-  for (std::uint64_t at = 0; at < count; at += block) {
+  std::uint64_t done = 0;
+#if defined(__SSE2__)
+  // One pass: the scan takes the values the copy loaded.
+  if (components == 3) done = copy_xyz<true>(from, count, to, largest);
+#endif
+  // The rest in blocks small enough that the scan reads what the copy just brought into the
+  // cache.
+  constexpr std::uint64_t block = 1024;
+  for (std::uint64_t at = done; at < count; at += block) {
     const std::uint64_t n = std::min(block, count - at);
     copy_points(from + at * components, components, n, to + at);
     largest = std::max(largest, max_magnitude_bits(from + at * components, n * components));

@@ -1,9 +1,6 @@
 #pragma once
 // Helpers shared by the back ends.
 
-#include <algorithm>
-#include <bit>
-#include <cstddef>
 #include <cstdint>
 #include <vector>
 
