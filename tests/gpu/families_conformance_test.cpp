@@ -142,6 +142,13 @@ TEST_F(MixedGpu, GroupRecordsGiveTheBitsOfOneEntryPerSegment) {
     EXPECT_EQ(std::memcmp(grouped.second.data(), single.second.data(), grouped.second.size() * 16), 0) << S;
     o.max_chunk_segments = 0;
     EXPECT_LE(compare(b, cpu->evaluate(b, o), grouped).max_ulps, gpu_ulp_budget) << S;
+    if (S == 8) {
+      // Positions only: the records' build the benchmarks run, a pipeline of its own.
+      o.derivatives = 0;
+      const samples grouped0 = e->evaluate(b, o);
+      ASSERT_EQ(grouped0.position.size(), grouped.position.size());
+      EXPECT_EQ(std::memcmp(grouped0.position.data(), single.position.data(), grouped0.position.size() * 16), 0);
+    }
   }
 }
 
