@@ -36,8 +36,7 @@ batch mixed_batch(std::uint32_t seed, std::size_t curves = 40) {
   return random_batch(seed, shape);
 }
 
-// The CPU reference computes the same operations in the same order (docs/PRECISION.md): every
-// value agrees exactly, up to the sign of a zero.
+// Every value of `got` equals the one of `want`, up to the sign of a zero.
 void expect_same(const samples& got, const samples& want, int derivatives) {
   ASSERT_EQ(got.position.size(), want.position.size());
   auto same = [](const std::vector<glm::vec4>& a, const std::vector<glm::vec4>& b, const char* what) {
@@ -51,11 +50,18 @@ void expect_same(const samples& got, const samples& want, int derivatives) {
   if (derivatives >= 2) same(got.second, want.second, "d2/du2");
 }
 
+// What a job gives through a submitted ticket, staging or the caller's command buffer: the bits
+// the same engine's evaluate() gives (the same kernels on the same inputs, on any device), and
+// within gpu_ulp_budget of the CPU reference (docs/PRECISION.md; on lavapipe bit-identical).
+void expect_reference(gpu_engine& engine, const batch& b, const eval_options& o, const samples& got) {
+  expect_same(got, engine.evaluate(b, o), o.derivatives);
+  expect_agrees_with_cpu(b, o, got);
+}
+
 class Submit : public gpu_test {};
 
 TEST_F(Submit, ATicketGivesWhatTheCpuReferenceGives) {
   auto engine = make_gpu_evaluator(ctx_);
-  auto cpu = make_cpu_evaluator();
   for (int d = 0; d <= 2; ++d) {
     SCOPED_TRACE("derivatives " + std::to_string(d));
     eval_options o;
@@ -64,16 +70,19 @@ TEST_F(Submit, ATicketGivesWhatTheCpuReferenceGives) {
     ticket t = engine->submit(b, o);
     ASSERT_TRUE(t.valid());
     EXPECT_EQ(t.wait(std::chrono::seconds(60)), wait_status::ready);
-    expect_same(t.get(), cpu->evaluate(b, o), d);
+    expect_reference(*engine, b, o, t.get());
     EXPECT_FALSE(t.valid());
   }
-  EXPECT_TRUE(engine->uses_timeline()) << "lavapipe has timeline semaphores";
-  EXPECT_FALSE(engine->uses_staging()) << "lavapipe's memory is host-visible";
+  // Timeline semaphores wherever the device has them; staging only where the device has
+  // device-local memory and none of it is host-visible (a discrete GPU without mappable video
+  // memory), read from the device here rather than from the engine.
+  const device_memory_facts facts = memory_facts(*ctx_);
+  EXPECT_EQ(engine->uses_timeline(), facts.timeline_semaphores);
+  EXPECT_EQ(engine->uses_staging(), facts.device_local && !facts.host_visible_device_local);
 }
 
 TEST_F(Submit, SeveralJobsInFlightComeBackInAnyOrder) {
   auto engine = make_gpu_evaluator(ctx_);
-  auto cpu = make_cpu_evaluator();
   eval_options o;
   o.derivatives = 1;
   o.max_chunk_segments = 97;  // several chunks per job, each with its own descriptor set
@@ -85,13 +94,14 @@ TEST_F(Submit, SeveralJobsInFlightComeBackInAnyOrder) {
   }
   for (std::size_t i = tickets.size(); i-- > 0;) {
     SCOPED_TRACE("job " + std::to_string(i));
-    expect_same(tickets[i].get(), cpu->evaluate(batches[i], o), 1);
+    expect_reference(*engine, batches[i], o, tickets[i].get());
   }
   // Synchronous evaluation on the same engine still works between submissions.
   const batch b = mixed_batch(7);
   ticket t = engine->submit(b, o);
-  expect_same(engine->evaluate(b, o), cpu->evaluate(b, o), 1);
-  expect_same(t.get(), cpu->evaluate(b, o), 1);
+  const samples between = engine->evaluate(b, o);
+  expect_agrees_with_cpu(b, o, between);
+  expect_same(t.get(), between, 1);
 }
 
 TEST_F(Submit, TheForcedStagingPathGivesTheSameRows) {
@@ -99,13 +109,12 @@ TEST_F(Submit, TheForcedStagingPathGivesTheSameRows) {
   go.force_staging = true;
   auto engine = make_gpu_evaluator(ctx_, go);
   EXPECT_TRUE(engine->uses_staging());
-  auto cpu = make_cpu_evaluator();
   eval_options o;
   o.derivatives = 2;
   o.max_chunk_segments = 50;
   for (std::uint32_t seed : {3u, 4u}) {
     const batch b = mixed_batch(seed);
-    expect_same(engine->submit(b, o).get(), cpu->evaluate(b, o), 2);
+    expect_reference(*engine, b, o, engine->submit(b, o).get());
   }
 }
 
@@ -180,12 +189,11 @@ TEST_F(Submit, TwoThreadsSubmitToOneEngine) {
   std::thread a(worker, 0), b(worker, 1);
   a.join();
   b.join();
-  auto cpu = make_cpu_evaluator();
   eval_options o;
   o.derivatives = 1;
   for (std::size_t i = 0; i < batches.size(); ++i) {
     SCOPED_TRACE("job " + std::to_string(i));
-    expect_same(results[i], cpu->evaluate(batches[i], o), 1);
+    expect_reference(*engine, batches[i], o, results[i]);
   }
 }
 
@@ -212,7 +220,7 @@ TEST_F(Submit, BadJobsAreRefusedBeforeAnythingIsSubmitted) {
   EXPECT_THROW(empty.get(), input_error);
   // The engine is still usable.
   const batch good = mixed_batch(8);
-  expect_same(engine->submit(good).get(), make_cpu_evaluator()->evaluate(good), 0);
+  expect_reference(*engine, good, {}, engine->submit(good).get());
 }
 
 TEST_F(Submit, DroppingTicketsAndTheEngineWithJobsRunningIsSafe) {
@@ -424,13 +432,11 @@ void borrowed_round(bool timeline) {
       EXPECT_FALSE(ctx->validation_enabled());
       auto engine = make_gpu_evaluator(ctx);
       EXPECT_EQ(engine->uses_timeline(), timeline);
-      auto cpu = make_cpu_evaluator();
       eval_options o;
       o.derivatives = 1;
       const batch b = mixed_batch(77);
-      expect_same(engine->evaluate(b, o), cpu->evaluate(b, o), 1);
       ticket t = engine->submit(b, o);
-      expect_same(t.get(), cpu->evaluate(b, o), 1);
+      expect_reference(*engine, b, o, t.get());
       auto images = make_gpu_image_engine(ctx);
       gradient_spec g;
       g.stops = parse_stops("0:#000,1:#fff");
@@ -523,7 +529,6 @@ TEST(Borrowed, RecordsIntoTheApplicationsCommandBufferAndBuffers) {
   {
     auto ctx = context::borrow(app.handles());
     auto engine = make_gpu_evaluator(ctx);
-    auto cpu = make_cpu_evaluator();
     for (int d = 0; d <= 2; ++d) {
       SCOPED_TRACE("derivatives " + std::to_string(d));
       eval_options o;
@@ -577,7 +582,7 @@ TEST(Borrowed, RecordsIntoTheApplicationsCommandBufferAndBuffers) {
       submit.pCommandBuffers = &cmd;
       ASSERT_EQ(vkQueueSubmit(app.queue, 1, &submit, fence), VK_SUCCESS);
       ASSERT_EQ(vkWaitForFences(app.device, 1, &fence, VK_TRUE, UINT64_MAX), VK_SUCCESS);
-      expect_same(job.unpack(readback.mapped), cpu->evaluate(b, o), d);
+      expect_reference(*engine, b, o, job.unpack(readback.mapped));
 
       // A second record of the same job, and regions that do not fit, are refused.
       EXPECT_THROW(job.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at, job.output_bytes()}),

@@ -63,11 +63,14 @@ TEST_F(Engine, StreamsAJobLargerThanItsMemoryBudget) {
   const std::uint64_t bytes = sink.out.position.size() * sizeof(glm::vec4);
   EXPECT_GT(bytes, 100 * o.memory_budget);
   EXPECT_GT(e->last_stats().chunks, 100u);
-  const samples cpu = make_cpu_evaluator()->evaluate(b);
-  EXPECT_TRUE(same_bits(sink.out.position, cpu.position));
   // The buffers it holds stay within the budget (a few minimum-size bindings aside).
   EXPECT_LE(e->last_stats().buffer_bytes, o.memory_budget + 1024);
   EXPECT_GT(e->last_stats().buffer_bytes, 0u);
+  // The bits of the same job in one chunk, and within the budget of the CPU reference.
+  const samples whole = e->evaluate(b);
+  EXPECT_EQ(e->last_stats().chunks, 1u);
+  EXPECT_TRUE(same_bits(sink.out.position, whole.position));
+  expect_agrees_with_cpu(b, {}, whole);
 }
 
 TEST_F(Engine, ASmallJobTakesNoMoreMemoryThanItNeeds) {
@@ -101,11 +104,13 @@ TEST_F(Engine, AnErrorInTheSinkMidJobLeavesTheEvaluatorUsable) {
   const batch b = random_batch(304, {.curves = 20, .samples_per_segment = 6});
   eval_options o;
   o.max_chunk_segments = 5;
+  const samples before = e->evaluate(b, o);
+  expect_agrees_with_cpu(b, o, before);
   for (std::size_t calls : {0u, 1u, 3u}) {
     failing_sink sink(calls);
     EXPECT_THROW(e->evaluate(b, o, sink), std::runtime_error) << calls;
     const samples again = e->evaluate(b, o);
-    EXPECT_TRUE(same_bits(again.position, make_cpu_evaluator()->evaluate(b).position)) << calls;
+    EXPECT_TRUE(same_bits(again.position, before.position)) << calls;
   }
 }
 
@@ -250,7 +255,8 @@ TEST_F(Engine, CancellationStopsBetweenChunksAndLeavesTheEvaluatorUsable) {
   EXPECT_THROW(e->evaluate(b, o, sink), cancelled_error);
   cancel = false;
   const samples again = e->evaluate(b, o);
-  EXPECT_TRUE(same_bits(again.position, make_cpu_evaluator()->evaluate(b).position));
+  expect_agrees_with_cpu(b, o, again);
+  EXPECT_TRUE(same_bits(again.position, gpu()->evaluate(b).position)) << "a fresh engine gives other bits";
 }
 
 TEST_F(Engine, BothOutputPathsWriteTheSameBitsUnderAnyStorageBufferAlignment) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "gpu/context_state.hpp"
+#include "support/gpu_fixture.hpp"
 #include "vkinterp/vkinterp.hpp"
 
 namespace vkinterp::test {
@@ -321,8 +322,9 @@ TEST_F(FaultInjection, ALostDeviceAtSubmissionIsReported) {
 TEST_F(FaultInjection, EveryAllocationOfASubmittedJobCanFail) {
   const batch b = small_batch();
   auto gpu = make_gpu_evaluator(ctx_);
-  const samples want = make_cpu_evaluator()->evaluate(b);
-  gpu->submit(b).get();  // pipelines and slots exist: what follows allocates per job only
+  // Pipelines and slots exist after this: what follows allocates per job only.
+  const samples want = gpu->submit(b).get();
+  expect_agrees_with_cpu(b, {}, want);
   for (bool staged : {false, true}) {
     gpu_options go;
     go.force_staging = staged;

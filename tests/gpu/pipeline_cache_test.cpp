@@ -142,6 +142,13 @@ class PipelineCache : public gpu_test {
     std::ifstream in(dir_ / "pipelines.bin", std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
+  // The rows of an engine without a cache file, checked against the CPU reference: what every
+  // engine with one must give, bit for bit.
+  static samples uncached(const batch& b) {
+    const samples rows = make_gpu_evaluator(ctx_)->evaluate(b);
+    expect_agrees_with_cpu(b, {}, rows);
+    return rows;
+  }
   void evaluate_with(const gpu_options& o, const batch& b, const samples& want) {
     auto engine = make_gpu_evaluator(ctx_, o);
     const samples got = engine->evaluate(b);
@@ -155,7 +162,7 @@ TEST_F(PipelineCache, IsWrittenAndReusedAndABadFileIsIgnoredWithAWarning) {
   batch_shape shape;
   shape.types = {curve_type::cardinal, curve_type::bspline, curve_type::monotone};
   const batch b = random_batch(9, shape);
-  const samples want = make_cpu_evaluator()->evaluate(b);
+  const samples want = uncached(b);
   std::vector<std::string> warnings;
 
   evaluate_with(with_cache(warnings), b, want);  // no file yet: nothing to warn about
@@ -195,7 +202,7 @@ TEST_F(PipelineCache, AnUnwritableFileIsAWarningNotAnError) {
   gpu_options o = with_cache(warnings);
   o.pipeline_cache = (dir_ / "missing-dir" / "pipelines.bin").string();
   const batch b = random_batch(10);
-  evaluate_with(o, b, make_cpu_evaluator()->evaluate(b));
+  evaluate_with(o, b, uncached(b));
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("not written"), std::string::npos) << warnings[0];
   EXPECT_FALSE(fs::exists(dir_ / "missing-dir"));
@@ -232,7 +239,7 @@ TEST_F(PipelineCache, KeepsTheMeasuredOutputPathSoThatLaterProcessesDoNotMeasure
     return ctx;
   };
   const batch b = random_batch(11);
-  const samples want = make_cpu_evaluator()->evaluate(b);
+  const samples want = uncached(b);
   const gpu_options o = with_cache(warnings);
   output_binding measured = output_binding::measured;
   {
