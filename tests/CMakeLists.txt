@@ -69,3 +69,10 @@ add_test(NAME install.example
                  ${CMAKE_CURRENT_BINARY_DIR}/install_example ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_FLAGS}"
                  "${CMAKE_EXE_LINKER_FLAGS}")
 set_tests_properties(install.example PROPERTIES TIMEOUT 300)
+
+# bench/kit.sh's portable folder, packed from this build and run with one test and one benchmark.
+if(VKINTERP_BUILD_BENCH AND TARGET vkinterp_cli)
+  add_test(NAME kit COMMAND sh ${PROJECT_SOURCE_DIR}/cmake/check_kit.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                            ${CMAKE_CURRENT_BINARY_DIR}/kit_check)
+  set_tests_properties(kit PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,18 @@
+#!/bin/sh
+# Packs bench/kit.sh's folder from a build and runs it with one GPU test and one benchmark:
+# every result file is written and the tools run from the folder alone.
+#   sh cmake/check_kit.sh <build folder> <source folder> <scratch folder>
+set -eu
+build=$1 source=$2 scratch=$3
+rm -rf "$scratch"
+mkdir -p "$scratch"
+sh "$source/bench/kit.sh" "$scratch/kit" "$build" >/dev/null
+GTEST_FILTER='Submit.ATicketGivesWhatTheCpuReferenceGives' BENCH_FILTER='^submit_1000/' \
+  "$scratch/kit/run.sh" "$scratch/results" >"$scratch/run.txt" 2>&1 || { cat "$scratch/run.txt"; exit 1; }
+fail() { echo "kit: $1" >&2; cat "$scratch/run.txt"; exit 1; }
+grep -q '^gpu:0' "$scratch/results/devices.txt" || fail "no device listed"
+grep -q 'agreement: .*: ok' "$scratch/results/demo.txt" || fail "the demo did not agree"
+grep -q 'tests="1" failures="0"' "$scratch/results/gpu_tests.xml" || fail "the GPU test did not pass"
+grep -q '"name": "submit_1000/gpu' "$scratch/results/bench.json" || fail "no benchmark result"
+rm -rf "$scratch"
+echo "kit: ok"
