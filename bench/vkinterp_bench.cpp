@@ -29,7 +29,9 @@
 #include <unistd.h>
 
 #include <fmt/format.h>
+#include <vulkan/vulkan.h>
 
+#include "gpu/context_state.hpp"
 #include "vkinterp/image.hpp"
 #include "vkinterp/vkinterp.hpp"
 
@@ -348,6 +350,221 @@ void run(benchmark::State& state, evaluator& e, std::uint32_t S, int derivatives
   }
 }
 
+// --- Record mode: the kernels on buffers an application keeps in device memory ---
+
+// What an application makes on the engine's device for record mode (docs/EMBEDDING.md): buffers
+// in device-local memory where the device has it, a reusable command buffer with two timestamps
+// around what it records, a fence. Throws std::runtime_error naming the call that failed.
+class device_session {
+ public:
+  struct buffer {
+    VkBuffer handle = VK_NULL_HANDLE;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    void* mapped = nullptr;  // host-visible buffers only
+  };
+
+  explicit device_session(context& ctx) : st_(ctx.state()) {
+    if (!st_.info.limits.timestamps) throw std::runtime_error("the device's compute queue has no timestamps");
+    VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pool.queueFamilyIndex = st_.queue_family;
+    check(vkCreateCommandPool(st_.device, &pool, nullptr, &pool_), "vkCreateCommandPool");
+    VkQueryPoolCreateInfo query{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    query.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    query.queryCount = 2;
+    check(vkCreateQueryPool(st_.device, &query, nullptr, &queries_), "vkCreateQueryPool");
+    VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    check(vkCreateFence(st_.device, &fence, nullptr, &fence_), "vkCreateFence");
+  }
+  ~device_session() {
+    for (const buffer& b : buffers_) {
+      vkDestroyBuffer(st_.device, b.handle, nullptr);
+      vkFreeMemory(st_.device, b.memory, nullptr);
+    }
+    vkDestroyFence(st_.device, fence_, nullptr);
+    vkDestroyQueryPool(st_.device, queries_, nullptr);
+    vkDestroyCommandPool(st_.device, pool_, nullptr);  // frees its command buffers
+  }
+  device_session(const device_session&) = delete;
+  device_session& operator=(const device_session&) = delete;
+
+  // Device-local memory where the device has it (and, for host_visible, host-visible too if
+  // it can be both), else any memory of the right kind.
+  buffer make_buffer(VkDeviceSize bytes, VkBufferUsageFlags usage, bool host_visible) {
+    buffer b;
+    VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    info.size = bytes;
+    info.usage = usage;
+    check(vkCreateBuffer(st_.device, &info, nullptr, &b.handle), "vkCreateBuffer");
+    buffers_.push_back(b);
+    VkMemoryRequirements need;
+    vkGetBufferMemoryRequirements(st_.device, b.handle, &need);
+    const VkMemoryPropertyFlags required =
+        host_visible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT : 0;
+    int type = -1;
+    for (int pass = 0; pass < 2 && type < 0; ++pass) {
+      for (std::uint32_t i = 0; i < st_.memory.memoryTypeCount && type < 0; ++i) {
+        const VkMemoryPropertyFlags f = st_.memory.memoryTypes[i].propertyFlags;
+        const bool local = (f & VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT) != 0;
+        if ((need.memoryTypeBits & (1u << i)) && (f & required) == required && (pass == 1 || local)) {
+          type = static_cast<int>(i);
+        }
+      }
+    }
+    if (type < 0) throw std::runtime_error("no memory type for a benchmark buffer");
+    VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    alloc.allocationSize = need.size;
+    alloc.memoryTypeIndex = static_cast<std::uint32_t>(type);
+    check(vkAllocateMemory(st_.device, &alloc, nullptr, &b.memory), "vkAllocateMemory");
+    buffers_.back() = b;
+    check(vkBindBufferMemory(st_.device, b.handle, b.memory, 0), "vkBindBufferMemory");
+    if (host_visible) check(vkMapMemory(st_.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");
+    buffers_.back() = b;
+    return b;
+  }
+
+  // A command buffer that can be submitted again and again: `body` recorded between two
+  // timestamps (the second after everything the body records has finished).
+  VkCommandBuffer record(const std::function<void(VkCommandBuffer)>& body) {
+    VkCommandBufferAllocateInfo info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    info.commandPool = pool_;
+    info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    info.commandBufferCount = 1;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    check(vkAllocateCommandBuffers(st_.device, &info, &cmd), "vkAllocateCommandBuffers");
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    check(vkBeginCommandBuffer(cmd, &begin), "vkBeginCommandBuffer");
+    vkCmdResetQueryPool(cmd, queries_, 0, 2);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
+    body(cmd);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 1);
+    check(vkEndCommandBuffer(cmd), "vkEndCommandBuffer");
+    return cmd;
+  }
+
+  // Submits `cmd`, waits for it, and returns the seconds between its timestamps.
+  double run(VkCommandBuffer cmd) {
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &cmd;
+    check(detail::queue_submit(st_, 1, &submit, fence_), "vkQueueSubmit");
+    check(vkWaitForFences(st_.device, 1, &fence_, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+    check(vkResetFences(st_.device, 1, &fence_), "vkResetFences");
+    std::uint64_t ticks[2] = {};
+    check(vkGetQueryPoolResults(st_.device, queries_, 0, 2, sizeof ticks, ticks, sizeof ticks[0],
+                                VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+          "vkGetQueryPoolResults");
+    return detail::timestamp_seconds(st_.info.limits, ticks[0], ticks[1]);
+  }
+
+  // A barrier from `src` writes to `dst` accesses, over all memory.
+  static void barrier(VkCommandBuffer cmd, VkPipelineStageFlags src_stage, VkAccessFlags src,
+                      VkPipelineStageFlags dst_stage, VkAccessFlags dst) {
+    VkMemoryBarrier b{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    b.srcAccessMask = src;
+    b.dstAccessMask = dst;
+    vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 1, &b, 0, nullptr, 0, nullptr);
+  }
+
+ private:
+  static void check(VkResult r, const char* call) {
+    if (r != VK_SUCCESS) throw std::runtime_error(fmt::format("{} failed ({})", call, static_cast<int>(r)));
+  }
+  detail::context_state& st_;
+  VkCommandPool pool_ = VK_NULL_HANDLE;
+  VkQueryPool queries_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+  std::vector<buffer> buffers_;
+};
+
+// The device's own copy bandwidth: vkCmdCopyBuffer between two device-local buffers of 256 MiB,
+// bytes written per second of the device's timestamps (the figure the record-mode kernels are
+// compared with).
+void run_device_copy(benchmark::State& state, context& ctx) {
+  const auto bytes = static_cast<VkDeviceSize>(state.range(0));
+  try {
+    device_session d(ctx);
+    const auto from = d.make_buffer(bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+    const auto to = d.make_buffer(bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+    const VkCommandBuffer cmd = d.record([&](VkCommandBuffer c) {
+      vkCmdFillBuffer(c, from.handle, 0, bytes, 0x3f800000u);
+      device_session::barrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                              VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+    });
+    d.run(cmd);
+    const VkCommandBuffer copy = d.record([&](VkCommandBuffer c) {
+      // Orders the previous iteration's writes before this one's.
+      device_session::barrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                              VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+      const VkBufferCopy region{0, 0, bytes};
+      vkCmdCopyBuffer(c, from.handle, to.handle, 1, &region);
+    });
+    d.run(copy);
+    for (auto _ : state) state.SetIterationTime(d.run(copy));
+    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes));
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+  }
+}
+
+// A job prepared once for record mode (the curves an application draws every frame), its inputs
+// uploaded once into a device-local buffer, its rows written into another; each iteration
+// submits the same command buffer again and waits. Time is the device's, from timestamps
+// around the recorded dispatches; `wall_items_per_second` adds the submission and the wait.
+// The rows are checked once against the engine's evaluate(), bit for bit.
+void run_recorded(benchmark::State& state, context& ctx, gpu_engine& e, std::uint32_t S, workload w) {
+  const auto wanted = static_cast<std::uint64_t>(state.range(0));
+  const batch b = catmull_rom_3d(std::max<std::uint64_t>(1, wanted / S), S, w.type, w.exponent);
+  try {
+    recorded_job job = e.prepare_record(b);
+    device_session d(ctx);
+    const auto upload = d.make_buffer(job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+    const auto in = d.make_buffer(job.input_bytes(), job.input_usage() | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+    const auto out = d.make_buffer(job.output_bytes(), job.output_usage() | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, false);
+    const auto readback = d.make_buffer(job.output_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    std::memcpy(upload.mapped, job.inputs(), job.input_bytes());
+    d.run(d.record([&](VkCommandBuffer c) {
+      const VkBufferCopy region{0, 0, job.input_bytes()};
+      vkCmdCopyBuffer(c, upload.handle, in.handle, 1, &region);
+      device_session::barrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
+    }));
+    const VkCommandBuffer kernels = d.record([&](VkCommandBuffer c) {
+      // Orders the previous iteration's writes (and the check's copy) before this one's.
+      device_session::barrier(c, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                              VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT,
+                              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT);
+      job.record(c, {in.handle, 0, job.input_bytes()}, {out.handle, 0, job.output_bytes()});
+    });
+    d.run(kernels);
+    d.run(d.record([&](VkCommandBuffer c) {
+      device_session::barrier(c, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                              VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+      const VkBufferCopy region{0, 0, job.output_bytes()};
+      vkCmdCopyBuffer(c, out.handle, readback.handle, 1, &region);
+      device_session::barrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                              VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+    }));
+    const samples got = job.unpack(readback.mapped), want = e.evaluate(b);
+    if (got.position.size() != want.position.size() ||
+        std::memcmp(got.position.data(), want.position.data(), want.position.size() * sizeof(glm::vec4)) != 0) {
+      state.SkipWithError("the recorded job's rows differ from evaluate()'s");
+      return;
+    }
+    double wall = 0;
+    for (auto _ : state) {
+      const auto start = std::chrono::steady_clock::now();
+      state.SetIterationTime(d.run(kernels));
+      wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    const std::uint64_t rows = batch_layout(b).total_samples();
+    set_rates(state, rows, 0);
+    state.counters["wall_items_per_second"] =
+        benchmark::Counter(static_cast<double>(state.iterations() * rows) / std::max(wall, 1e-9));
+  } catch (const std::exception& error) {
+    state.SkipWithError(error.what());
+  }
+}
+
 // --- Colour: 4K x 4K gradients and 4x upscales (docs/COLOUR.md) ---
 
 // The five stops of docs/images/compare.png: a near-step at 0.3-0.35 and a dark-to-light run.
@@ -605,6 +822,20 @@ void register_all() {
       }
     }
   }
+  // Record mode into device-local buffers, timed by the device, against its own copy bandwidth.
+  if (gpu) {
+    const auto manual = [](const std::string& name, auto fn, std::int64_t arg) {
+      benchmark::RegisterBenchmark(name.c_str(), fn)->Arg(arg)->Unit(benchmark::kMillisecond)->UseManualTime();
+    };
+    std::shared_ptr<context> ctx = gpu_context();
+    manual(
+        "memcpy/device", [ctx](benchmark::State& s) { run_device_copy(s, *ctx); }, 256 << 20);
+    for (const auto& [name, w] : {std::pair{"catmull_rom_3d", uniform}, std::pair{"centripetal_3d", centripetal}}) {
+      manual(
+          std::string(name) + "/gpu_recorded",
+          [ctx, gpu, w = w](benchmark::State& s) { run_recorded(s, *ctx, *gpu, 8, w); }, million_x8);
+    }
+  }
   reg(
       "catmull_rom_3d/boost_catmull_rom", [](benchmark::State& s) { run_boost(s, 8, 0.0f, 0); }, million_x8);
   reg(
@@ -733,15 +964,32 @@ class ratio_reporter final : public benchmark::ConsoleReporter {
                  name.substr(vs + 4, name.find('/', vs) - vs - 4), median(f.paired), median(f.pairs));
     }
     if (!sweep_svg_.empty()) write_sweep_svg();
-    double memcpy = 0;
-    for (const auto& [name, f] : runs_) {
-      if (name.starts_with("memcpy/") && !f.bytes.empty()) memcpy = median(f.bytes);
+    // Bytes written per second against the host's memcpy, and the record-mode kernels' (in
+    // device memory, by the device's clock) against the device's own copy.
+    const auto copy_rate = [&](const std::string& prefix) {
+      for (const auto& [name, f] : runs_) {
+        if (name.starts_with(prefix) && !f.bytes.empty()) return median(f.bytes);
+      }
+      return 0.0;
+    };
+    const double host = copy_rate("memcpy/host/"), device = copy_rate("memcpy/device/");
+    if (host > 0) {
+      fmt::print("\nbytes written per second, as a fraction of memcpy's {:.2f} GB/s ({}):\n", host * 1e-9, of_what);
+      for (const std::string& name : order_) {
+        if (name.starts_with("memcpy/") || name.find("/gpu_recorded/") != std::string::npos) continue;
+        if (runs_[name].bytes.empty()) continue;
+        fmt::print("  {:<60} {:6.1f}%\n", name, 100 * median(runs_[name].bytes) / host);
+      }
     }
-    if (memcpy <= 0) return;
-    fmt::print("\nbytes written per second, as a fraction of memcpy's {:.2f} GB/s ({}):\n", memcpy * 1e-9, of_what);
-    for (const std::string& name : order_) {
-      if (name.starts_with("memcpy/") || runs_[name].bytes.empty()) continue;
-      fmt::print("  {:<60} {:6.1f}%\n", name, 100 * median(runs_[name].bytes) / memcpy);
+    if (device > 0) {
+      fmt::print(
+          "\nrecord mode, bytes written per second of the device's clock, as a fraction of its copy's {:.2f} GB/s "
+          "({}):\n",
+          device * 1e-9, of_what);
+      for (const std::string& name : order_) {
+        if (name.find("/gpu_recorded/") == std::string::npos || runs_[name].bytes.empty()) continue;
+        fmt::print("  {:<60} {:6.1f}%\n", name, 100 * median(runs_[name].bytes) / device);
+      }
     }
   }
 
