@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -390,12 +391,11 @@ class device_session {
   // Device-local memory where the device has it (and, for host_visible, host-visible too if
   // it can be both), else any memory of the right kind.
   buffer make_buffer(VkDeviceSize bytes, VkBufferUsageFlags usage, bool host_visible) {
-    buffer b;
     VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     info.size = bytes;
     info.usage = usage;
+    buffer& b = buffers_.emplace_back();  // destroyed with the session, whatever fails below
     check(vkCreateBuffer(st_.device, &info, nullptr, &b.handle), "vkCreateBuffer");
-    buffers_.push_back(b);
     VkMemoryRequirements need;
     vkGetBufferMemoryRequirements(st_.device, b.handle, &need);
     const VkMemoryPropertyFlags required =
@@ -415,10 +415,8 @@ class device_session {
     alloc.allocationSize = need.size;
     alloc.memoryTypeIndex = static_cast<std::uint32_t>(type);
     check(vkAllocateMemory(st_.device, &alloc, nullptr, &b.memory), "vkAllocateMemory");
-    buffers_.back() = b;
     check(vkBindBufferMemory(st_.device, b.handle, b.memory, 0), "vkBindBufferMemory");
     if (host_visible) check(vkMapMemory(st_.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");
-    buffers_.back() = b;
     return b;
   }
 
@@ -473,7 +471,7 @@ class device_session {
   VkCommandPool pool_ = VK_NULL_HANDLE;
   VkQueryPool queries_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;
-  std::vector<buffer> buffers_;
+  std::deque<buffer> buffers_;  // references to its elements stay valid as it grows
 };
 
 // The device's own copy bandwidth: vkCmdCopyBuffer between two device-local buffers of 256 MiB,

@@ -76,7 +76,7 @@ TEST_F(Submit, ATicketGivesWhatTheCpuReferenceGives) {
   // Timeline semaphores wherever the device has them; staging only where the device has
   // device-local memory and none of it is host-visible (a discrete GPU without mappable video
   // memory), read from the device here rather than from the engine.
-  const device_memory_facts facts = memory_facts(*ctx_);
+  const device_facts facts = facts_of(*ctx_);
   EXPECT_EQ(engine->uses_timeline(), facts.timeline_semaphores);
   EXPECT_EQ(engine->uses_staging(), facts.device_local && !facts.host_visible_device_local);
 }

@@ -256,7 +256,7 @@ TEST_F(Engine, CancellationStopsBetweenChunksAndLeavesTheEvaluatorUsable) {
   cancel = false;
   const samples again = e->evaluate(b, o);
   expect_agrees_with_cpu(b, o, again);
-  EXPECT_TRUE(same_bits(again.position, gpu()->evaluate(b).position)) << "a fresh engine gives other bits";
+  EXPECT_TRUE(same_bits(again.position, gpu()->evaluate(b).position)) << "not the bits of a fresh engine";
 }
 
 TEST_F(Engine, BothOutputPathsWriteTheSameBitsUnderAnyStorageBufferAlignment) {

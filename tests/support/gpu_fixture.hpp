@@ -82,15 +82,15 @@ inline void expect_agrees_with_cpu(const batch& b, const eval_options& o, const 
 }
 
 // What a device offers, read from Vulkan here rather than from the engine under test.
-struct device_memory_facts {
+struct device_facts {
   bool device_local = false;               // some memory type is device-local
   bool host_visible_device_local = false;  // some device-local type is host-visible
   bool timeline_semaphores = false;        // the timelineSemaphore feature (Vulkan 1.2 or the KHR extension)
 };
 
-inline device_memory_facts memory_facts(context& ctx) {
+inline device_facts facts_of(context& ctx) {
   const VkPhysicalDevice pd = ctx.state().physical_device;
-  device_memory_facts f;
+  device_facts f;
   VkPhysicalDeviceMemoryProperties memory{};
   vkGetPhysicalDeviceMemoryProperties(pd, &memory);
   for (std::uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
