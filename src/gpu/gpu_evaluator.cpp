@@ -71,19 +71,67 @@ struct job_plan {
   }
 };
 
-// A submitted job: its own buffers, descriptor sets and command buffer, alive until its ticket
-// is done with. Members are destroyed in reverse: the views before the buffers they view.
+// What a submitted job allocates and a later job can take over once the device is done with it:
+// the buffers (the costly allocations), the command pool and its command buffer, and the
+// timeline semaphore (signalled to `value` by the last job) or the fence.
+struct job_resources {
+  mapped_buffer host_inputs, host_outputs;      // mapped: packed inputs, the rows read back
+  mapped_buffer device_inputs, device_outputs;  // what the kernels use, when staged
+  unique_command_pool command_pool;
+  VkCommandBuffer commands = VK_NULL_HANDLE;
+  unique_semaphore semaphore;
+  std::uint64_t value = 0;
+  unique_fence fence;
+
+  VkDeviceSize bytes() const noexcept {
+    return host_inputs.bytes + host_outputs.bytes + device_inputs.bytes + device_outputs.bytes;
+  }
+};
+
+// The resources of finished jobs, kept for the engine's later jobs (gpu_options::reused_jobs):
+// shared by the engine and its jobs, which may outlive it.
+struct job_cache {
+  std::mutex mutex;
+  std::vector<std::unique_ptr<job_resources>> idle;
+  std::size_t keep = 0;         // sets at most
+  VkDeviceSize keep_bytes = 0;  // bytes at most, all sets together
+
+  // The smallest idle set whose buffers hold `in` and `out` bytes, or null.
+  std::unique_ptr<job_resources> take(VkDeviceSize in, VkDeviceSize out, bool staged) {
+    std::lock_guard lock(mutex);
+    std::size_t best = idle.size();
+    for (std::size_t i = 0; i < idle.size(); ++i) {
+      const job_resources& r = *idle[i];
+      const mapped_buffer& kin = staged ? r.device_inputs : r.host_inputs;
+      const mapped_buffer& kout = staged ? r.device_outputs : r.host_outputs;
+      if (r.host_inputs.bytes < in || r.host_outputs.bytes < out || kin.bytes < in || kout.bytes < out) continue;
+      if (best == idle.size() || r.bytes() < idle[best]->bytes()) best = i;
+    }
+    if (best == idle.size()) return nullptr;
+    std::unique_ptr<job_resources> r = std::move(idle[best]);
+    idle.erase(idle.begin() + static_cast<std::ptrdiff_t>(best));
+    return r;
+  }
+
+  // Keeps `r` if there is room, else lets it go.
+  void give(std::unique_ptr<job_resources> r) {
+    std::lock_guard lock(mutex);
+    VkDeviceSize held = r->bytes();
+    for (const auto& i : idle) held += i->bytes();
+    if (idle.size() < keep && held <= keep_bytes) idle.push_back(std::move(r));
+  }
+};
+
+// A submitted job: its resources, descriptor sets and views, alive until its ticket is done
+// with. The views and descriptors go before the resources whose buffers they view; the
+// resources then go back to the engine's cache when the device has finished with them.
 struct gpu_job {
   std::shared_ptr<context> ctx;
   context_state* st = nullptr;
-  unique_command_pool command_pool;
-  VkCommandBuffer commands = VK_NULL_HANDLE;
+  std::unique_ptr<job_resources> res;
+  std::weak_ptr<job_cache> cache;
   unique_descriptor_pool descriptor_pool;
-  mapped_buffer host_inputs, host_outputs;      // mapped: packed inputs, the rows read back
-  mapped_buffer device_inputs, device_outputs;  // what the kernels use, when staged
   std::vector<unique_buffer_view> views;
-  unique_semaphore semaphore;  // a timeline signalled to 1 on completion, or
-  unique_fence fence;
 
   job_plan plan;
   bool submitted = false;         // until then there is nothing to wait for
@@ -91,16 +139,15 @@ struct gpu_job {
   std::atomic<bool> retired{false};
 
   VkResult wait_raw(std::uint64_t timeout_ns) const {
-    if (semaphore) {
-      const VkSemaphore s = semaphore.get();
-      const std::uint64_t one = 1;
+    if (res->semaphore) {
+      const VkSemaphore s = res->semaphore.get();
       VkSemaphoreWaitInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_WAIT_INFO};
       info.semaphoreCount = 1;
       info.pSemaphores = &s;
-      info.pValues = &one;
+      info.pValues = &res->value;
       return st->vk.vkWaitSemaphores(st->device, &info, timeout_ns);
     }
-    const VkFence f = fence.get();
+    const VkFence f = res->fence.get();
     return st->vk.vkWaitForFences(st->device, 1, &f, VK_TRUE, timeout_ns);
   }
 
@@ -111,7 +158,7 @@ struct gpu_job {
     return watch_device(*st, [&] {
       const VkResult r = wait_raw(timeout_ns);
       if (r == VK_TIMEOUT) return false;
-      check(r, semaphore ? "vkWaitSemaphores" : "vkWaitForFences");
+      check(r, res->semaphore ? "vkWaitSemaphores" : "vkWaitForFences");
       done = true;
       return true;
     });
@@ -135,11 +182,18 @@ struct gpu_job {
 
   samples collect() {
     wait(UINT64_MAX);
-    invalidate(*st, host_outputs);
-    return plan.unpack(static_cast<const unsigned char*>(host_outputs.mapped));
+    invalidate(*st, res->host_outputs);
+    return plan.unpack(static_cast<const unsigned char*>(res->host_outputs.mapped));
   }
 
-  ~gpu_job() { retire(); }
+  ~gpu_job() {
+    retire();
+    views.clear();
+    descriptor_pool = {};
+    // Only what the device has certainly finished with is used again.
+    if (!res || !done || st->lost.load()) return;
+    if (auto home = cache.lock()) home->give(std::move(res));
+  }
 };
 
 }  // namespace detail
@@ -410,6 +464,8 @@ class gpu_evaluator final : public gpu_engine {
     const bool input_local =
         (st_.memory.memoryTypes[input_type_].propertyFlags & VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT) != 0;
     staging_ = options.force_staging || (device_local_exists && !input_local);
+    job_cache_->keep = options.reused_jobs;
+    job_cache_->keep_bytes = default_budget();
   }
 
   ~gpu_evaluator() override {
@@ -863,41 +919,31 @@ class gpu_evaluator final : public gpu_engine {
                       need, budget));
     }
 
-    const VkBufferUsageFlags in_use =
-        staging_ ? VK_BUFFER_USAGE_TRANSFER_SRC_BIT : VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
-    const VkBufferUsageFlags out_use = staging_ ? VkBufferUsageFlags{VK_BUFFER_USAGE_TRANSFER_DST_BIT} : output_usage();
-    job->host_inputs = detail::make_mapped_buffer(st_, in_bytes, in_use, input_type_);
-    job->host_outputs = detail::make_mapped_buffer(st_, out_bytes, out_use, output_type_);
-    if (staging_) {
-      job->device_inputs = detail::make_device_buffer(
-          st_, in_bytes, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-      job->device_outputs =
-          detail::make_device_buffer(st_, out_bytes, output_usage() | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+    job->cache = job_cache_;
+    job->res = job_cache_->take(in_bytes, out_bytes, staging_);
+    if (job->res) {
+      // A finished job's: its command buffer is recorded again, its fence unsignalled.
+      check(vk_.vkResetCommandPool(device_, job->res->command_pool.get(), 0), "vkResetCommandPool");
+      if (job->res->fence) {
+        const VkFence f = job->res->fence.get();
+        check(vk_.vkResetFences(device_, 1, &f), "vkResetFences");
+      }
+    } else {
+      job->res = make_job_resources(in_bytes, out_bytes);
     }
-    const VkBuffer kernel_in = (staging_ ? job->device_inputs : job->host_inputs).buffer.get();
-    const VkBuffer kernel_out = (staging_ ? job->device_outputs : job->host_outputs).buffer.get();
-    pack_job(b, prepared, plan, static_cast<unsigned char*>(job->host_inputs.mapped));
-    detail::flush(st_, job->host_inputs);
+    detail::job_resources& res = *job->res;
+    const VkBuffer kernel_in = (staging_ ? res.device_inputs : res.host_inputs).buffer.get();
+    const VkBuffer kernel_out = (staging_ ? res.device_outputs : res.host_outputs).buffer.get();
+    pack_job(b, prepared, plan, static_cast<unsigned char*>(res.host_inputs.mapped));
+    detail::flush(st_, res.host_inputs);
 
-    VkCommandPoolCreateInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    cmd_info.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
-    cmd_info.queueFamilyIndex = st_.queue_family;
-    VkCommandPool cmd_pool = VK_NULL_HANDLE;
-    check(vk_.vkCreateCommandPool(device_, &cmd_info, nullptr, &cmd_pool), "vkCreateCommandPool");
-    job->command_pool = {vk_, device_, cmd_pool};
-    VkCommandBufferAllocateInfo cb_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    cb_info.commandPool = cmd_pool;
-    cb_info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    cb_info.commandBufferCount = 1;
-    check(vk_.vkAllocateCommandBuffers(device_, &cb_info, &job->commands), "vkAllocateCommandBuffers");
-
-    const VkCommandBuffer cmd = job->commands;
+    const VkCommandBuffer cmd = res.commands;
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     check(vk_.vkBeginCommandBuffer(cmd, &begin), "vkBeginCommandBuffer");
     if (staging_) {
       const VkBufferCopy whole{0, 0, in_bytes};
-      vk_.vkCmdCopyBuffer(cmd, job->host_inputs.buffer.get(), kernel_in, 1, &whole);
+      vk_.vkCmdCopyBuffer(cmd, res.host_inputs.buffer.get(), kernel_in, 1, &whole);
       memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                      VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
     }
@@ -906,7 +952,7 @@ class gpu_evaluator final : public gpu_engine {
       memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                      VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
       const VkBufferCopy whole{0, 0, out_bytes};
-      vk_.vkCmdCopyBuffer(cmd, kernel_out, job->host_outputs.buffer.get(), 1, &whole);
+      vk_.vkCmdCopyBuffer(cmd, kernel_out, res.host_outputs.buffer.get(), 1, &whole);
       memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
                      VK_ACCESS_HOST_READ_BIT);
     } else {
@@ -918,32 +964,66 @@ class gpu_evaluator final : public gpu_engine {
     VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     submit.commandBufferCount = 1;
     submit.pCommandBuffers = &cmd;
-    const std::uint64_t one = 1;
     VkTimelineSemaphoreSubmitInfo timeline_info{VK_STRUCTURE_TYPE_TIMELINE_SEMAPHORE_SUBMIT_INFO};
-    VkFence fence = VK_NULL_HANDLE;
-    VkSemaphore semaphore = VK_NULL_HANDLE;
+    const VkSemaphore semaphore = res.semaphore.get();
+    const VkFence fence = res.fence.get();
+    const std::uint64_t signal = res.value + 1;
+    if (semaphore) {
+      timeline_info.signalSemaphoreValueCount = 1;
+      timeline_info.pSignalSemaphoreValues = &signal;
+      submit.pNext = &timeline_info;
+      submit.signalSemaphoreCount = 1;
+      submit.pSignalSemaphores = &semaphore;
+    }
+    check(detail::queue_submit(st_, 1, &submit, fence), "vkQueueSubmit");
+    res.value = signal;  // what this job's wait waits for
+    job->submitted = true;
+    jobs_.erase(std::remove_if(jobs_.begin(), jobs_.end(), [](const auto& w) { return w.expired(); }), jobs_.end());
+    jobs_.push_back(job);
+    return job;
+  }
+
+  // A new set of job resources: buffers of exactly `in` and `out` bytes (and their device-local
+  // twins when staging), a transient command pool with one command buffer, and a timeline
+  // semaphore or, without timelines, a fence.
+  std::unique_ptr<detail::job_resources> make_job_resources(VkDeviceSize in, VkDeviceSize out) {
+    auto r = std::make_unique<detail::job_resources>();
+    const VkBufferUsageFlags in_use =
+        staging_ ? VK_BUFFER_USAGE_TRANSFER_SRC_BIT : VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+    const VkBufferUsageFlags out_use = staging_ ? VkBufferUsageFlags{VK_BUFFER_USAGE_TRANSFER_DST_BIT} : output_usage();
+    r->host_inputs = detail::make_mapped_buffer(st_, in, in_use, input_type_);
+    r->host_outputs = detail::make_mapped_buffer(st_, out, out_use, output_type_);
+    if (staging_) {
+      r->device_inputs = detail::make_device_buffer(
+          st_, in, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+      r->device_outputs = detail::make_device_buffer(st_, out, output_usage() | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+    }
+    VkCommandPoolCreateInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    cmd_info.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
+    cmd_info.queueFamilyIndex = st_.queue_family;
+    VkCommandPool cmd_pool = VK_NULL_HANDLE;
+    check(vk_.vkCreateCommandPool(device_, &cmd_info, nullptr, &cmd_pool), "vkCreateCommandPool");
+    r->command_pool = {vk_, device_, cmd_pool};
+    VkCommandBufferAllocateInfo cb_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    cb_info.commandPool = cmd_pool;
+    cb_info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    cb_info.commandBufferCount = 1;
+    check(vk_.vkAllocateCommandBuffers(device_, &cb_info, &r->commands), "vkAllocateCommandBuffers");
     if (st_.timeline) {
       VkSemaphoreTypeCreateInfo type{VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO};
       type.semaphoreType = VK_SEMAPHORE_TYPE_TIMELINE;
       VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
       info.pNext = &type;
+      VkSemaphore semaphore = VK_NULL_HANDLE;
       check(vk_.vkCreateSemaphore(device_, &info, nullptr, &semaphore), "vkCreateSemaphore");
-      job->semaphore = {vk_, device_, semaphore};
-      timeline_info.signalSemaphoreValueCount = 1;
-      timeline_info.pSignalSemaphoreValues = &one;
-      submit.pNext = &timeline_info;
-      submit.signalSemaphoreCount = 1;
-      submit.pSignalSemaphores = &semaphore;
+      r->semaphore = {vk_, device_, semaphore};
     } else {
       VkFenceCreateInfo info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+      VkFence fence = VK_NULL_HANDLE;
       check(vk_.vkCreateFence(device_, &info, nullptr, &fence), "vkCreateFence");
-      job->fence = {vk_, device_, fence};
+      r->fence = {vk_, device_, fence};
     }
-    check(detail::queue_submit(st_, 1, &submit, fence), "vkQueueSubmit");
-    job->submitted = true;
-    jobs_.erase(std::remove_if(jobs_.begin(), jobs_.end(), [](const auto& w) { return w.expired(); }), jobs_.end());
-    jobs_.push_back(job);
-    return job;
+    return r;
   }
 
   void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src_stage, VkAccessFlags src,
@@ -1525,6 +1605,9 @@ class gpu_evaluator final : public gpu_engine {
   // Held by evaluate() and submit(): the pipelines, slots and job list are shared.
   std::recursive_mutex mutex_;
   std::vector<std::weak_ptr<detail::gpu_job>> jobs_;
+  // Finished jobs' resources for later jobs; goes before the context, and jobs that outlive the
+  // engine free their own.
+  std::shared_ptr<detail::job_cache> job_cache_ = std::make_shared<detail::job_cache>();
 };
 
 // The kernel time of a uniform Catmull-Rom job (S = 8, 3-D, 64 curves of 1024 segments: half a

@@ -64,6 +64,7 @@ namespace vkinterp::detail {
   X(vkAllocateDescriptorSets)        \
   X(vkUpdateDescriptorSets)          \
   X(vkCreateCommandPool)             \
+  X(vkResetCommandPool)              \
   X(vkDestroyCommandPool)            \
   X(vkAllocateCommandBuffers)        \
   X(vkResetCommandBuffer)            \

@@ -52,6 +52,11 @@ struct gpu_options {
   std::function<void(const std::string&)> warning;
   // The kernels' output path, measured or chosen.
   vkinterp::output_binding output_binding = output_binding::measured;
+  // Finished submitted jobs whose buffers, command buffer and semaphore the engine keeps for
+  // later submit() calls instead of allocating new ones (a job takes the smallest kept set that
+  // holds it), at most this many and at most one memory budget's bytes (eval_options) in all.
+  // 0: every job allocates its own and frees them when its ticket is done with.
+  std::uint32_t reused_jobs = 4;
 };
 
 enum class wait_status { ready, timeout };

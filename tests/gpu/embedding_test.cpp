@@ -437,6 +437,14 @@ void borrowed_round(bool timeline) {
       const batch b = mixed_batch(77);
       ticket t = engine->submit(b, o);
       expect_reference(*engine, b, o, t.get());
+      // Later jobs run in the first one's buffers, command buffer and semaphore or fence.
+      const samples first = engine->evaluate(b, o);
+      for (std::uint32_t i = 0; i < 3; ++i) {
+        const batch smaller = mixed_batch(78 + i, 20);
+        ticket u = engine->submit(smaller, o);
+        expect_same(u.get(), engine->evaluate(smaller, o), 1);
+      }
+      expect_same(engine->submit(b, o).get(), first, 1);
       auto images = make_gpu_image_engine(ctx);
       gradient_spec g;
       g.stops = parse_stops("0:#000,1:#fff");

@@ -29,6 +29,7 @@ enum class fault { allocate, create_pipelines, submit, wait, fence_wait };
 std::atomic<fault> armed{fault::allocate};
 std::atomic<int> calls_before_failure{-1};
 std::atomic<int> failures{0};
+std::atomic<int> allocations{0};  // vkAllocateMemory calls that went through
 
 // Whether this call of kind `f` is the one to fail.
 bool fail_now(fault f) {
@@ -41,6 +42,7 @@ bool fail_now(fault f) {
 VKAPI_ATTR VkResult VKAPI_CALL failing_allocate(VkDevice device, const VkMemoryAllocateInfo* info,
                                                 const VkAllocationCallbacks* callbacks, VkDeviceMemory* memory) {
   if (fail_now(fault::allocate)) return VK_ERROR_OUT_OF_DEVICE_MEMORY;
+  ++allocations;
   return real_allocate(device, info, callbacks, memory);
 }
 
@@ -96,6 +98,7 @@ class FaultInjection : public ::testing::Test {
     vk.vkWaitForFences = lost_fence_wait;
     calls_before_failure = -1;
     failures = 0;
+    allocations = 0;
   }
   void TearDown() override {
     RecordProperty("faults_injected", failures.load());
@@ -328,9 +331,11 @@ TEST_F(FaultInjection, EveryAllocationOfASubmittedJobCanFail) {
   for (bool staged : {false, true}) {
     gpu_options go;
     go.force_staging = staged;
+    go.reused_jobs = 0;  // every job allocates its own buffers
     auto engine = make_gpu_evaluator(ctx_, go);
     engine->submit(b).get();
-    for (int n = 0;; ++n) {
+    int n = 0;
+    for (;; ++n) {
       SCOPED_TRACE(std::string(staged ? "staged" : "direct") + ": vkAllocateMemory failing at call " +
                    std::to_string(n));
       ASSERT_LT(n, 50);
@@ -352,7 +357,51 @@ TEST_F(FaultInjection, EveryAllocationOfASubmittedJobCanFail) {
         for (std::size_t i = 0; i < want.position.size(); ++i) ASSERT_EQ(again.position[i], want.position[i]) << i;
       }
     }
+    EXPECT_EQ(n, staged ? 4 : 2) << "allocations per job: inputs and outputs, and their device twins when staged";
   }
+}
+
+// Finished jobs' buffers serve later jobs that fit in them: no allocation per job once warm,
+// new ones only for a job larger than any kept or while the kept ones are in use, none kept with
+// reused_jobs = 0; the rows are the same bits whichever buffers they went through.
+TEST_F(FaultInjection, SubmittedJobsReuseTheBuffersOfFinishedOnes) {
+  const batch small = small_batch();
+  batch large = small;
+  for (int i = 0; i < 8; ++i) large.curves.insert(large.curves.end(), small.curves.begin(), small.curves.end());
+  auto engine = make_gpu_evaluator(ctx_);
+  ASSERT_FALSE(engine->uses_staging());
+  const samples want_small = engine->evaluate(small), want_large = engine->evaluate(large);
+  expect_agrees_with_cpu(small, {}, want_small);
+  expect_agrees_with_cpu(large, {}, want_large);
+  auto same = [](const samples& a, const samples& b) {
+    return a.position.size() == b.position.size() &&
+           std::memcmp(a.position.data(), b.position.data(), a.position.size() * sizeof(glm::vec4)) == 0;
+  };
+  EXPECT_TRUE(same(engine->submit(small).get(), want_small));  // warm: pipelines, one set of buffers
+  int before = allocations.load();
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(same(engine->submit(small).get(), want_small)) << i;
+  EXPECT_EQ(allocations.load(), before) << "a job of the same size allocated";
+  EXPECT_TRUE(same(engine->submit(large).get(), want_large));
+  EXPECT_EQ(allocations.load(), before + 2) << "a larger job: inputs and outputs of its own";
+  before = allocations.load();
+  // Two jobs in flight at once: the second cannot take the buffers the first holds.
+  ticket a = engine->submit(small), b = engine->submit(small);
+  EXPECT_TRUE(same(a.get(), want_small));
+  EXPECT_TRUE(same(b.get(), want_small));
+  EXPECT_EQ(allocations.load(), before) << "two kept sets serve two jobs in flight";
+  // A small job in a large job's buffers, then a large one in the large set.
+  ticket c = engine->submit(small), d = engine->submit(small), e = engine->submit(large);
+  EXPECT_TRUE(same(e.get(), want_large));
+  EXPECT_TRUE(same(d.get(), want_small));
+  EXPECT_TRUE(same(c.get(), want_small));
+
+  gpu_options none;
+  none.reused_jobs = 0;
+  auto fresh = make_gpu_evaluator(ctx_, none);
+  fresh->submit(small).get();
+  before = allocations.load();
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(same(fresh->submit(small).get(), want_small)) << i;
+  EXPECT_EQ(allocations.load(), before + 3 * 2) << "reused_jobs = 0 kept buffers";
 }
 
 TEST_F(FaultInjection, ALostDeviceDuringAnImageJobIsReported) {
