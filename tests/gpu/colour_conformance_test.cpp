@@ -128,10 +128,15 @@ TEST_F(ColourGpu, ALargeGradientInManyChunks) {
   g.width = 1000;
   g.height = 700;
   g.shape = gradient_shape::radial;
+  g.raw = true;
   auto gpu = make_gpu_image_engine(ctx_, 256 << 10);
   const image_result a = make_cpu_image_engine()->gradient(g), b = gpu->gradient(g);
-  EXPECT_EQ(a.pixels.rgba, b.pixels.rgba);
+  expect_same(a, b, "radial gradient in chunks");
   EXPECT_GE(b.device_seconds, 0.0);
+  // Chunks change no bits on any device: the same kernel on the same rows, in one chunk.
+  const image_result whole = make_gpu_image_engine(ctx_)->gradient(g);
+  EXPECT_EQ(whole.pixels.rgba, b.pixels.rgba);
+  EXPECT_EQ(std::memcmp(whole.raw.data(), b.raw.data(), b.raw.size() * sizeof(glm::vec4)), 0);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <mutex>
@@ -131,14 +132,16 @@ TEST_F(Submit, AWaitThatTimesOutLosesNothing) {
   o.memory_budget = 1ull << 30;
   engine->submit(b, o).get();  // the pipelines are made: what follows times the job alone
   // Doubled while the device takes under 50 ms after submit() returns (packing the job on the
-  // host comes before), up to 512 curves (about 560 MB, within the budget).
+  // host comes before), up to 512 curves (about 560 MB, within the budget; 256 where staging
+  // buffers double it).
+  const std::size_t most = engine->uses_staging() ? 256 : 512;
   auto elapsed = std::chrono::steady_clock::duration::zero();
   for (;;) {
     ticket running = engine->submit(b, o);
     const auto start = std::chrono::steady_clock::now();
     running.wait(std::chrono::seconds(60));
     elapsed = std::chrono::steady_clock::now() - start;
-    if (elapsed > 50ms || b.curves.size() >= 512) break;
+    if (elapsed > 50ms || b.curves.size() >= most) break;
     const std::size_t n = b.curves.size();
     for (std::size_t i = 0; i < n; ++i) b.curves.push_back(c);
   }
@@ -274,6 +277,16 @@ class Application {
     vkEnumeratePhysicalDevices(instance, &count, nullptr);
     std::vector<VkPhysicalDevice> devices(count);
     vkEnumeratePhysicalDevices(instance, &count, devices.data());
+    // The device the suite's own contexts run on (VKINTERP_DEVICE, else the one "auto" picks),
+    // where a machine has several.
+    std::uint32_t wanted = 0;
+    for (const device_info& d : list_devices()) {
+      if (d.is_default) wanted = d.index;
+    }
+    if (const char* env = std::getenv("VKINTERP_DEVICE"); env && *env) {
+      if (const device_choice choice = parse_device_choice(env, "VKINTERP_DEVICE")) wanted = *choice;
+    }
+    if (wanted < devices.size()) std::swap(devices[0], devices[wanted]);
     for (VkPhysicalDevice d : devices) {
       std::uint32_t families = 0;
       vkGetPhysicalDeviceQueueFamilyProperties(d, &families, nullptr);

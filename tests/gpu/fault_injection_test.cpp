@@ -268,7 +268,7 @@ TEST_F(FaultInjection, ALostDeviceFailsEveryLaterCallAtOnce) {
 TEST_F(FaultInjection, ALostDeviceFailsSubmittedJobsWithoutHanging) {
   const batch b = small_batch();
   auto gpu = make_gpu_evaluator(ctx_);
-  ASSERT_TRUE(gpu->uses_timeline());
+  if (!gpu->uses_timeline()) GTEST_SKIP() << "the device has no timeline semaphores (the fence test below covers it)";
   EXPECT_EQ(gpu->submit(b).get().position.size(), batch_layout(b).total_samples());  // works
   // Three jobs in flight; the device is lost while the first is waited for.
   std::vector<ticket> tickets;
@@ -369,7 +369,8 @@ TEST_F(FaultInjection, SubmittedJobsReuseTheBuffersOfFinishedOnes) {
   batch large = small;
   for (int i = 0; i < 8; ++i) large.curves.insert(large.curves.end(), small.curves.begin(), small.curves.end());
   auto engine = make_gpu_evaluator(ctx_);
-  ASSERT_FALSE(engine->uses_staging());
+  // Inputs and outputs, and their device-local twins when staged.
+  const int per_job = engine->uses_staging() ? 4 : 2;
   const samples want_small = engine->evaluate(small), want_large = engine->evaluate(large);
   expect_agrees_with_cpu(small, {}, want_small);
   expect_agrees_with_cpu(large, {}, want_large);
@@ -382,7 +383,7 @@ TEST_F(FaultInjection, SubmittedJobsReuseTheBuffersOfFinishedOnes) {
   for (int i = 0; i < 5; ++i) EXPECT_TRUE(same(engine->submit(small).get(), want_small)) << i;
   EXPECT_EQ(allocations.load(), before) << "a job of the same size allocated";
   EXPECT_TRUE(same(engine->submit(large).get(), want_large));
-  EXPECT_EQ(allocations.load(), before + 2) << "a larger job: inputs and outputs of its own";
+  EXPECT_EQ(allocations.load(), before + per_job) << "a larger job: buffers of its own";
   before = allocations.load();
   // Two jobs in flight at once: the second cannot take the buffers the first holds.
   ticket a = engine->submit(small), b = engine->submit(small);
@@ -401,7 +402,7 @@ TEST_F(FaultInjection, SubmittedJobsReuseTheBuffersOfFinishedOnes) {
   fresh->submit(small).get();
   before = allocations.load();
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(same(fresh->submit(small).get(), want_small)) << i;
-  EXPECT_EQ(allocations.load(), before + 3 * 2) << "reused_jobs = 0 kept buffers";
+  EXPECT_EQ(allocations.load(), before + 3 * per_job) << "reused_jobs = 0 kept buffers";
 }
 
 TEST_F(FaultInjection, ALostDeviceDuringAnImageJobIsReported) {

@@ -1,11 +1,13 @@
-// Soak: a thousand jobs through the library, spline evaluations and image jobs on one engine
-// each and engines made and dropped, with the resident memory measured before and after: it must
-// stay level once the engines have grown their buffers.
+// Soak: a thousand jobs through the library, spline evaluations, submitted jobs and image jobs on
+// one engine each and engines made and dropped, with the resident memory and the live device
+// memory allocations measured before and after: both must stay level once the engines have grown
+// their buffers.
 #include <gtest/gtest.h>
 
 #include <malloc.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <random>
 
@@ -23,6 +25,45 @@ namespace vkinterp::test {
 namespace {
 
 class Soak : public gpu_test {};
+
+// vkAllocateMemory calls minus vkFreeMemory calls through the context's table while counted: on
+// a GPU, device memory is not in the host allocator's figures.
+std::atomic<long> live_allocations{0};
+PFN_vkAllocateMemory real_allocate = nullptr;
+PFN_vkFreeMemory real_free = nullptr;
+
+VKAPI_ATTR VkResult VKAPI_CALL counted_allocate(VkDevice device, const VkMemoryAllocateInfo* info,
+                                                const VkAllocationCallbacks* callbacks, VkDeviceMemory* memory) {
+  const VkResult r = real_allocate(device, info, callbacks, memory);
+  if (r == VK_SUCCESS) ++live_allocations;
+  return r;
+}
+
+VKAPI_ATTR void VKAPI_CALL counted_free(VkDevice device, VkDeviceMemory memory,
+                                        const VkAllocationCallbacks* callbacks) {
+  if (memory != VK_NULL_HANDLE) --live_allocations;
+  real_free(device, memory, callbacks);
+}
+
+// Counts for its lifetime on `ctx`'s table, then puts the real entries back.
+class counting_allocations {
+ public:
+  explicit counting_allocations(context& ctx) : vk_(ctx.state().vk) {
+    real_allocate = vk_.vkAllocateMemory;
+    real_free = vk_.vkFreeMemory;
+    vk_.vkAllocateMemory = counted_allocate;
+    vk_.vkFreeMemory = counted_free;
+  }
+  ~counting_allocations() {
+    vk_.vkAllocateMemory = real_allocate;
+    vk_.vkFreeMemory = real_free;
+  }
+  counting_allocations(const counting_allocations&) = delete;
+  counting_allocations& operator=(const counting_allocations&) = delete;
+
+ private:
+  detail::vk_dispatch& vk_;
+};
 
 // The process's resident set, in bytes (/proc/self/statm).
 std::uint64_t resident_bytes() {
@@ -85,6 +126,9 @@ TEST_F(Soak, AThousandJobsKeepTheResidentMemoryLevel) {
     const batch b = job(rng);
     const samples s = gpu_eval->evaluate(b, o);
     ASSERT_EQ(s.position.size(), batch_layout(b).total_samples());
+    if (i % 4 == 1) {  // through submit(), whose finished jobs' buffers serve later ones
+      ASSERT_EQ(gpu_eval->submit(b, o).get().position.size(), s.position.size());
+    }
     if (i % 4 == 0) {
       ASSERT_EQ(images->gradient(g).pixels.rgba.size(), 256u * 16 * 4);
     }
@@ -96,12 +140,19 @@ TEST_F(Soak, AThousandJobsKeepTheResidentMemoryLevel) {
       make_gpu_image_engine(ctx_)->gradient(g);
     }
   };
+  const counting_allocations counting(*ctx_);
   for (int i = 0; i < 100; ++i) round(i);  // warm: pipelines, buffers at their size
   const std::uint64_t before = held_bytes();
   const std::uint64_t resident_before = resident_bytes();
+  const long live_before = live_allocations.load();
   for (int i = 0; i < 1000; ++i) round(i);
   const std::uint64_t after = held_bytes();
   const std::uint64_t resident_after = resident_bytes();
+  // The engine keeps at most gpu_options::reused_jobs (4) finished jobs' sets of 2 allocations;
+  // a leak of one allocation per job would be hundreds.
+  EXPECT_LE(live_allocations.load(), live_before + 8) << "device memory allocations still live";
+  RecordProperty("live_allocations_before", static_cast<int>(live_before));
+  RecordProperty("live_allocations_after", static_cast<int>(live_allocations.load()));
   ASSERT_GT(before, 0u);
   RecordProperty("held_before_kib", static_cast<int>(before / 1024));
   RecordProperty("held_after_kib", static_cast<int>(after / 1024));
