@@ -103,8 +103,10 @@ TEST_F(MixedGpu, ArcLengthsAndEqualSpacingMatchTheCpu) {
   auto e = gpu();
   auto cpu = make_cpu_evaluator();
   const auto lg = e->arc_lengths(b), lc = cpu->arc_lengths(b);
+  // Each length is within its own error bound of the true one, so the two are within the sum of
+  // the bounds of each other (on lavapipe they are equal).
   for (std::size_t i = 0; i < b.curves.size(); ++i) {
-    EXPECT_NEAR(lg[i].length, lc[i].length, lc[i].error_bound) << "curve " << i;
+    EXPECT_NEAR(lg[i].length, lc[i].length, lc[i].error_bound + lg[i].error_bound) << "curve " << i;
   }
   for (curve& c : b.curves) c.arc_length_samples = 25;
   const samples g = e->evaluate(b), c = cpu->evaluate(b);
