@@ -141,8 +141,9 @@ gradient_spec small_gradient() {
 }
 
 // Runs `work` with the n-th call of the injected kind failing, for n = 0, 1, ... until a run
-// succeeds: every such call site fails once. Each failure must be a vulkan_error naming `call`;
-// after it, the same engine must still give the right answer.
+// reaches no n-th call: every such call site fails once. Each failure must be a vulkan_error
+// naming `call`, or be absorbed (importing the caller's memory falls back to copying); after it,
+// the same engine must still give the right answer.
 void sweep(fault f, const char* call, const std::function<void()>& prepare, const std::function<void()>& work,
            const std::function<void()>& check_usable) {
   for (int n = 0;; ++n) {
@@ -151,6 +152,7 @@ void sweep(fault f, const char* call, const std::function<void()>& prepare, cons
     prepare();
     armed = f;
     calls_before_failure = n;
+    const int injected = failures.load();
     bool failed = false;
     try {
       work();
@@ -160,8 +162,9 @@ void sweep(fault f, const char* call, const std::function<void()>& prepare, cons
       EXPECT_NE(e.result(), VK_ERROR_DEVICE_LOST);
     }
     calls_before_failure = -1;
+    const bool reached = failures.load() > injected;
     check_usable();
-    if (!failed) {
+    if (!failed && !reached) {
       EXPECT_GT(n, 0) << "the fault was never reached";
       return;
     }
