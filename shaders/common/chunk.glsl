@@ -13,6 +13,27 @@ layout(constant_id = 4) const uint MODE = 0u;
 // records (below). SIMD drivers such as lavapipe run both sides of a branch, so what no entry
 // needs is left out of the build.
 layout(constant_id = 5) const uint VARIANT = 0u;
+// The bits of u = k / S for k < S, segments of one block (S <= 16), as the host's correctly
+// rounded float division gives them: a device may round a division differently (Vulkan allows
+// 2.5 ULP) or multiply by 1 / S instead, which is another number for some k (docs/PRECISION.md).
+// clang-format off
+layout(constant_id = 6) const uint U_BITS_0 = 0u;
+layout(constant_id = 7) const uint U_BITS_1 = 0u;
+layout(constant_id = 8) const uint U_BITS_2 = 0u;
+layout(constant_id = 9) const uint U_BITS_3 = 0u;
+layout(constant_id = 10) const uint U_BITS_4 = 0u;
+layout(constant_id = 11) const uint U_BITS_5 = 0u;
+layout(constant_id = 12) const uint U_BITS_6 = 0u;
+layout(constant_id = 13) const uint U_BITS_7 = 0u;
+layout(constant_id = 14) const uint U_BITS_8 = 0u;
+layout(constant_id = 15) const uint U_BITS_9 = 0u;
+layout(constant_id = 16) const uint U_BITS_10 = 0u;
+layout(constant_id = 17) const uint U_BITS_11 = 0u;
+layout(constant_id = 18) const uint U_BITS_12 = 0u;
+layout(constant_id = 19) const uint U_BITS_13 = 0u;
+layout(constant_id = 20) const uint U_BITS_14 = 0u;
+layout(constant_id = 21) const uint U_BITS_15 = 0u;
+// clang-format on
 const uint KERNEL_VARIANT = VARIANT & 3u;
 const bool END_TANGENTS = (VARIANT & 4u) != 0u;
 const bool GROUPED = (VARIANT & 8u) != 0u;

@@ -63,7 +63,15 @@ void store_sample(uint row, weights wt, vec4 v0, vec4 v1, vec4 v2, vec4 v3) {
   if (DERIVATIVES >= 2u) STORE_ROW(out_second, 2, row, combine(wt.ddw, v0, v1, v2, v3));
 }
 
+// The parameter of sample k < S: from the host's bits where a segment is one block, else divided
+// here (correctly rounded on lavapipe; within 2.5 ULP elsewhere).
 float sample_u(uint k) {
+  if (BLOCKS == 1u) {
+    const uint bits[16] =
+        uint[16](U_BITS_0, U_BITS_1, U_BITS_2, U_BITS_3, U_BITS_4, U_BITS_5, U_BITS_6, U_BITS_7, U_BITS_8, U_BITS_9,
+                 U_BITS_10, U_BITS_11, U_BITS_12, U_BITS_13, U_BITS_14, U_BITS_15);
+    return uintBitsToFloat(bits[k]);
+  }
   precise float u = float(k) / float(S);
   return u;
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -1334,11 +1335,18 @@ class gpu_evaluator final : public gpu_engine {
     const auto key = std::make_tuple(shader, S, derivatives, mode, variant);
     if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second.get();
 
-    const std::uint32_t values[] = {local_size_, S,      block_size(S), static_cast<std::uint32_t>(derivatives),
-                                    mode,        variant};
-    VkSpecializationMapEntry entries[6];
-    for (std::uint32_t i = 0; i < 6; ++i) entries[i] = {i, i * 4u, 4u};
-    VkSpecializationInfo spec{6, entries, sizeof(values), values};
+    // Constants 0-5 (shaders/common/chunk.glsl), then 6-21: the bits of k / S for k < min(S, 16),
+    // divided here, correctly rounded, which the kernels take where S <= 16 so that every device
+    // samples at the CPU reference's parameters.
+    constexpr std::uint32_t count = 6 + max_block;
+    std::uint32_t values[count] = {local_size_, S,      block_size(S), static_cast<std::uint32_t>(derivatives),
+                                   mode,        variant};
+    for (std::uint32_t k = 0; k < max_block && k < S; ++k) {
+      values[6 + k] = std::bit_cast<std::uint32_t>(static_cast<float>(k) / static_cast<float>(S));
+    }
+    VkSpecializationMapEntry entries[count];
+    for (std::uint32_t i = 0; i < count; ++i) entries[i] = {i, i * 4u, 4u};
+    VkSpecializationInfo spec{count, entries, sizeof(values), values};
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
     info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;

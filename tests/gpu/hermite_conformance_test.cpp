@@ -49,6 +49,34 @@ TEST_F(HermiteGpu, HitsTheGivenPointsAndTangentsExactly) {
   }
 }
 
+// For S <= 16 the kernels sample at the host's correctly rounded u = k / S, whatever the
+// device's division gives: a segment from 0 to 1 with zero tangents is h01(u) = u^2 (3 - 2u),
+// rounded in the kernels' order, bit for bit at every sample (one ULP of u off changes it).
+TEST_F(HermiteGpu, SamplesAtTheCorrectlyRoundedParametersForUpToSixteenSamples) {
+  batch b;
+  for (std::uint32_t S = 1; S <= 16; ++S) {
+    curve c;
+    c.type = curve_type::hermite;
+    c.components = 1;
+    c.samples_per_segment = S;
+    c.points = {0.0f, 1.0f};
+    c.tangents = {0.0f, 0.0f};
+    b.curves.push_back(c);
+  }
+  const samples got = gpu()->evaluate(b);
+  std::uint64_t row = 0;
+  for (std::uint32_t S = 1; S <= 16; ++S) {
+    for (std::uint32_t k = 0; k < S; ++k) {
+      volatile float u = static_cast<float>(k) / static_cast<float>(S);
+      volatile float uu = u * u, three_minus = 3.0f - 2.0f * u;
+      const float h01 = uu * three_minus;
+      EXPECT_EQ(got.position[row + k].x, h01) << "S " << S << ", k " << k;
+    }
+    EXPECT_EQ(got.position[row + S].x, 1.0f) << "S " << S;
+    row += S + 1;
+  }
+}
+
 TEST_F(HermiteGpu, MixedBatchesOfBothTypesAgree) {
   // Cardinal and Hermite curves interleaved in one chunk: one dispatch per type.
   auto e = gpu();
