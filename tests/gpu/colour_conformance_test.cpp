@@ -21,6 +21,14 @@ class ColourGpu : public gpu_test {};
 // step where a value sits on a rounding edge. Measured on lavapipe: 0 (bit-identical).
 constexpr double raw_budget = 4 * 1.1920928955078125e-7;
 
+// The code a channel value quantizes to: clamped to [0, 1], scaled, rounded half up (NaN: 0).
+std::uint32_t code_of(float v, int bits) {
+  const float top = bits == 16 ? 65535.0f : 255.0f;
+  volatile float clamped = v > 0.0f ? std::min(v, 1.0f) : 0.0f;
+  volatile float q = clamped * top;
+  return static_cast<std::uint32_t>(q + 0.5f);
+}
+
 void expect_same(const image_result& cpu, const image_result& gpu, const std::string& what) {
   ASSERT_EQ(cpu.pixels.rgba.size(), gpu.pixels.rgba.size()) << what;
   std::uint64_t off = 0, identical = 0;
@@ -28,6 +36,18 @@ void expect_same(const image_result& cpu, const image_result& gpu, const std::st
     const int d = std::abs(int(cpu.pixels.rgba[i]) - int(gpu.pixels.rgba[i]));
     EXPECT_LE(d, 1) << what << " value " << i;
     off += d != 0;
+  }
+  // With the raw colours, every code is its own back end's raw value quantized: a code that
+  // differs is then one whose raw values (within raw_budget of each other, below) lie on either
+  // side of a rounding edge, however many such values a device's rounding makes.
+  const bool explained = !cpu.raw.empty() && cpu.raw.size() * 4 == cpu.pixels.rgba.size();
+  if (explained) {
+    for (std::size_t i = 0; i < cpu.pixels.rgba.size(); ++i) {
+      const float c = cpu.raw[i / 4][static_cast<int>(i % 4)];
+      const float g = i / 4 < gpu.raw.size() ? gpu.raw[i / 4][static_cast<int>(i % 4)] : 0.0f;
+      ASSERT_EQ(cpu.pixels.rgba[i], code_of(c, cpu.pixels.bits)) << what << " value " << i << " (CPU)";
+      ASSERT_EQ(gpu.pixels.rgba[i], code_of(g, gpu.pixels.bits)) << what << " value " << i << " (GPU)";
+    }
   }
   ASSERT_EQ(cpu.raw.size(), gpu.raw.size()) << what;
   for (std::size_t i = 0; i < cpu.raw.size(); ++i) {
@@ -45,7 +65,9 @@ void expect_same(const image_result& cpu, const image_result& gpu, const std::st
   ::testing::Test::RecordProperty(
       what + "_bit_identical",
       std::to_string(double(identical) / std::max(1.0, 4.0 * static_cast<double>(cpu.raw.size()))));
-  EXPECT_LT(off, cpu.pixels.rgba.size() / 1000 + 1) << what;
+  if (!explained) {
+    EXPECT_LT(off, cpu.pixels.rgba.size() / 1000 + 1) << what;
+  }
 }
 
 TEST_F(ColourGpu, GradientsMatchTheCpuInEveryConfiguration) {
