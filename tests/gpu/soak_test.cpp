@@ -148,9 +148,10 @@ TEST_F(Soak, AThousandJobsKeepTheResidentMemoryLevel) {
   for (int i = 0; i < 1000; ++i) round(i);
   const std::uint64_t after = held_bytes();
   const std::uint64_t resident_after = resident_bytes();
-  // The engine keeps at most gpu_options::reused_jobs (4) finished jobs' sets of 2 allocations;
-  // a leak of one allocation per job would be hundreds.
-  EXPECT_LE(live_allocations.load(), live_before + 8) << "device memory allocations still live";
+  // The engine keeps at most gpu_options::reused_jobs (4) finished jobs' sets of 2 allocations
+  // (4 when staged); a leak of one allocation per job would be hundreds.
+  const long kept = 4 * (gpu_eval->uses_staging() ? 4 : 2);
+  EXPECT_LE(live_allocations.load(), live_before + kept) << "device memory allocations still live";
   RecordProperty("live_allocations_before", static_cast<int>(live_before));
   RecordProperty("live_allocations_after", static_cast<int>(live_allocations.load()));
   ASSERT_GT(before, 0u);
