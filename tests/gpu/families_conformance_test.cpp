@@ -109,8 +109,25 @@ TEST_F(MixedGpu, ArcLengthsAndEqualSpacingMatchTheCpu) {
     EXPECT_NEAR(lg[i].length, lc[i].length, lc[i].error_bound + lg[i].error_bound) << "curve " << i;
   }
   for (curve& c : b.curves) c.arc_length_samples = 25;
-  const samples g = e->evaluate(b), c = cpu->evaluate(b);
-  EXPECT_LE(compare(b, c, g).max_ulps, gpu_ulp_budget);
+  // Each engine inverts its own length table, so where a device rounds the lengths differently
+  // the parameters may differ slightly: within 16 ULPs of u = 1 of each other, and the rows at
+  // the GPU's parameters must be what the CPU gives at them (on lavapipe both are the same bits).
+  recording_sink on_gpu, on_cpu;
+  e->evaluate(b, {}, on_gpu);
+  cpu->evaluate(b, {}, on_cpu);
+  ASSERT_EQ(on_gpu.parameters.size(), on_cpu.parameters.size());
+  batch at_gpu = b;
+  std::size_t row = 0;
+  for (curve& c : at_gpu.curves) {
+    c.arc_length_samples = 0;
+    for (std::uint32_t k = 0; k < 25; ++k, ++row) {
+      const sample_parameter g = on_gpu.parameters[row], p = on_cpu.parameters[row];
+      const double sg = g.segment + static_cast<double>(g.u), sc = p.segment + static_cast<double>(p.u);
+      EXPECT_NEAR(sg, sc, 16 * 0x1p-23) << "row " << row;
+      c.at.push_back(sg);
+    }
+  }
+  EXPECT_LE(compare(at_gpu, cpu->evaluate(at_gpu), on_gpu.out).max_ulps, gpu_ulp_budget);
 }
 
 // Curves long enough for group records (whole work groups of one curve's segments, one table
