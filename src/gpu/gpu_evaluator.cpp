@@ -97,15 +97,14 @@ struct job_cache {
   std::size_t keep = 0;         // sets at most
   VkDeviceSize keep_bytes = 0;  // bytes at most, all sets together
 
-  // The smallest idle set whose buffers hold `in` and `out` bytes, or null.
-  std::unique_ptr<job_resources> take(VkDeviceSize in, VkDeviceSize out, bool staged) {
+  // The smallest idle set whose buffers hold `in` and `out` bytes, or null (device twins, when
+  // staged, are made the size of the host buffers).
+  std::unique_ptr<job_resources> take(VkDeviceSize in, VkDeviceSize out) {
     std::lock_guard lock(mutex);
     std::size_t best = idle.size();
     for (std::size_t i = 0; i < idle.size(); ++i) {
       const job_resources& r = *idle[i];
-      const mapped_buffer& kin = staged ? r.device_inputs : r.host_inputs;
-      const mapped_buffer& kout = staged ? r.device_outputs : r.host_outputs;
-      if (r.host_inputs.bytes < in || r.host_outputs.bytes < out || kin.bytes < in || kout.bytes < out) continue;
+      if (r.host_inputs.bytes < in || r.host_outputs.bytes < out) continue;
       if (best == idle.size() || r.bytes() < idle[best]->bytes()) best = i;
     }
     if (best == idle.size()) return nullptr;
@@ -921,7 +920,7 @@ class gpu_evaluator final : public gpu_engine {
     }
 
     job->cache = job_cache_;
-    job->res = job_cache_->take(in_bytes, out_bytes, staging_);
+    job->res = job_cache_->take(in_bytes, out_bytes);
     if (job->res) {
       // A finished job's: its command buffer is recorded again, its fence unsignalled.
       check(vk_.vkResetCommandPool(device_, job->res->command_pool.get(), 0), "vkResetCommandPool");

@@ -393,7 +393,7 @@ TEST_F(FaultInjection, SubmittedJobsReuseTheBuffersOfFinishedOnes) {
   EXPECT_TRUE(same(a.get(), want_small));
   EXPECT_TRUE(same(b.get(), want_small));
   EXPECT_EQ(allocations.load(), before) << "two kept sets serve two jobs in flight";
-  // A small job in a large job's buffers, then a large one in the large set.
+  // Three in flight: the small set, the large set (a small job in a large job's buffers), a new set.
   ticket c = engine->submit(small), d = engine->submit(small), e = engine->submit(large);
   EXPECT_TRUE(same(e.get(), want_large));
   EXPECT_TRUE(same(d.get(), want_small));
