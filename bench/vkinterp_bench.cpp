@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <deque>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -33,6 +32,7 @@
 #include <vulkan/vulkan.h>
 
 #include "gpu/context_state.hpp"
+#include "gpu/resources.hpp"
 #include "vkinterp/image.hpp"
 #include "vkinterp/vkinterp.hpp"
 
@@ -353,88 +353,57 @@ void run(benchmark::State& state, evaluator& e, std::uint32_t S, int derivatives
 
 // --- Record mode: the kernels on buffers an application keeps in device memory ---
 
-// What an application makes on the engine's device for record mode (docs/EMBEDDING.md): buffers
-// in device-local memory where the device has it, a reusable command buffer with two timestamps
-// around what it records, a fence. Throws std::runtime_error naming the call that failed.
+// What an application makes on the engine's device for record mode (docs/EMBEDDING.md), through
+// the library's own buffer helpers: buffers in device-local memory where the device has it (or
+// host-visible ones to upload and read back), a reusable command buffer with two timestamps
+// around what it records, a fence. Throws on a failed call (vkinterp::vulkan_error).
 class device_session {
  public:
-  struct buffer {
-    VkBuffer handle = VK_NULL_HANDLE;
-    VkDeviceMemory memory = VK_NULL_HANDLE;
-    void* mapped = nullptr;  // host-visible buffers only
-  };
+  using buffer = detail::mapped_buffer;
 
   explicit device_session(context& ctx) : st_(ctx.state()) {
     if (!st_.info.limits.timestamps) throw std::runtime_error("the device's compute queue has no timestamps");
+    const detail::vk_dispatch& vk = st_.vk;
     VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pool.queueFamilyIndex = st_.queue_family;
-    check(vkCreateCommandPool(st_.device, &pool, nullptr, &pool_), "vkCreateCommandPool");
+    VkCommandPool p = VK_NULL_HANDLE;
+    check(vk.vkCreateCommandPool(st_.device, &pool, nullptr, &p), "vkCreateCommandPool");
+    pool_ = {vk, st_.device, p};
     VkQueryPoolCreateInfo query{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     query.queryType = VK_QUERY_TYPE_TIMESTAMP;
     query.queryCount = 2;
-    check(vkCreateQueryPool(st_.device, &query, nullptr, &queries_), "vkCreateQueryPool");
+    VkQueryPool q = VK_NULL_HANDLE;
+    check(vk.vkCreateQueryPool(st_.device, &query, nullptr, &q), "vkCreateQueryPool");
+    queries_ = {vk, st_.device, q};
     VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    check(vkCreateFence(st_.device, &fence, nullptr, &fence_), "vkCreateFence");
+    VkFence f = VK_NULL_HANDLE;
+    check(vk.vkCreateFence(st_.device, &fence, nullptr, &f), "vkCreateFence");
+    fence_ = {vk, st_.device, f};
   }
-  ~device_session() {
-    for (const buffer& b : buffers_) {
-      vkDestroyBuffer(st_.device, b.handle, nullptr);
-      vkFreeMemory(st_.device, b.memory, nullptr);
-    }
-    vkDestroyFence(st_.device, fence_, nullptr);
-    vkDestroyQueryPool(st_.device, queries_, nullptr);
-    vkDestroyCommandPool(st_.device, pool_, nullptr);  // frees its command buffers
-  }
-  device_session(const device_session&) = delete;
-  device_session& operator=(const device_session&) = delete;
 
-  // Device-local memory where the device has it (and, for host_visible, host-visible too if
-  // it can be both), else any memory of the right kind.
+  // For the device only (device-local where the device has it), or mapped (host-visible).
   buffer make_buffer(VkDeviceSize bytes, VkBufferUsageFlags usage, bool host_visible) {
-    VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-    info.size = bytes;
-    info.usage = usage;
-    buffer& b = buffers_.emplace_back();  // destroyed with the session, whatever fails below
-    check(vkCreateBuffer(st_.device, &info, nullptr, &b.handle), "vkCreateBuffer");
-    VkMemoryRequirements need;
-    vkGetBufferMemoryRequirements(st_.device, b.handle, &need);
-    const VkMemoryPropertyFlags required =
-        host_visible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT : 0;
-    int type = -1;
-    for (int pass = 0; pass < 2 && type < 0; ++pass) {
-      for (std::uint32_t i = 0; i < st_.memory.memoryTypeCount && type < 0; ++i) {
-        const VkMemoryPropertyFlags f = st_.memory.memoryTypes[i].propertyFlags;
-        const bool local = (f & VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT) != 0;
-        if ((need.memoryTypeBits & (1u << i)) && (f & required) == required && (pass == 1 || local)) {
-          type = static_cast<int>(i);
-        }
-      }
-    }
-    if (type < 0) throw std::runtime_error("no memory type for a benchmark buffer");
-    VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    alloc.allocationSize = need.size;
-    alloc.memoryTypeIndex = static_cast<std::uint32_t>(type);
-    check(vkAllocateMemory(st_.device, &alloc, nullptr, &b.memory), "vkAllocateMemory");
-    check(vkBindBufferMemory(st_.device, b.handle, b.memory, 0), "vkBindBufferMemory");
-    if (host_visible) check(vkMapMemory(st_.device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");
-    return b;
+    if (!host_visible) return detail::make_device_buffer(st_, bytes, usage);
+    return detail::make_mapped_buffer(st_, bytes, usage,
+                                      detail::choose_memory_type(st_, VK_MEMORY_PROPERTY_HOST_CACHED_BIT));
   }
+  const detail::context_state& state() const noexcept { return st_; }
 
   // A command buffer that can be submitted again and again: `body` recorded between two
   // timestamps (the second after everything the body records has finished).
   VkCommandBuffer record(const std::function<void(VkCommandBuffer)>& body) {
     VkCommandBufferAllocateInfo info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    info.commandPool = pool_;
+    info.commandPool = pool_.get();
     info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     info.commandBufferCount = 1;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     check(vkAllocateCommandBuffers(st_.device, &info, &cmd), "vkAllocateCommandBuffers");
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     check(vkBeginCommandBuffer(cmd, &begin), "vkBeginCommandBuffer");
-    vkCmdResetQueryPool(cmd, queries_, 0, 2);
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
+    vkCmdResetQueryPool(cmd, queries_.get(), 0, 2);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_.get(), 0);
     body(cmd);
-    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 1);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_.get(), 1);
     check(vkEndCommandBuffer(cmd), "vkEndCommandBuffer");
     return cmd;
   }
@@ -444,11 +413,12 @@ class device_session {
     VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     submit.commandBufferCount = 1;
     submit.pCommandBuffers = &cmd;
-    check(detail::queue_submit(st_, 1, &submit, fence_), "vkQueueSubmit");
-    check(vkWaitForFences(st_.device, 1, &fence_, VK_TRUE, UINT64_MAX), "vkWaitForFences");
-    check(vkResetFences(st_.device, 1, &fence_), "vkResetFences");
+    const VkFence fence = fence_.get();
+    check(detail::queue_submit(st_, 1, &submit, fence), "vkQueueSubmit");
+    check(vkWaitForFences(st_.device, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+    check(vkResetFences(st_.device, 1, &fence), "vkResetFences");
     std::uint64_t ticks[2] = {};
-    check(vkGetQueryPoolResults(st_.device, queries_, 0, 2, sizeof ticks, ticks, sizeof ticks[0],
+    check(vkGetQueryPoolResults(st_.device, queries_.get(), 0, 2, sizeof ticks, ticks, sizeof ticks[0],
                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
           "vkGetQueryPoolResults");
     return detail::timestamp_seconds(st_.info.limits, ticks[0], ticks[1]);
@@ -464,14 +434,11 @@ class device_session {
   }
 
  private:
-  static void check(VkResult r, const char* call) {
-    if (r != VK_SUCCESS) throw std::runtime_error(fmt::format("{} failed ({})", call, static_cast<int>(r)));
-  }
+  static void check(VkResult r, const char* call) { detail::check(r, call); }
   detail::context_state& st_;
-  VkCommandPool pool_ = VK_NULL_HANDLE;
-  VkQueryPool queries_ = VK_NULL_HANDLE;
-  VkFence fence_ = VK_NULL_HANDLE;
-  std::deque<buffer> buffers_;  // references to its elements stay valid as it grows
+  detail::unique_command_pool pool_;  // frees its command buffers
+  detail::unique_query_pool queries_;
+  detail::unique_fence fence_;
 };
 
 // The device's own copy bandwidth: vkCmdCopyBuffer between two device-local buffers of 256 MiB,
@@ -484,7 +451,7 @@ void run_device_copy(benchmark::State& state, context& ctx) {
     const auto from = d.make_buffer(bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
     const auto to = d.make_buffer(bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
     const VkCommandBuffer cmd = d.record([&](VkCommandBuffer c) {
-      vkCmdFillBuffer(c, from.handle, 0, bytes, 0x3f800000u);
+      vkCmdFillBuffer(c, from.buffer.get(), 0, bytes, 0x3f800000u);
       device_session::barrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                               VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
     });
@@ -494,7 +461,7 @@ void run_device_copy(benchmark::State& state, context& ctx) {
       device_session::barrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                               VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
       const VkBufferCopy region{0, 0, bytes};
-      vkCmdCopyBuffer(c, from.handle, to.handle, 1, &region);
+      vkCmdCopyBuffer(c, from.buffer.get(), to.buffer.get(), 1, &region);
     });
     d.run(copy);
     for (auto _ : state) state.SetIterationTime(d.run(copy));
@@ -520,9 +487,10 @@ void run_recorded(benchmark::State& state, context& ctx, gpu_engine& e, std::uin
     const auto out = d.make_buffer(job.output_bytes(), job.output_usage() | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, false);
     const auto readback = d.make_buffer(job.output_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     std::memcpy(upload.mapped, job.inputs(), job.input_bytes());
+    detail::flush(d.state(), upload);
     d.run(d.record([&](VkCommandBuffer c) {
       const VkBufferCopy region{0, 0, job.input_bytes()};
-      vkCmdCopyBuffer(c, upload.handle, in.handle, 1, &region);
+      vkCmdCopyBuffer(c, upload.buffer.get(), in.buffer.get(), 1, &region);
       device_session::barrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                               VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
     }));
@@ -531,17 +499,18 @@ void run_recorded(benchmark::State& state, context& ctx, gpu_engine& e, std::uin
       device_session::barrier(c, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
                               VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT,
                               VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT);
-      job.record(c, {in.handle, 0, job.input_bytes()}, {out.handle, 0, job.output_bytes()});
+      job.record(c, {in.buffer.get(), 0, job.input_bytes()}, {out.buffer.get(), 0, job.output_bytes()});
     });
     d.run(kernels);
     d.run(d.record([&](VkCommandBuffer c) {
       device_session::barrier(c, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                               VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
       const VkBufferCopy region{0, 0, job.output_bytes()};
-      vkCmdCopyBuffer(c, out.handle, readback.handle, 1, &region);
+      vkCmdCopyBuffer(c, out.buffer.get(), readback.buffer.get(), 1, &region);
       device_session::barrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                               VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
     }));
+    detail::invalidate(d.state(), readback);
     const samples got = job.unpack(readback.mapped), want = e.evaluate(b);
     if (got.position.size() != want.position.size() ||
         std::memcmp(got.position.data(), want.position.data(), want.position.size() * sizeof(glm::vec4)) != 0) {
