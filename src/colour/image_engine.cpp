@@ -79,17 +79,18 @@ image_result image_engine::upscale(const image& in, const upscale_spec& spec) {
   return out;
 }
 
-void image_engine::gradient(const gradient_spec& spec, image_result& out) {
-  const auto start = std::chrono::steady_clock::now();
+namespace detail {
+
+gradient_job make_gradient_job(const gradient_spec& spec) {
   check_size(spec.width, spec.height, "gradient");
   check_bits(spec.bits, "gradient");
   if (static_cast<std::size_t>(spec.method) >= colour_method_count || spec.space > colour_space::oklab ||
       spec.shape > gradient_shape::radial || spec.spread > gradient_spread::reflect) {
     throw input_error("gradient: the method, space, shape or spread is not one of its enumeration's values");
   }
-  detail::gradient_job job;
+  gradient_job job;
   job.spec = &spec;
-  job.table = detail::build_stop_table(spec.stops, spec.method, spec.space);
+  job.table = build_stop_table(spec.stops, spec.method, spec.space);
   const float w = static_cast<float>(spec.width), h = static_cast<float>(spec.height);
   if (spec.shape == gradient_shape::linear) {
     if (spec.center || spec.radius) throw input_error("gradient: center and radius are for the radial shape");
@@ -122,9 +123,22 @@ void image_engine::gradient(const gradient_spec& spec, image_result& out) {
   }
   if (!std::isfinite(job.origin.x) || !std::isfinite(job.origin.y))
     throw input_error("gradient: the geometry is not finite");
+  return job;
+}
+
+}  // namespace detail
+
+void image_engine::gradient(const gradient_spec& spec, image_result& out) {
+  const auto start = std::chrono::steady_clock::now();
+  const detail::gradient_job job = detail::make_gradient_job(spec);
   prepare(out, spec.width, spec.height, spec.bits, spec.raw);
   run_gradient(job, out);
   out.wall_seconds = seconds_since(start);
+}
+
+recorded_gradient gpu_image_engine::prepare_gradient(const gradient_spec& spec) {
+  if (spec.raw) throw input_error("prepare_gradient: raw colours are not returned in record mode; use gradient()");
+  return record_gradient(detail::make_gradient_job(spec));
 }
 
 void image_engine::upscale(const image& in, const upscale_spec& spec, image_result& out) {

@@ -26,6 +26,10 @@ struct gradient_job {
   glm::vec2 origin{0, 0}, axis{0, 0};
 };
 
+// Validates a gradient (input_error naming the field) and resolves it for the kernels; the job
+// points at `spec`.
+gradient_job make_gradient_job(const gradient_spec& spec);
+
 struct upscale_job {
   const upscale_spec* spec = nullptr;
   std::uint32_t in_width = 0, in_height = 0, out_width = 0, out_height = 0;

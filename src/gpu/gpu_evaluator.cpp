@@ -237,19 +237,9 @@ const void* recorded_job::inputs() const noexcept {
 
 void recorded_job::record(VkCommandBuffer commands, const buffer_region& inputs, const buffer_region& outputs) {
   if (!commands) throw input_error("recorded_job::record: the command buffer is null");
-  auto check_region = [&](const buffer_region& r, const char* what, VkDeviceSize need) {
-    if (!r.buffer) throw input_error(fmt::format("recorded_job::record: the {} buffer is null", what));
-    if (r.offset % state_->alignment != 0) {
-      throw input_error(fmt::format("recorded_job::record: the {} offset {} is not a multiple of {}", what, r.offset,
-                                    state_->alignment));
-    }
-    if (r.range < need) {
-      throw input_error(
-          fmt::format("recorded_job::record: the {} range holds {} bytes, the job needs {}", what, r.range, need));
-    }
-  };
-  check_region(inputs, "input", input_bytes());
-  check_region(outputs, "output", output_bytes());
+  const char* caller = "recorded_job::record";
+  detail::check_region(caller, inputs, "input", input_bytes(), state_->alignment, "the job");
+  detail::check_region(caller, outputs, "output", output_bytes(), state_->alignment, "the job");
   if (!state_->views.empty()) throw input_error("recorded_job::record: the job is recorded already");
   state_->record(*state_, commands, inputs, outputs);
 }

@@ -1,9 +1,11 @@
 // The Vulkan back end of gradients and upscales: rows of the output image in chunks that fit
 // one binding and the memory budget; the stop table (or the input rows a chunk reads) uploaded
-// with them.
+// with them. Gradients also in record mode, into an application's command buffer and buffers.
 #include <algorithm>
 #include <array>
+#include <functional>
 #include <map>
+#include <numeric>
 #include <span>
 #include <tuple>
 
@@ -50,9 +52,107 @@ struct upscale_constants {
   float ratio[2];
 };
 
-class gpu_image_engine final : public image_engine {
+// Packed pixels as the kernels write them (8 bits: one word a pixel, R in the low byte; 16
+// bits: two words, R and B in their low halves) into 16-bit channel values.
+void unpack_pixels(const std::uint32_t* packed, std::uint64_t pixels, int bits, std::uint16_t* rgba) {
+  if (bits == 16) {
+    for (std::uint64_t i = 0; i < 2 * pixels; ++i) {
+      rgba[2 * i] = static_cast<std::uint16_t>(packed[i] & 0xffffu);
+      rgba[2 * i + 1] = static_cast<std::uint16_t>(packed[i] >> 16);
+    }
+  } else {
+    for (std::uint64_t i = 0; i < pixels; ++i) {
+      for (int k = 0; k < 4; ++k) rgba[4 * i + k] = static_cast<std::uint16_t>((packed[i] >> (8 * k)) & 0xffu);
+    }
+  }
+}
+
+}  // namespace
+
+// A recorded gradient: its stop table and dispatches, and once recorded the views, descriptor
+// sets and clip counter the command buffer uses.
+struct recorded_gradient::state {
+  std::function<void(state&, VkCommandBuffer, buffer_region, buffer_region)> record;
+  std::uint32_t width = 0, height = 0;
+  int bits = 8;
+  std::vector<glm::vec4> stops;
+  std::vector<gradient_constants> chunks;  // one dispatch each
+  VkDeviceSize alignment = 16;
+  std::shared_ptr<context> ctx;
+  detail::mapped_buffer counter;  // the clip counter, zeroed by the command buffer
+  detail::mapped_buffer unused;   // a texel for the bindings this build does not write
+  detail::unique_descriptor_pool descriptor_pool;
+  std::vector<detail::unique_buffer_view> views;
+  bool recorded = false;
+
+  VkDeviceSize pixel_bytes() const { return bits == 16 ? 8 : 4; }
+};
+
+recorded_gradient::recorded_gradient(std::unique_ptr<state> s) noexcept : state_(std::move(s)) {}
+recorded_gradient::~recorded_gradient() = default;
+recorded_gradient::recorded_gradient(recorded_gradient&&) noexcept = default;
+recorded_gradient& recorded_gradient::operator=(recorded_gradient&&) noexcept = default;
+
+std::uint32_t recorded_gradient::width() const noexcept {
+  return state_->width;
+}
+std::uint32_t recorded_gradient::height() const noexcept {
+  return state_->height;
+}
+int recorded_gradient::bits() const noexcept {
+  return state_->bits;
+}
+VkDeviceSize recorded_gradient::input_bytes() const noexcept {
+  return state_->stops.size() * sizeof(glm::vec4);
+}
+VkDeviceSize recorded_gradient::output_bytes() const noexcept {
+  return VkDeviceSize{state_->width} * state_->height * state_->pixel_bytes();
+}
+VkDeviceSize recorded_gradient::alignment() const noexcept {
+  return state_->alignment;
+}
+VkBufferUsageFlags recorded_gradient::input_usage() const noexcept {
+  return VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+}
+VkBufferUsageFlags recorded_gradient::output_usage() const noexcept {
+  return VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT;
+}
+const void* recorded_gradient::inputs() const noexcept {
+  return state_->stops.data();
+}
+
+void recorded_gradient::record(VkCommandBuffer commands, const buffer_region& inputs, const buffer_region& outputs) {
+  if (!commands) throw input_error("recorded_gradient::record: the command buffer is null");
+  const char* caller = "recorded_gradient::record";
+  detail::check_region(caller, inputs, "input", input_bytes(), state_->alignment, "the gradient");
+  detail::check_region(caller, outputs, "output", output_bytes(), state_->alignment, "the gradient");
+  if (state_->recorded) throw input_error("recorded_gradient::record: the gradient is recorded already");
+  state_->record(*state_, commands, inputs, outputs);
+  state_->recorded = true;
+}
+
+image recorded_gradient::unpack(const void* outputs) const {
+  if (!outputs) throw input_error("recorded_gradient::unpack: the output bytes are null");
+  image out;
+  out.width = state_->width;
+  out.height = state_->height;
+  out.bits = state_->bits;
+  out.rgba.resize(std::uint64_t{out.width} * out.height * 4);
+  unpack_pixels(static_cast<const std::uint32_t*>(outputs), std::uint64_t{out.width} * out.height, out.bits,
+                out.rgba.data());
+  return out;
+}
+
+std::uint64_t recorded_gradient::clipped() const {
+  detail::watch_device(state_->ctx->state(), [&] { detail::invalidate(state_->ctx->state(), state_->counter); });
+  return *static_cast<const std::uint32_t*>(state_->counter.mapped);
+}
+
+namespace {
+
+class vulkan_image_engine final : public gpu_image_engine {
  public:
-  gpu_image_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes)
+  vulkan_image_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes)
       : ctx_(std::move(ctx)),
         st_(ctx_->state()),
         vk_(st_.vk),
@@ -75,7 +175,33 @@ class gpu_image_engine final : public image_engine {
     detail::watch_device(st_, [&] { upscale_chunks(job, out); });
   }
 
+  recorded_gradient record_gradient(const detail::gradient_job& job) override {
+    return detail::watch_device(st_, [&] { return prepare_recorded(job); });
+  }
+
  private:
+  VkPipeline gradient_pipeline(const gradient_spec& spec) {
+    const std::uint32_t values[] = {local_size,
+                                    static_cast<std::uint32_t>(spec.method),
+                                    static_cast<std::uint32_t>(spec.space),
+                                    static_cast<std::uint32_t>(spec.shape),
+                                    static_cast<std::uint32_t>(spec.spread),
+                                    spec.bits == 16 ? 1u : 0u,
+                                    spec.raw ? 1u : 0u};
+    return get_pipeline(detail::shader_id::gradient, values);
+  }
+
+  static gradient_constants gradient_pass(const detail::gradient_job& job, std::uint32_t first, std::uint32_t rows) {
+    return {job.spec->width,
+            first,
+            rows,
+            job.table.stops,
+            job.table.coefficients,
+            {0},
+            {job.origin.x, job.origin.y},
+            {job.axis.x, job.axis.y}};
+  }
+
   void gradient_chunks(const detail::gradient_job& job, image_result& out) {
     const gradient_spec& spec = *job.spec;
     const std::uint32_t rows_per_chunk = chunk_rows(spec.width, spec.height, spec.bits, spec.raw);
@@ -84,25 +210,11 @@ class gpu_image_engine final : public image_engine {
               static_cast<glm::vec4*>(buffers_[b_stops].storage.mapped));
     detail::flush(st_, buffers_[b_stops].storage);
     ensure(b_source, 1);
-    const std::uint32_t values[] = {local_size,
-                                    static_cast<std::uint32_t>(spec.method),
-                                    static_cast<std::uint32_t>(spec.space),
-                                    static_cast<std::uint32_t>(spec.shape),
-                                    static_cast<std::uint32_t>(spec.spread),
-                                    spec.bits == 16 ? 1u : 0u,
-                                    spec.raw ? 1u : 0u};
-    const VkPipeline pipeline = get_pipeline(detail::shader_id::gradient, values);
+    const VkPipeline pipeline = gradient_pipeline(spec);
     for (std::uint32_t first = 0; first < spec.height; first += rows_per_chunk) {
       detail::throw_if_cancelled(spec.cancel);
       const std::uint32_t rows = std::min(rows_per_chunk, spec.height - first);
-      gradient_constants pc{spec.width,
-                            first,
-                            rows,
-                            job.table.stops,
-                            job.table.coefficients,
-                            {0},
-                            {job.origin.x, job.origin.y},
-                            {job.axis.x, job.axis.y}};
+      const gradient_constants pc = gradient_pass(job, first, rows);
       const pass passes[] = {{pipeline, &pc, sizeof(pc), spec.width, rows}};
       run(passes, spec.width * std::uint64_t{rows}, spec.bits, spec.raw);
       collect(out, first, rows, spec.width, spec.bits, spec.raw);
@@ -168,6 +280,136 @@ class gpu_image_engine final : public image_engine {
       collect(out, first, rows, job.out_width, job.bits, spec.raw);
       first += rows;
     }
+  }
+
+  // Record mode: the stop table for the application to upload, and the chunks' dispatches, each
+  // at an output offset the device can view (a multiple of its texel-buffer alignment).
+  recorded_gradient prepare_recorded(const detail::gradient_job& job) {
+    const gradient_spec& spec = *job.spec;
+    auto s = std::make_unique<recorded_gradient::state>();
+    s->width = spec.width;
+    s->height = spec.height;
+    s->bits = spec.bits;
+    s->stops = job.table.texels;
+    s->alignment = std::max<VkDeviceSize>(st_.info.limits.min_texel_buffer_offset_alignment, 16);
+    s->ctx = ctx_;
+    const VkDeviceSize row_bytes = VkDeviceSize{spec.width} * s->pixel_bytes();
+    const VkDeviceSize step = s->alignment / std::gcd(row_bytes, s->alignment);  // rows between aligned offsets
+    std::uint32_t rows_per_chunk = chunk_rows(spec.width, spec.height, spec.bits, false);
+    if (rows_per_chunk < spec.height) {
+      rows_per_chunk = static_cast<std::uint32_t>(std::max<VkDeviceSize>(step, rows_per_chunk / step * step));
+      if (std::uint64_t{rows_per_chunk} * spec.width > max_elements_ ||
+          rows_per_chunk > st_.info.limits.max_compute_work_group_count[1]) {
+        throw input_error(
+            fmt::format("prepare_gradient: rows of {} pixels cannot be split into dispatches at "
+                        "offsets device '{}' can view (a multiple of {} bytes)",
+                        spec.width, st_.info.name, s->alignment));
+      }
+    }
+    for (std::uint32_t first = 0; first < spec.height; first += rows_per_chunk) {
+      s->chunks.push_back(gradient_pass(job, first, std::min(rows_per_chunk, spec.height - first)));
+    }
+    const VkPipeline pipeline = gradient_pipeline(spec);
+    s->counter =
+        detail::make_mapped_buffer(st_, sizeof(std::uint32_t),
+                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, memory_type_);
+    *static_cast<std::uint32_t*>(s->counter.mapped) = 0;
+    detail::flush(st_, s->counter);
+    s->unused = detail::make_device_buffer(st_, sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT);
+    s->record = [this, pipeline](recorded_gradient::state& j, VkCommandBuffer cmd, buffer_region in,
+                                 buffer_region out) {
+      detail::watch_device(st_, [&] { record_recorded(j, pipeline, cmd, in, out); });
+    };
+    return recorded_gradient(std::move(s));
+  }
+
+  void record_recorded(recorded_gradient::state& j, VkPipeline pipeline, VkCommandBuffer cmd, buffer_region in,
+                       buffer_region out) {
+    // Everything is made before anything is recorded, so that a failure records nothing.
+    const auto sets_count = static_cast<std::uint32_t>(j.chunks.size());
+    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, sets_count},
+                                          {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, 3 * sets_count},
+                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets_count}};
+    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pool_info.maxSets = sets_count;
+    pool_info.poolSizeCount = 3;
+    pool_info.pPoolSizes = sizes;
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    check(vk_.vkCreateDescriptorPool(device_, &pool_info, nullptr, &pool), "vkCreateDescriptorPool");
+    detail::unique_descriptor_pool owned_pool{vk_, device_, pool};
+    std::vector<VkDescriptorSetLayout> layouts(sets_count, set_layout_.get());
+    std::vector<VkDescriptorSet> sets(sets_count);
+    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    alloc.descriptorPool = pool;
+    alloc.descriptorSetCount = sets_count;
+    alloc.pSetLayouts = layouts.data();
+    check(vk_.vkAllocateDescriptorSets(device_, &alloc, sets.data()), "vkAllocateDescriptorSets");
+
+    std::vector<detail::unique_buffer_view> views;
+    views.push_back(
+        detail::make_view(st_, in.buffer, format_of(b_stops), in.offset, j.stops.size() * sizeof(glm::vec4)));
+    const VkBuffer unused = j.unused.buffer.get();
+    const std::uint32_t written = j.bits == 16 ? b_out16 : b_out8, idle = j.bits == 16 ? b_out8 : b_out16;
+    views.push_back(detail::make_view(st_, unused, format_of(idle), 0, element_size(idle)));
+    views.push_back(detail::make_view(st_, unused, format_of(b_raw), 0, element_size(b_raw)));
+    const VkBufferView stops_view = views[0].get(), idle_view = views[1].get(), raw_view = views[2].get();
+    const VkDeviceSize row_bytes = VkDeviceSize{j.width} * j.pixel_bytes();
+    const VkDescriptorBufferInfo counter_info{j.counter.buffer.get(), 0, VK_WHOLE_SIZE};
+    for (std::uint32_t k = 0; k < sets_count; ++k) {
+      const gradient_constants& c = j.chunks[k];
+      views.push_back(detail::make_view(st_, out.buffer, format_of(written), out.offset + c.first_row * row_bytes,
+                                        c.rows * row_bytes));
+      const VkBufferView out_view = views.back().get();
+      VkWriteDescriptorSet writes[5];
+      const std::pair<std::uint32_t, const VkBufferView*> texels[] = {
+          {b_stops, &stops_view}, {written, &out_view}, {idle, &idle_view}, {b_raw, &raw_view}};
+      for (int w = 0; w < 4; ++w) {
+        writes[w] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        writes[w].dstSet = sets[k];
+        writes[w].dstBinding = texels[w].first;
+        writes[w].descriptorCount = 1;
+        writes[w].descriptorType = descriptor_type(texels[w].first);
+        writes[w].pTexelBufferView = texels[w].second;
+      }
+      writes[4] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      writes[4].dstSet = sets[k];
+      writes[4].dstBinding = b_counter;
+      writes[4].descriptorCount = 1;
+      writes[4].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      writes[4].pBufferInfo = &counter_info;
+      vk_.vkUpdateDescriptorSets(device_, 5, writes, 0, nullptr);
+    }
+
+    // The counter is zeroed, counted into and made visible to the host by the command buffer.
+    const VkBuffer counter = j.counter.buffer.get();
+    vk_.vkCmdFillBuffer(cmd, counter, 0, VK_WHOLE_SIZE, 0);
+    buffer_barrier(cmd, counter, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+    for (std::uint32_t k = 0; k < sets_count; ++k) {
+      vk_.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &sets[k], 0,
+                                  nullptr);
+      vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(gradient_constants),
+                             &j.chunks[k]);
+      vk_.vkCmdDispatch(cmd, (j.width + local_size - 1) / local_size, j.chunks[k].rows, 1);
+    }
+    buffer_barrier(cmd, counter, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+    j.descriptor_pool = std::move(owned_pool);
+    j.views = std::move(views);
+  }
+
+  void buffer_barrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags src_stage, VkAccessFlags src,
+                      VkPipelineStageFlags dst_stage, VkAccessFlags dst) const {
+    VkBufferMemoryBarrier b{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
+    b.srcAccessMask = src;
+    b.dstAccessMask = dst;
+    b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.buffer = buffer;
+    b.offset = 0;
+    b.size = VK_WHOLE_SIZE;
+    vk_.vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 0, nullptr, 1, &b, 0, nullptr);
   }
 
  private:
@@ -381,19 +623,8 @@ class gpu_image_engine final : public image_engine {
       if (out.device_seconds < 0) out.device_seconds = 0;
       out.device_seconds += detail::timestamp_seconds(st_.info.limits, ticks[0], ticks[1]);
     }
-    std::uint16_t* rgba = out.pixels.rgba.data() + 4 * base;
-    if (bits == 16) {
-      const auto* packed = static_cast<const std::uint32_t*>(buffers_[b_out16].storage.mapped);
-      for (std::uint64_t i = 0; i < 2 * pixels; ++i) {
-        rgba[2 * i] = static_cast<std::uint16_t>(packed[i] & 0xffffu);
-        rgba[2 * i + 1] = static_cast<std::uint16_t>(packed[i] >> 16);
-      }
-    } else {
-      const auto* packed = static_cast<const std::uint32_t*>(buffers_[b_out8].storage.mapped);
-      for (std::uint64_t i = 0; i < pixels; ++i) {
-        for (int k = 0; k < 4; ++k) rgba[4 * i + k] = static_cast<std::uint16_t>((packed[i] >> (8 * k)) & 0xffu);
-      }
-    }
+    unpack_pixels(static_cast<const std::uint32_t*>(buffers_[bits == 16 ? b_out16 : b_out8].storage.mapped), pixels,
+                  bits, out.pixels.rgba.data() + 4 * base);
     if (raw) {
       const auto* values = static_cast<const glm::vec4*>(buffers_[b_raw].storage.mapped);
       std::copy_n(values, pixels, out.raw.begin() + static_cast<std::ptrdiff_t>(base));
@@ -423,10 +654,10 @@ class gpu_image_engine final : public image_engine {
 
 }  // namespace
 
-std::unique_ptr<image_engine> make_gpu_image_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes) {
+std::unique_ptr<gpu_image_engine> make_gpu_image_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes) {
   if (!ctx) throw input_error("make_gpu_image_engine: the context is null");
   detail::throw_if_lost(ctx->state());
-  return std::make_unique<gpu_image_engine>(std::move(ctx), chunk_bytes);
+  return std::make_unique<vulkan_image_engine>(std::move(ctx), chunk_bytes);
 }
 
 }  // namespace vkinterp

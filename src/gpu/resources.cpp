@@ -108,4 +108,15 @@ void invalidate(const context_state& st, const mapped_buffer& b) {
   check(st.vk.vkInvalidateMappedMemoryRanges(st.device, 1, &range), "vkInvalidateMappedMemoryRanges");
 }
 
+void check_region(const char* caller, const buffer_region& r, const char* what, VkDeviceSize need,
+                  VkDeviceSize alignment, const char* job) {
+  if (!r.buffer) throw input_error(fmt::format("{}: the {} buffer is null", caller, what));
+  if (r.offset % alignment != 0) {
+    throw input_error(fmt::format("{}: the {} offset {} is not a multiple of {}", caller, what, r.offset, alignment));
+  }
+  if (r.range < need) {
+    throw input_error(fmt::format("{}: the {} range holds {} bytes, {} needs {}", caller, what, r.range, job, need));
+  }
+}
+
 }  // namespace vkinterp::detail

@@ -5,6 +5,7 @@
 
 #include "gpu/context_state.hpp"
 #include "gpu/handles.hpp"
+#include "vkinterp/buffer_region.hpp"
 
 namespace vkinterp::detail {
 
@@ -36,5 +37,11 @@ unique_buffer_view make_view(const context_state& st, VkBuffer buffer, VkFormat 
 // Flushes (host writes) or invalidates (device writes) a buffer's memory where it is not coherent.
 void flush(const context_state& st, const mapped_buffer& b);
 void invalidate(const context_state& st, const mapped_buffer& b);
+
+// Record mode's check of a caller's region: `caller` (e.g. "recorded_job::record") throws
+// input_error for a null buffer, an offset that is not a multiple of `alignment` or a range of
+// fewer than `need` bytes, naming `what` ("input", "output") and `job` ("the job").
+void check_region(const char* caller, const buffer_region& r, const char* what, VkDeviceSize need,
+                  VkDeviceSize alignment, const char* job);
 
 }  // namespace vkinterp::detail

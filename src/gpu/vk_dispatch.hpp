@@ -75,6 +75,7 @@ namespace vkinterp::detail {
   X(vkCmdPushConstants)              \
   X(vkCmdDispatch)                   \
   X(vkCmdCopyBuffer)                 \
+  X(vkCmdFillBuffer)                 \
   X(vkCmdPipelineBarrier)            \
   X(vkCmdWriteTimestamp)             \
   X(vkCmdResetQueryPool)             \

@@ -11,6 +11,7 @@
 #include <vulkan/vulkan_core.h>
 
 #include "vkinterp/batch.hpp"
+#include "vkinterp/buffer_region.hpp"
 #include "vkinterp/context.hpp"
 #include "vkinterp/evaluator.hpp"
 #include "vkinterp/samples.hpp"
@@ -85,13 +86,6 @@ class ticket {
 
  private:
   std::shared_ptr<detail::gpu_job> job_;
-};
-
-// A range of one of the caller's buffers.
-struct buffer_region {
-  VkBuffer buffer = VK_NULL_HANDLE;
-  VkDeviceSize offset = 0;
-  VkDeviceSize range = 0;
 };
 
 // A job for the caller's own command buffer and buffers (record mode, docs/EMBEDDING.md):

@@ -8,9 +8,11 @@
 #include <string>
 #include <vector>
 
+#include <vulkan/vulkan_core.h>
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
+#include "vkinterp/buffer_region.hpp"
 #include "vkinterp/colour.hpp"
 
 namespace vkinterp {
@@ -104,11 +106,76 @@ class image_engine {
   virtual void run_upscale(const detail::upscale_job& job, image_result& out) = 0;
 };
 
+// A gradient for the caller's own command buffer and buffers (record mode, docs/EMBEDDING.md):
+//   1. upload inputs() (input_bytes() of them: the stop table) into a region of a buffer created
+//      with input_usage() (VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT), at an offset that is a
+//      multiple of alignment();
+//   2. have a region of output_bytes() in a buffer created with output_usage()
+//      (VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT), at such an offset too. It receives the pixels
+//      row after row, top to bottom, tightly packed, sRGB-encoded with straight alpha: 4 bytes a
+//      pixel (R, G, B, A) for 8 bits, the layout of VK_FORMAT_R8G8B8A8_SRGB; 8 bytes (four
+//      16-bit channels) for 16 bits, that of VK_FORMAT_R16G16B16A16_UNORM. So
+//      vkCmdCopyBufferToImage with bufferRowLength 0 copies it into an image of that format;
+//   3. before record(): a barrier making the upload visible to compute-shader reads, and one
+//      ordering earlier uses of the output region before compute-shader writes;
+//   4. record(cmd, inputs, outputs) binds a compute pipeline and descriptor sets and dispatches.
+//      It records no barrier on the caller's buffers: its dispatches write disjoint rows and
+//      only read the inputs. It zeroes the job's own clip counter first (vkCmdFillBuffer and a
+//      barrier on that buffer) and makes it visible to the host after (another barrier on it);
+//   5. after it: a barrier from COMPUTE_SHADER / SHADER_WRITE to whatever reads the pixels (a
+//      copy into an image: TRANSFER / TRANSFER_READ);
+//   6. unpack(bytes) turns a host copy of the output region into an image; clipped() counts the
+//      channel values the last run of the command buffer clipped.
+// The command buffer may be submitted again (every frame, say). The recorded_gradient and its
+// engine must outlive the command buffer's execution; the bound pipeline and descriptor sets are
+// not restored. Raw colours are not returned in record mode.
+class recorded_gradient {
+ public:
+  struct state;
+  explicit recorded_gradient(std::unique_ptr<state> s) noexcept;
+  ~recorded_gradient();
+  recorded_gradient(recorded_gradient&&) noexcept;
+  recorded_gradient& operator=(recorded_gradient&&) noexcept;
+
+  std::uint32_t width() const noexcept;
+  std::uint32_t height() const noexcept;
+  int bits() const noexcept;
+  VkDeviceSize input_bytes() const noexcept;
+  VkDeviceSize output_bytes() const noexcept;
+  VkDeviceSize alignment() const noexcept;
+  VkBufferUsageFlags input_usage() const noexcept;
+  VkBufferUsageFlags output_usage() const noexcept;
+  const void* inputs() const noexcept;
+
+  // Once per job. Throws input_error for a null handle, a misaligned offset or a short range.
+  void record(VkCommandBuffer commands, const buffer_region& inputs, const buffer_region& outputs);
+
+  // The image, from output_bytes() bytes read back from the output region.
+  image unpack(const void* outputs) const;
+  // Channel values beyond [0, 1] that the last completed run of the command buffer clipped.
+  std::uint64_t clipped() const;
+
+ private:
+  std::unique_ptr<state> state_;
+};
+
+// The Vulkan image engine, which also records gradients into an application's command buffer.
+class gpu_image_engine : public image_engine {
+ public:
+  // Validates `spec` as gradient() does (input_error) and prepares it for record mode (above).
+  // spec.raw is refused; spec.cancel is not consulted.
+  recorded_gradient prepare_gradient(const gradient_spec& spec);
+
+ protected:
+  virtual recorded_gradient record_gradient(const detail::gradient_job& job) = 0;
+};
+
 // The scalar CPU reference, one thread: the twin of shaders/gradient.comp and upscale.comp.
 std::unique_ptr<image_engine> make_cpu_image_engine();
 // The Vulkan engine on `ctx`. It works through the output in chunks of rows of at most
-// `chunk_bytes` of results (0: 64 MiB; tests make it small to exercise the chunking).
-std::unique_ptr<image_engine> make_gpu_image_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes = 0);
+// `chunk_bytes` of results (0: 64 MiB; tests make it small to exercise the chunking), and so do
+// its recorded gradients' dispatches.
+std::unique_ptr<gpu_image_engine> make_gpu_image_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes = 0);
 
 std::string_view to_string(upscale_method m) noexcept;
 bool parse_upscale_method(std::string_view name, upscale_method& out) noexcept;

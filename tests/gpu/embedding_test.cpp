@@ -386,6 +386,22 @@ class Application {
     vkFreeMemory(device, b.memory, nullptr);
   }
 
+  // A command pool (the caller destroys it) and a command buffer from it, begun; null on failure.
+  VkCommandBuffer begin_commands(VkCommandPool& pool) {
+    VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pool_info.queueFamilyIndex = family;
+    if (vkCreateCommandPool(device, &pool_info, nullptr, &pool) != VK_SUCCESS) return VK_NULL_HANDLE;
+    VkCommandBufferAllocateInfo cb_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    cb_info.commandPool = pool;
+    cb_info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    cb_info.commandBufferCount = 1;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    if (vkAllocateCommandBuffers(device, &cb_info, &cmd) != VK_SUCCESS) return VK_NULL_HANDLE;
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    vkBeginCommandBuffer(cmd, &begin);
+    return cmd;
+  }
+
   VkInstance instance = VK_NULL_HANDLE;
   VkDebugUtilsMessengerEXT debug = VK_NULL_HANDLE;
   VkPhysicalDevice physical = VK_NULL_HANDLE;
@@ -570,18 +586,9 @@ TEST(Borrowed, RecordsIntoTheApplicationsCommandBufferAndBuffers) {
       Application::buffer readback = app.make_buffer(job.output_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT);
       std::memcpy(upload.mapped, job.inputs(), job.input_bytes());
 
-      VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-      pool_info.queueFamilyIndex = app.family;
       VkCommandPool pool = VK_NULL_HANDLE;
-      ASSERT_EQ(vkCreateCommandPool(app.device, &pool_info, nullptr, &pool), VK_SUCCESS);
-      VkCommandBufferAllocateInfo cb_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-      cb_info.commandPool = pool;
-      cb_info.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-      cb_info.commandBufferCount = 1;
-      VkCommandBuffer cmd = VK_NULL_HANDLE;
-      ASSERT_EQ(vkAllocateCommandBuffers(app.device, &cb_info, &cmd), VK_SUCCESS);
-      VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-      vkBeginCommandBuffer(cmd, &begin);
+      const VkCommandBuffer cmd = app.begin_commands(pool);
+      ASSERT_TRUE(cmd);
       const VkBufferCopy to_input{0, in_at, job.input_bytes()};
       vkCmdCopyBuffer(cmd, upload.handle, in.handle, 1, &to_input);
       // The barriers docs/EMBEDDING.md asks for, before and after.
@@ -623,6 +630,152 @@ TEST(Borrowed, RecordsIntoTheApplicationsCommandBufferAndBuffers) {
       }
       vkDestroyFence(app.device, fence, nullptr);
       vkDestroyCommandPool(app.device, pool, nullptr);
+      for (Application::buffer* buf : {&upload, &in, &out, &readback}) app.free(*buf);
+    }
+  }
+  for (const std::string& m : app.destroy()) ADD_FAILURE() << m;
+}
+
+// A gradient recorded into the application's command buffer: its pixels copied from the output
+// region into an image of the format the layout is documented as (R8G8B8A8_SRGB, or
+// R16G16B16A16_UNORM) and back, then read byte by byte as that format; the command buffer
+// submitted twice, the clip counter zeroed each time.
+TEST(Borrowed, RecordsAGradientIntoTheApplicationsImage) {
+  Application app(true);
+  ASSERT_TRUE(app.device);
+  {
+    auto ctx = context::borrow(app.handles());
+    auto engine = make_gpu_image_engine(ctx, 16 << 10);  // 16 KiB chunks: several dispatches
+    for (int bits : {8, 16}) {
+      SCOPED_TRACE("bits " + std::to_string(bits));
+      gradient_spec g;
+      // Catmull-Rom through close stops overshoots: some values are clipped.
+      g.stops = {{0.0f, {0, 0, 0, 1}}, {0.3f, {1, 1, 1, 1}}, {0.35f, {0, 0, 0, 1}}, {1.0f, {1, 0.5f, 0, 0.5f}}};
+      g.method = colour_method::cubic;
+      g.space = colour_space::srgb;
+      g.width = 97;  // rows of an odd byte count: dispatches start at the aligned rows only
+      g.height = 61;
+      g.bits = bits;
+      const image_result want = engine->gradient(g);
+      ASSERT_GT(want.clipped, 0u);
+      recorded_gradient job = engine->prepare_gradient(g);
+      ASSERT_EQ(job.output_bytes(), std::uint64_t{97} * 61 * (bits == 16 ? 8 : 4));
+      const VkDeviceSize in_at = 2 * job.alignment(), out_at = 3 * job.alignment();
+      Application::buffer upload = app.make_buffer(job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+      Application::buffer in =
+          app.make_buffer(in_at + job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT | job.input_usage());
+      Application::buffer out =
+          app.make_buffer(out_at + job.output_bytes(), job.output_usage() | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+      Application::buffer readback = app.make_buffer(job.output_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+      std::memcpy(upload.mapped, job.inputs(), job.input_bytes());
+
+      const VkFormat format = bits == 16 ? VK_FORMAT_R16G16B16A16_UNORM : VK_FORMAT_R8G8B8A8_SRGB;
+      VkImageCreateInfo image_info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+      image_info.imageType = VK_IMAGE_TYPE_2D;
+      image_info.format = format;
+      image_info.extent = {g.width, g.height, 1};
+      image_info.mipLevels = 1;
+      image_info.arrayLayers = 1;
+      image_info.samples = VK_SAMPLE_COUNT_1_BIT;
+      image_info.tiling = VK_IMAGE_TILING_OPTIMAL;
+      image_info.usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+      VkImage picture = VK_NULL_HANDLE;
+      ASSERT_EQ(vkCreateImage(app.device, &image_info, nullptr, &picture), VK_SUCCESS);
+      VkMemoryRequirements req;
+      vkGetImageMemoryRequirements(app.device, picture, &req);
+      VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+      alloc.allocationSize = req.size;
+      while (!(req.memoryTypeBits & (1u << alloc.memoryTypeIndex))) ++alloc.memoryTypeIndex;
+      VkDeviceMemory picture_memory = VK_NULL_HANDLE;
+      ASSERT_EQ(vkAllocateMemory(app.device, &alloc, nullptr, &picture_memory), VK_SUCCESS);
+      vkBindImageMemory(app.device, picture, picture_memory, 0);
+
+      VkCommandPool pool = VK_NULL_HANDLE;
+      const VkCommandBuffer cmd = app.begin_commands(pool);
+      ASSERT_TRUE(cmd);
+      const VkBufferCopy to_input{0, in_at, job.input_bytes()};
+      vkCmdCopyBuffer(cmd, upload.handle, in.handle, 1, &to_input);
+      // The previous run's copy out of the output region, then the upload, come before the kernels.
+      barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT,
+              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+      job.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at, job.output_bytes()});
+      VkImageMemoryBarrier to_dst{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+      to_dst.srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+      to_dst.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+      to_dst.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+      to_dst.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+      to_dst.srcQueueFamilyIndex = to_dst.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+      to_dst.image = picture;
+      to_dst.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+      VkMemoryBarrier pixels_written{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+      pixels_written.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+      pixels_written.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                           VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &pixels_written, 0, nullptr, 1, &to_dst);
+      VkBufferImageCopy region{};
+      region.bufferOffset = out_at;  // bufferRowLength and bufferImageHeight 0: tightly packed
+      region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      region.imageExtent = {g.width, g.height, 1};
+      vkCmdCopyBufferToImage(cmd, out.handle, picture, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+      VkImageMemoryBarrier to_src = to_dst;
+      to_src.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+      to_src.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+      to_src.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+      to_src.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
+                           nullptr, 1, &to_src);
+      region.bufferOffset = 0;
+      vkCmdCopyImageToBuffer(cmd, picture, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.handle, 1, &region);
+      barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+              VK_ACCESS_HOST_READ_BIT);
+      vkEndCommandBuffer(cmd);
+      VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+      VkFence fence = VK_NULL_HANDLE;
+      vkCreateFence(app.device, &fence_info, nullptr, &fence);
+      VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+      submit.commandBufferCount = 1;
+      submit.pCommandBuffers = &cmd;
+      for (int run = 0; run < 2; ++run) {
+        SCOPED_TRACE("run " + std::to_string(run));
+        std::memset(readback.mapped, 0xab, job.output_bytes());
+        ASSERT_EQ(vkQueueSubmit(app.queue, 1, &submit, fence), VK_SUCCESS);
+        ASSERT_EQ(vkWaitForFences(app.device, 1, &fence, VK_TRUE, UINT64_MAX), VK_SUCCESS);
+        vkResetFences(app.device, 1, &fence);
+        // The image's texels as its format lays them out: channels in order, little-endian.
+        const auto* bytes = static_cast<const unsigned char*>(readback.mapped);
+        std::size_t differing = 0;
+        for (std::size_t i = 0; i < want.pixels.rgba.size(); ++i) {
+          const unsigned texel = bits == 16 ? bytes[2 * i] | (bytes[2 * i + 1] << 8) : bytes[i];
+          differing += texel != want.pixels.rgba[i];
+        }
+        EXPECT_EQ(differing, 0u) << "channel values differing from gradient()'s";
+        EXPECT_EQ(job.unpack(readback.mapped).rgba, want.pixels.rgba);
+        EXPECT_EQ(job.clipped(), want.clipped);
+      }
+
+      // Raw colours, a second record, and regions that do not fit are refused.
+      gradient_spec raw = g;
+      raw.raw = true;
+      EXPECT_THROW(engine->prepare_gradient(raw), input_error);
+      EXPECT_THROW(job.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at, job.output_bytes()}),
+                   input_error);
+      recorded_gradient other = engine->prepare_gradient(g);
+      try {
+        other.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at + 4, job.output_bytes()});
+        ADD_FAILURE() << "a misaligned offset was accepted";
+      } catch (const input_error& e) {
+        EXPECT_NE(std::string(e.what()).find("the output offset"), std::string::npos) << e.what();
+      }
+      try {
+        other.record(cmd, {in.handle, in_at, job.input_bytes() - 16}, {out.handle, out_at, job.output_bytes()});
+        ADD_FAILURE() << "a short input range was accepted";
+      } catch (const input_error& e) {
+        EXPECT_NE(std::string(e.what()).find("the input range holds"), std::string::npos) << e.what();
+      }
+      vkDestroyFence(app.device, fence, nullptr);
+      vkDestroyCommandPool(app.device, pool, nullptr);
+      vkDestroyImage(app.device, picture, nullptr);
+      vkFreeMemory(app.device, picture_memory, nullptr);
       for (Application::buffer* buf : {&upload, &in, &out, &readback}) app.free(*buf);
     }
   }
