@@ -471,58 +471,71 @@ void run_device_copy(benchmark::State& state, context& ctx) {
   }
 }
 
-// A job prepared once for record mode (the curves an application draws every frame), its inputs
-// uploaded once into a device-local buffer, its rows written into another; each iteration
-// submits the same command buffer again and waits. Time is the device's, from timestamps
-// around the recorded dispatches; `wall_items_per_second` adds the submission and the wait.
-// The rows are checked once against the engine's evaluate(), bit for bit.
+// Record mode (docs/EMBEDDING.md) as an application drawing the same thing every frame uses it:
+// `job` (a recorded_job or a recorded_gradient) prepared once, its inputs uploaded once into a
+// device-local buffer, its results written into another; each iteration submits the same command
+// buffer again and waits. Time is the device's, from timestamps around the recorded dispatches.
+// The results are read back once and given to `check`, which returns what is wrong with them
+// (empty: nothing). Returns the iterations' wall time (submission and wait), or -1 after an error.
+template <class Job, class Check>
+double time_recorded(benchmark::State& state, context& ctx, Job& job, Check check) {
+  device_session d(ctx);
+  const auto upload = d.make_buffer(job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+  const auto in = d.make_buffer(job.input_bytes(), job.input_usage() | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+  const auto out = d.make_buffer(job.output_bytes(), job.output_usage() | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, false);
+  const auto readback = d.make_buffer(job.output_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+  std::memcpy(upload.mapped, job.inputs(), job.input_bytes());
+  detail::flush(d.state(), upload);
+  d.run(d.record([&](VkCommandBuffer c) {
+    const VkBufferCopy region{0, 0, job.input_bytes()};
+    vkCmdCopyBuffer(c, upload.buffer.get(), in.buffer.get(), 1, &region);
+    device_session::barrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                            VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
+  }));
+  const VkCommandBuffer kernels = d.record([&](VkCommandBuffer c) {
+    // Orders the previous iteration's writes (and the check's copy) before this one's.
+    device_session::barrier(c, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                            VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT,
+                            VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT);
+    job.record(c, {in.buffer.get(), 0, job.input_bytes()}, {out.buffer.get(), 0, job.output_bytes()});
+  });
+  d.run(kernels);
+  d.run(d.record([&](VkCommandBuffer c) {
+    device_session::barrier(c, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                            VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+    const VkBufferCopy region{0, 0, job.output_bytes()};
+    vkCmdCopyBuffer(c, out.buffer.get(), readback.buffer.get(), 1, &region);
+    device_session::barrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+                            VK_ACCESS_HOST_READ_BIT);
+  }));
+  detail::invalidate(d.state(), readback);
+  if (const std::string wrong = check(readback.mapped); !wrong.empty()) {
+    state.SkipWithError(wrong.c_str());
+    return -1;
+  }
+  double wall = 0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    state.SetIterationTime(d.run(kernels));
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return wall;
+}
+
+// Curves in record mode; the rows are checked against the engine's evaluate(), bit for bit.
 void run_recorded(benchmark::State& state, context& ctx, gpu_engine& e, std::uint32_t S, workload w) {
   const auto wanted = static_cast<std::uint64_t>(state.range(0));
   const batch b = catmull_rom_3d(std::max<std::uint64_t>(1, wanted / S), S, w.type, w.exponent);
   try {
     recorded_job job = e.prepare_record(b);
-    device_session d(ctx);
-    const auto upload = d.make_buffer(job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
-    const auto in = d.make_buffer(job.input_bytes(), job.input_usage() | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
-    const auto out = d.make_buffer(job.output_bytes(), job.output_usage() | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, false);
-    const auto readback = d.make_buffer(job.output_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
-    std::memcpy(upload.mapped, job.inputs(), job.input_bytes());
-    detail::flush(d.state(), upload);
-    d.run(d.record([&](VkCommandBuffer c) {
-      const VkBufferCopy region{0, 0, job.input_bytes()};
-      vkCmdCopyBuffer(c, upload.buffer.get(), in.buffer.get(), 1, &region);
-      device_session::barrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
-                              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
-    }));
-    const VkCommandBuffer kernels = d.record([&](VkCommandBuffer c) {
-      // Orders the previous iteration's writes (and the check's copy) before this one's.
-      device_session::barrier(c, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-                              VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT,
-                              VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT);
-      job.record(c, {in.buffer.get(), 0, job.input_bytes()}, {out.buffer.get(), 0, job.output_bytes()});
+    const double wall = time_recorded(state, ctx, job, [&](const void* bytes) {
+      const samples got = job.unpack(bytes), want = e.evaluate(b);
+      const bool same =
+          got.position.size() == want.position.size() &&
+          std::memcmp(got.position.data(), want.position.data(), want.position.size() * sizeof(glm::vec4)) == 0;
+      return same ? std::string() : std::string("the recorded job's rows differ from evaluate()'s");
     });
-    d.run(kernels);
-    d.run(d.record([&](VkCommandBuffer c) {
-      device_session::barrier(c, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                              VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
-      const VkBufferCopy region{0, 0, job.output_bytes()};
-      vkCmdCopyBuffer(c, out.buffer.get(), readback.buffer.get(), 1, &region);
-      device_session::barrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
-                              VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
-    }));
-    detail::invalidate(d.state(), readback);
-    const samples got = job.unpack(readback.mapped), want = e.evaluate(b);
-    if (got.position.size() != want.position.size() ||
-        std::memcmp(got.position.data(), want.position.data(), want.position.size() * sizeof(glm::vec4)) != 0) {
-      state.SkipWithError("the recorded job's rows differ from evaluate()'s");
-      return;
-    }
-    double wall = 0;
-    for (auto _ : state) {
-      const auto start = std::chrono::steady_clock::now();
-      state.SetIterationTime(d.run(kernels));
-      wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    }
+    if (wall < 0) return;
     const std::uint64_t rows = batch_layout(b).total_samples();
     set_rates(state, rows, 0);
     state.counters["wall_items_per_second"] =
@@ -579,6 +592,28 @@ void run_gradient(benchmark::State& state, image_engine& e) {
   if (device_seconds > 0) {
     state.counters["kernel_items_per_second"] =
         benchmark::Counter(static_cast<double>(state.iterations()) * pixels / device_seconds);
+  }
+}
+
+// A gradient in record mode (an application's animated background, say), into device-local
+// memory; the pixels are checked against the engine's gradient(), bit for bit.
+void run_gradient_recorded(benchmark::State& state, context& ctx, gpu_image_engine& e) {
+  const gradient_spec spec = gradient_4k(static_cast<std::uint32_t>(state.range(0)));
+  try {
+    recorded_gradient job = e.prepare_gradient(spec);
+    const double wall = time_recorded(state, ctx, job, [&](const void* bytes) {
+      return job.unpack(bytes).rgba == e.gradient(spec).pixels.rgba
+                 ? std::string()
+                 : std::string("the recorded gradient's pixels differ from gradient()'s");
+    });
+    if (wall < 0) return;
+    const auto pixels = static_cast<double>(spec.width) * spec.height;
+    state.SetItemsProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * pixels));
+    state.SetBytesProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * pixels * 4));
+    state.counters["wall_items_per_second"] =
+        benchmark::Counter(static_cast<double>(state.iterations()) * pixels / std::max(wall, 1e-9));
+  } catch (const std::exception& error) {
+    state.SkipWithError(error.what());
   }
 }
 
@@ -715,8 +750,8 @@ void run_imagemagick(benchmark::State& state, int threads, bool read_only) {
 
 void register_colour(const std::shared_ptr<context>& ctx) {
   auto cpu = std::shared_ptr<image_engine>(make_cpu_image_engine());
-  std::shared_ptr<image_engine> gpu;
-  if (ctx) gpu = std::shared_ptr<image_engine>(make_gpu_image_engine(ctx));
+  std::shared_ptr<gpu_image_engine> gpu;
+  if (ctx) gpu = std::shared_ptr<gpu_image_engine>(make_gpu_image_engine(ctx));
   const auto reg = [](const std::string& name, auto fn, std::int64_t arg) {
     benchmark::RegisterBenchmark(name.c_str(), fn)->Arg(arg)->Unit(benchmark::kMillisecond)->UseRealTime();
   };
@@ -724,9 +759,15 @@ void register_colour(const std::shared_ptr<context>& ctx) {
       "gradient_4k/cpu_reference", [cpu](benchmark::State& s) { run_gradient(s, *cpu); }, 4096);
   reg(
       "gradient_4k/cpu_parallel", [](benchmark::State& s) { run_gradient_parallel(s); }, 4096);
-  if (gpu)
+  if (gpu) {
     reg(
         "gradient_4k/gpu", [gpu](benchmark::State& s) { run_gradient(s, *gpu); }, 4096);
+    benchmark::RegisterBenchmark("gradient_4k/gpu_recorded",
+                                 [ctx, gpu](benchmark::State& s) { run_gradient_recorded(s, *ctx, *gpu); })
+        ->Arg(4096)
+        ->Unit(benchmark::kMillisecond)
+        ->UseManualTime();
+  }
   reg(
       "upscale_4x/cpu_reference", [cpu](benchmark::State& s) { run_upscale(s, *cpu); }, 1024);
   if (gpu)

@@ -1,8 +1,10 @@
 // An application that owns its Vulkan instance, device and queue, and lends them to vkinterp:
 // it evaluates a Catmull-Rom camera path in submit mode (a ticket) and in record mode (into its
 // own command buffer and buffers), and checks both against the interpolated points and against
-// vkinterp's CPU reference. Exit status 0 when every check holds.
+// vkinterp's CPU reference; in the same command buffer it records a sky gradient, checked against
+// the CPU reference's picture. Exit status 0 when every check holds.
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <vector>
@@ -147,6 +149,27 @@ void check_rows(const char* mode, const vkinterp::batch& b, const vkinterp::samp
   std::printf("%s mode: %zu samples%s\n", mode, s.position.size(), knots && same ? ", checked" : "");
 }
 
+// A 640 x 360 sky, dusk to day, 8-bit sRGB: what an application would copy into an
+// R8G8B8A8_SRGB image behind its scene.
+vkinterp::gradient_spec sky_gradient() {
+  vkinterp::gradient_spec g;
+  g.stops = {{0.0f, {0.98f, 0.55f, 0.25f, 1}}, {0.4f, {0.55f, 0.45f, 0.75f, 1}}, {1.0f, {0.15f, 0.35f, 0.8f, 1}}};
+  g.width = 640;
+  g.height = 360;
+  g.from = glm::vec2(320, 360);  // the horizon at the bottom
+  g.to = glm::vec2(320, 0);
+  return g;
+}
+
+// The device's picture is the CPU reference's within one code value a channel (devices may
+// round the last bit of a colour conversion differently; lavapipe gives the same codes).
+void check_picture(const vkinterp::image& got, const vkinterp::image& want) {
+  bool close = got.rgba.size() == want.rgba.size();
+  for (std::size_t i = 0; close && i < got.rgba.size(); ++i) close = std::abs(got.rgba[i] - want.rgba[i]) <= 1;
+  expect(close, "the gradient equals the CPU reference's picture");
+  std::printf("record mode: a %u x %u gradient%s\n", got.width, got.height, close ? ", checked" : "");
+}
+
 }  // namespace
 
 int main() try {
@@ -174,8 +197,14 @@ int main() try {
     }
     check_rows("submit", path, t.get(), reference);
 
-    // Record mode: the application's buffers and command buffer.
+    // Record mode: the application's buffers and command buffer, for the path and a gradient.
     vkinterp::recorded_job job = engine->prepare_record(path, options);
+    auto images = vkinterp::make_gpu_image_engine(ctx);
+    const vkinterp::gradient_spec sky = sky_gradient();
+    vkinterp::recorded_gradient background = images->prepare_gradient(sky);
+    auto stops = app.make_buffer(background.input_bytes(), background.input_usage());
+    auto pixels = app.make_buffer(background.output_bytes(), background.output_usage());
+    std::memcpy(stops.mapped, background.inputs(), background.input_bytes());
     auto upload = app.make_buffer(job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
     auto input = app.make_buffer(job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT | job.input_usage());
     auto output = app.make_buffer(job.output_bytes(), job.output_usage() | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
@@ -198,8 +227,12 @@ int main() try {
     barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
             VK_ACCESS_SHADER_READ_BIT);
     job.record(cmd, {input.handle, 0, job.input_bytes()}, {output.handle, 0, job.output_bytes()});
-    barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-            VK_ACCESS_TRANSFER_READ_BIT);
+    // The stops were written by the host before the submission, which makes them visible; the
+    // pixels go to the host below, with the rows.
+    background.record(cmd, {stops.handle, 0, background.input_bytes()}, {pixels.handle, 0, background.output_bytes()});
+    barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+            VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT,
+            VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT);
     const VkBufferCopy out_copy{0, 0, job.output_bytes()};
     vkCmdCopyBuffer(cmd, output.handle, readback.handle, 1, &out_copy);
     barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
@@ -211,8 +244,9 @@ int main() try {
     check(vkQueueSubmit(app.queue, 1, &submit, VK_NULL_HANDLE), "vkQueueSubmit");
     check(vkQueueWaitIdle(app.queue), "vkQueueWaitIdle");
     check_rows("record", path, job.unpack(readback.mapped), reference);
+    check_picture(background.unpack(pixels.mapped), vkinterp::make_cpu_image_engine()->gradient(sky).pixels);
     vkDestroyCommandPool(app.device, pool, nullptr);
-    for (auto* b : {&upload, &input, &output, &readback}) app.destroy(*b);
+    for (auto* b : {&upload, &input, &output, &readback, &stops, &pixels}) app.destroy(*b);
   }
   std::printf("%s\n", failures ? "embedding: checks failed" : "embedding: ok");
   return failures ? 1 : 0;
