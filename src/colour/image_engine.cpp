@@ -138,7 +138,7 @@ void image_engine::gradient(const gradient_spec& spec, image_result& out) {
 
 recorded_gradient gpu_image_engine::prepare_gradient(const gradient_spec& spec) {
   if (spec.raw) throw input_error("prepare_gradient: raw colours are not returned in record mode; use gradient()");
-  return record_gradient(detail::make_gradient_job(spec));
+  return prepare_recorded(detail::make_gradient_job(spec));
 }
 
 void image_engine::upscale(const image& in, const upscale_spec& spec, image_result& out) {

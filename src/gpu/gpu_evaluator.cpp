@@ -885,7 +885,9 @@ class gpu_evaluator final : public gpu_engine {
     s->alignment = job_alignment();
     s->output_usage = output_usage();
     s->ctx = ctx_;
-    s->record = [this](recorded_job::state& st, VkCommandBuffer cmd, buffer_region in, buffer_region out) {
+    s->record = [this, alive = std::weak_ptr<char>(alive_)](recorded_job::state& st, VkCommandBuffer cmd,
+                                                            buffer_region in, buffer_region out) {
+      if (alive.expired()) throw input_error("recorded_job::record: the engine that prepared the job is destroyed");
       std::lock_guard relock(mutex_);
       detail::watch_device(st_, [&] { record_job(cmd, st.plan, in, out, st.descriptor_pool, st.views); });
     };
@@ -1605,6 +1607,8 @@ class gpu_evaluator final : public gpu_engine {
   // Finished jobs' resources for later jobs; goes before the context, and jobs that outlive the
   // engine free their own.
   std::shared_ptr<detail::job_cache> job_cache_ = std::make_shared<detail::job_cache>();
+  // Expires with the engine: a job prepared for record mode refuses to record after that.
+  std::shared_ptr<char> alive_ = std::make_shared<char>();
 };
 
 // The kernel time of a uniform Catmull-Rom job (S = 8, 3-D, 64 curves of 1024 segments: half a

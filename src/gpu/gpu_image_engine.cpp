@@ -39,6 +39,16 @@ VkDescriptorType descriptor_type(std::uint32_t b) {
 VkFormat format_of(std::uint32_t b) {
   return b == b_out8 ? VK_FORMAT_R32_UINT : b == b_out16 ? VK_FORMAT_R32G32_UINT : VK_FORMAT_R32G32B32A32_SFLOAT;
 }
+// Descriptors of each type for `sets` sets of the layout (every binding of binding_count).
+std::array<VkDescriptorPoolSize, 3> pool_sizes(std::uint32_t sets) {
+  std::array<VkDescriptorPoolSize, 3> sizes{{{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 0},
+                                             {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, 0},
+                                             {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0}}};
+  for (std::uint32_t b = 0; b < binding_count; ++b) {
+    for (VkDescriptorPoolSize& size : sizes) size.descriptorCount += size.type == descriptor_type(b) ? sets : 0;
+  }
+  return sizes;
+}
 std::uint64_t element_size(std::uint32_t b) {
   return b == b_out8 ? 4 : b == b_out16 ? 8 : b == b_counter ? 4 : 16;
 }
@@ -175,8 +185,8 @@ class vulkan_image_engine final : public gpu_image_engine {
     detail::watch_device(st_, [&] { upscale_chunks(job, out); });
   }
 
-  recorded_gradient record_gradient(const detail::gradient_job& job) override {
-    return detail::watch_device(st_, [&] { return prepare_recorded(job); });
+  recorded_gradient prepare_recorded(const detail::gradient_job& job) override {
+    return detail::watch_device(st_, [&] { return make_recorded(job); });
   }
 
  private:
@@ -284,7 +294,7 @@ class vulkan_image_engine final : public gpu_image_engine {
 
   // Record mode: the stop table for the application to upload, and the chunks' dispatches, each
   // at an output offset the device can view (a multiple of its texel-buffer alignment).
-  recorded_gradient prepare_recorded(const detail::gradient_job& job) {
+  recorded_gradient make_recorded(const detail::gradient_job& job) {
     const gradient_spec& spec = *job.spec;
     auto s = std::make_unique<recorded_gradient::state>();
     s->width = spec.width;
@@ -297,7 +307,8 @@ class vulkan_image_engine final : public gpu_image_engine {
     const VkDeviceSize step = s->alignment / std::gcd(row_bytes, s->alignment);  // rows between aligned offsets
     std::uint32_t rows_per_chunk = chunk_rows(spec.width, spec.height, spec.bits, false);
     if (rows_per_chunk < spec.height) {
-      rows_per_chunk = static_cast<std::uint32_t>(std::max<VkDeviceSize>(step, rows_per_chunk / step * step));
+      rows_per_chunk = static_cast<std::uint32_t>(
+          std::min<VkDeviceSize>(std::max<VkDeviceSize>(step, rows_per_chunk / step * step), spec.height));
       if (std::uint64_t{rows_per_chunk} * spec.width > max_elements_ ||
           rows_per_chunk > st_.info.limits.max_compute_work_group_count[1]) {
         throw input_error(
@@ -316,24 +327,26 @@ class vulkan_image_engine final : public gpu_image_engine {
     *static_cast<std::uint32_t*>(s->counter.mapped) = 0;
     detail::flush(st_, s->counter);
     s->unused = detail::make_device_buffer(st_, sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT);
-    s->record = [this, pipeline](recorded_gradient::state& j, VkCommandBuffer cmd, buffer_region in,
-                                 buffer_region out) {
-      detail::watch_device(st_, [&] { record_recorded(j, pipeline, cmd, in, out); });
+    s->record = [this, pipeline, alive = std::weak_ptr<char>(alive_)](recorded_gradient::state& j, VkCommandBuffer cmd,
+                                                                      buffer_region in, buffer_region out) {
+      if (alive.expired()) {
+        throw input_error("recorded_gradient::record: the image engine that prepared the gradient is destroyed");
+      }
+      detail::watch_device(st_, [&] { record_commands(j, pipeline, cmd, in, out); });
     };
     return recorded_gradient(std::move(s));
   }
 
-  void record_recorded(recorded_gradient::state& j, VkPipeline pipeline, VkCommandBuffer cmd, buffer_region in,
+  void record_commands(recorded_gradient::state& j, VkPipeline pipeline, VkCommandBuffer cmd, buffer_region in,
                        buffer_region out) {
     // Everything is made before anything is recorded, so that a failure records nothing.
     const auto sets_count = static_cast<std::uint32_t>(j.chunks.size());
-    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, sets_count},
-                                          {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, 3 * sets_count},
-                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, sets_count}};
+    // Sized for the whole layout: a pool may count the descriptors of every binding a set has.
+    const auto sizes = pool_sizes(sets_count);
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = sets_count;
-    pool_info.poolSizeCount = 3;
-    pool_info.pPoolSizes = sizes;
+    pool_info.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
+    pool_info.pPoolSizes = sizes.data();
     VkDescriptorPool pool = VK_NULL_HANDLE;
     check(vk_.vkCreateDescriptorPool(device_, &pool_info, nullptr, &pool), "vkCreateDescriptorPool");
     detail::unique_descriptor_pool owned_pool{vk_, device_, pool};
@@ -381,7 +394,11 @@ class vulkan_image_engine final : public gpu_image_engine {
     }
 
     // The counter is zeroed, counted into and made visible to the host by the command buffer.
+    // (The first barrier orders an earlier run's counting before the zeroing; a host read of it
+    // comes before the next submission, which orders it.)
     const VkBuffer counter = j.counter.buffer.get();
+    buffer_barrier(cmd, counter, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
     vk_.vkCmdFillBuffer(cmd, counter, 0, VK_WHOLE_SIZE, 0);
     buffer_barrier(cmd, counter, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
@@ -453,13 +470,11 @@ class vulkan_image_engine final : public gpu_image_engine {
     check(vk_.vkCreatePipelineLayout(device_, &layout_info, nullptr, &pipeline_layout), "vkCreatePipelineLayout");
     pipeline_layout_ = {vk_, device_, pipeline_layout};
 
-    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 2},
-                                          {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, 4},
-                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
+    const auto sizes = pool_sizes(1);
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = 1;
-    pool_info.poolSizeCount = 3;
-    pool_info.pPoolSizes = sizes;
+    pool_info.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
+    pool_info.pPoolSizes = sizes.data();
     VkDescriptorPool pool = VK_NULL_HANDLE;
     check(vk_.vkCreateDescriptorPool(device_, &pool_info, nullptr, &pool), "vkCreateDescriptorPool");
     pool_ = {vk_, device_, pool};
@@ -650,6 +665,8 @@ class vulkan_image_engine final : public gpu_image_engine {
   std::map<detail::shader_id, detail::unique_shader_module> modules_;
   std::map<std::tuple<detail::shader_id, std::vector<std::uint32_t>>, detail::unique_pipeline> pipelines_;
   std::array<buffer, binding_count> buffers_;
+  // Expires with the engine: a gradient prepared by it refuses to record after that.
+  std::shared_ptr<char> alive_ = std::make_shared<char>();
 };
 
 }  // namespace

@@ -120,15 +120,16 @@ class image_engine {
 //      ordering earlier uses of the output region before compute-shader writes;
 //   4. record(cmd, inputs, outputs) binds a compute pipeline and descriptor sets and dispatches.
 //      It records no barrier on the caller's buffers: its dispatches write disjoint rows and
-//      only read the inputs. It zeroes the job's own clip counter first (vkCmdFillBuffer and a
-//      barrier on that buffer) and makes it visible to the host after (another barrier on it);
+//      only read the inputs. It zeroes the job's own clip counter first (vkCmdFillBuffer between
+//      barriers on that buffer) and makes it visible to the host after (another barrier on it);
 //   5. after it: a barrier from COMPUTE_SHADER / SHADER_WRITE to whatever reads the pixels (a
 //      copy into an image: TRANSFER / TRANSFER_READ);
 //   6. unpack(bytes) turns a host copy of the output region into an image; clipped() counts the
 //      channel values the last run of the command buffer clipped.
 // The command buffer may be submitted again (every frame, say). The recorded_gradient and its
-// engine must outlive the command buffer's execution; the bound pipeline and descriptor sets are
-// not restored. Raw colours are not returned in record mode.
+// engine must outlive the command buffer's execution, and record() must come before the engine
+// is destroyed (input_error after); the bound pipeline and descriptor sets are not restored. Raw
+// colours are not returned in record mode.
 class recorded_gradient {
  public:
   struct state;
@@ -167,7 +168,7 @@ class gpu_image_engine : public image_engine {
   recorded_gradient prepare_gradient(const gradient_spec& spec);
 
  protected:
-  virtual recorded_gradient record_gradient(const detail::gradient_job& job) = 0;
+  virtual recorded_gradient prepare_recorded(const detail::gradient_job& job) = 0;
 };
 
 // The scalar CPU reference, one thread: the twin of shaders/gradient.comp and upscale.comp.

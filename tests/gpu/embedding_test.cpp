@@ -628,6 +628,16 @@ TEST(Borrowed, RecordsIntoTheApplicationsCommandBufferAndBuffers) {
       } catch (const input_error& e) {
         EXPECT_NE(std::string(e.what()).find("the output range holds"), std::string::npos) << e.what();
       }
+      auto doomed = make_gpu_evaluator(ctx);
+      recorded_job orphan = doomed->prepare_record(b, o);
+      doomed.reset();
+      try {
+        orphan.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at, job.output_bytes()});
+        ADD_FAILURE() << "a job whose engine is destroyed was recorded";
+      } catch (const input_error& e) {
+        EXPECT_NE(std::string(e.what()).find("engine that prepared the job is destroyed"), std::string::npos)
+            << e.what();
+      }
       vkDestroyFence(app.device, fence, nullptr);
       vkDestroyCommandPool(app.device, pool, nullptr);
       for (Application::buffer* buf : {&upload, &in, &out, &readback}) app.free(*buf);
@@ -653,13 +663,15 @@ TEST(Borrowed, RecordsAGradientIntoTheApplicationsImage) {
       g.stops = {{0.0f, {0, 0, 0, 1}}, {0.3f, {1, 1, 1, 1}}, {0.35f, {0, 0, 0, 1}}, {1.0f, {1, 0.5f, 0, 0.5f}}};
       g.method = colour_method::cubic;
       g.space = colour_space::srgb;
-      g.width = 97;  // rows of an odd byte count: dispatches start at the aligned rows only
-      g.height = 61;
+      // Rows of an odd byte count: dispatches start only at rows whose offset is aligned, at most
+      // every 64 rows for a 256-byte alignment, so that 533 rows are several dispatches anywhere.
+      g.width = 97;
+      g.height = 533;
       g.bits = bits;
       const image_result want = engine->gradient(g);
       ASSERT_GT(want.clipped, 0u);
       recorded_gradient job = engine->prepare_gradient(g);
-      ASSERT_EQ(job.output_bytes(), std::uint64_t{97} * 61 * (bits == 16 ? 8 : 4));
+      ASSERT_EQ(job.output_bytes(), std::uint64_t{97} * 533 * (bits == 16 ? 8 : 4));
       const VkDeviceSize in_at = 2 * job.alignment(), out_at = 3 * job.alignment();
       Application::buffer upload = app.make_buffer(job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
       Application::buffer in =
@@ -738,6 +750,7 @@ TEST(Borrowed, RecordsAGradientIntoTheApplicationsImage) {
       for (int run = 0; run < 2; ++run) {
         SCOPED_TRACE("run " + std::to_string(run));
         std::memset(readback.mapped, 0xab, job.output_bytes());
+        std::memset(static_cast<unsigned char*>(out.mapped) + out_at, 0xcd, job.output_bytes());
         ASSERT_EQ(vkQueueSubmit(app.queue, 1, &submit, fence), VK_SUCCESS);
         ASSERT_EQ(vkWaitForFences(app.device, 1, &fence, VK_TRUE, UINT64_MAX), VK_SUCCESS);
         vkResetFences(app.device, 1, &fence);
@@ -753,25 +766,52 @@ TEST(Borrowed, RecordsAGradientIntoTheApplicationsImage) {
         EXPECT_EQ(job.clipped(), want.clipped);
       }
 
-      // Raw colours, a second record, and regions that do not fit are refused.
+      // Raw colours, a second record, null handles and regions that do not fit are refused, on
+      // a command buffer that is recording (and records nothing).
       gradient_spec raw = g;
       raw.raw = true;
       EXPECT_THROW(engine->prepare_gradient(raw), input_error);
-      EXPECT_THROW(job.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at, job.output_bytes()}),
-                   input_error);
+      VkCommandPool refusals_pool = VK_NULL_HANDLE;
+      const VkCommandBuffer refusals = app.begin_commands(refusals_pool);
+      ASSERT_TRUE(refusals);
+      const buffer_region in_region{in.handle, in_at, job.input_bytes()},
+          out_region{out.handle, out_at, job.output_bytes()};
+      EXPECT_THROW(job.record(refusals, in_region, out_region), input_error);
       recorded_gradient other = engine->prepare_gradient(g);
-      try {
-        other.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at + 4, job.output_bytes()});
-        ADD_FAILURE() << "a misaligned offset was accepted";
-      } catch (const input_error& e) {
-        EXPECT_NE(std::string(e.what()).find("the output offset"), std::string::npos) << e.what();
+      const struct {
+        VkCommandBuffer cmd;
+        buffer_region in, out;
+        const char* message;
+      } refused[] = {
+          {VK_NULL_HANDLE, in_region, out_region, "the command buffer is null"},
+          {refusals, {VK_NULL_HANDLE, in_at, job.input_bytes()}, out_region, "the input buffer is null"},
+          {refusals, in_region, {VK_NULL_HANDLE, out_at, job.output_bytes()}, "the output buffer is null"},
+          {refusals, {in.handle, in_at + 4, job.input_bytes()}, out_region, "the input offset"},
+          {refusals, in_region, {out.handle, out_at + 4, job.output_bytes()}, "the output offset"},
+          {refusals, {in.handle, in_at, job.input_bytes() - 16}, out_region, "the input range holds"},
+          {refusals, in_region, {out.handle, out_at, job.output_bytes() - 4}, "the output range holds"},
+      };
+      for (const auto& r : refused) {
+        try {
+          other.record(r.cmd, r.in, r.out);
+          ADD_FAILURE() << "accepted: " << r.message;
+        } catch (const input_error& e) {
+          EXPECT_NE(std::string(e.what()).find(r.message), std::string::npos) << e.what();
+        }
       }
+      // A gradient whose engine is gone refuses too, rather than reach into the freed engine.
+      auto doomed = make_gpu_image_engine(ctx);
+      recorded_gradient orphan = doomed->prepare_gradient(g);
+      doomed.reset();
       try {
-        other.record(cmd, {in.handle, in_at, job.input_bytes() - 16}, {out.handle, out_at, job.output_bytes()});
-        ADD_FAILURE() << "a short input range was accepted";
+        orphan.record(refusals, in_region, out_region);
+        ADD_FAILURE() << "a gradient whose engine is destroyed was recorded";
       } catch (const input_error& e) {
-        EXPECT_NE(std::string(e.what()).find("the input range holds"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("engine that prepared the gradient is destroyed"), std::string::npos)
+            << e.what();
       }
+      vkEndCommandBuffer(refusals);
+      vkDestroyCommandPool(app.device, refusals_pool, nullptr);
       vkDestroyFence(app.device, fence, nullptr);
       vkDestroyCommandPool(app.device, pool, nullptr);
       vkDestroyImage(app.device, picture, nullptr);
