@@ -409,9 +409,24 @@ struct cache_file {
 
 cache_file read_cache_file(const detail::context_state& st, const std::string& path) {
   cache_file out;
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found) return out;
+  if (status.type() != std::filesystem::file_type::regular) {
+    out.why = "not a regular file";
+    return out;
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) return out;
-  const std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<char> file;
+  try {
+    file.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } catch (const std::exception&) {
+    in.setstate(std::ios::failbit);
+  }
+  if (!in && !in.eof()) {
+    out.why = "cannot be read";
+    return out;
+  }
   out.data = detail::unwrap_pipeline_cache(file, identity_of(st), out.why, &out.tuning);
   return out;
 }
@@ -1395,8 +1410,15 @@ class gpu_evaluator final : public gpu_engine {
         if (st_.measured_output) tuning = st_.measured_output;
       }
       const std::vector<char> file = detail::wrap_pipeline_cache(identity_of(st_), data, tuning);
-      const std::string temp =
-          fmt::format("{}.tmp{}-{:x}", cache_path_, ::getpid(), reinterpret_cast<std::uintptr_t>(this));
+      // Only a cache (or nothing, or an empty file) is replaced: never the job, an output or a
+      // device that the path names by mistake. A link is followed to the file it names.
+      std::string why;
+      const std::string target = detail::cache_write_target(cache_path_, why);
+      if (target.empty()) {
+        warn_noexcept("pipeline cache '{}' not written: {}", cache_path_, why);
+        return;
+      }
+      const std::string temp = fmt::format("{}.tmp{}-{:x}", target, ::getpid(), reinterpret_cast<std::uintptr_t>(this));
       {
         std::ofstream out(temp, std::ios::binary | std::ios::trunc);
         out.write(file.data(), static_cast<std::streamsize>(file.size()));
@@ -1408,7 +1430,7 @@ class gpu_evaluator final : public gpu_engine {
         }
       }
       std::error_code ec;
-      std::filesystem::rename(temp, cache_path_, ec);
+      std::filesystem::rename(temp, target, ec);
       if (ec) {
         std::remove(temp.c_str());
         warn_noexcept("pipeline cache '{}' not written: {}", cache_path_, ec.message());

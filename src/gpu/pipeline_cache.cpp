@@ -1,6 +1,8 @@
 #include "gpu/pipeline_cache.hpp"
 
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include <fmt/format.h>
 
@@ -94,6 +96,36 @@ std::vector<char> unwrap_pipeline_cache(const std::vector<char>& file, const cac
   }
   if (tuning) *tuning = tune;
   return std::vector<char>(data, data + size);
+}
+
+std::string cache_write_target(const std::string& path, std::string& why) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path target = path;
+  if (fs::symlink_status(target, ec).type() == fs::file_type::symlink) {
+    target = fs::weakly_canonical(target, ec);
+    if (ec) {
+      why = fmt::format("cannot resolve the link '{}': {}", path, ec.message());
+      return {};
+    }
+  }
+  ec.clear();
+  const fs::file_status st = fs::status(target, ec);
+  if (st.type() == fs::file_type::not_found) return target.string();
+  if (ec || st.type() != fs::file_type::regular) {
+    why = fmt::format("'{}' is not a regular file; it is left as it is", target.string());
+    return {};
+  }
+  std::ifstream in(target, std::ios::binary);
+  char head[sizeof(magic)] = {};
+  in.read(head, sizeof(head));
+  const auto got = in.gcount();
+  if (got == 0 && fs::file_size(target, ec) == 0 && !ec) return target.string();  // an empty file
+  if (got != sizeof(head) || std::memcmp(head, magic, sizeof(magic)) != 0) {
+    why = fmt::format("'{}' is not a vkinterp pipeline cache; it is left as it is", target.string());
+    return {};
+  }
+  return target.string();
 }
 
 }  // namespace vkinterp::detail

@@ -31,4 +31,10 @@ std::vector<char> wrap_pipeline_cache(const cache_identity& id, const std::vecto
 std::vector<char> unwrap_pipeline_cache(const std::vector<char>& file, const cache_identity& id, std::string& why,
                                         std::uint32_t* tuning = nullptr);
 
+// Where the cache file at `path` may be written: the path itself, or the file a symbolic link
+// there points to. Empty, with the reason, where what is there must be left as it is: not a
+// regular file (a directory, a device), or a file with other contents than a vkinterp pipeline
+// cache (an empty file may be replaced).
+std::string cache_write_target(const std::string& path, std::string& why);
+
 }  // namespace vkinterp::detail

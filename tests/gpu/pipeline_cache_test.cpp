@@ -138,8 +138,9 @@ class PipelineCache : public gpu_test {
     std::copy(std::begin(props.pipelineCacheUUID), std::end(props.pipelineCacheUUID), id.uuid.begin());
     return id;
   }
-  std::vector<char> file() const {
-    std::ifstream in(dir_ / "pipelines.bin", std::ios::binary);
+  std::vector<char> file() const { return file_at(dir_ / "pipelines.bin"); }
+  static std::vector<char> file_at(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
   // The rows of an engine without a cache file, checked against the CPU reference: what every
@@ -190,11 +191,82 @@ TEST_F(PipelineCache, IsWrittenAndReusedAndABadFileIsIgnoredWithAWarning) {
     warnings.clear();
     evaluate_with(with_cache(warnings), b, want);
     EXPECT_EQ(initial_data_bytes, 0u) << "a bad file reached the driver";
-    ASSERT_EQ(warnings.size(), 1u);
+    ASSERT_GE(warnings.size(), 1u);
     EXPECT_NE(warnings[0].find("pipelines.bin' ignored"), std::string::npos) << warnings[0];
-    // Rewritten whole.
-    EXPECT_FALSE(detail::unwrap_pipeline_cache(file(), id, why).empty()) << why;
+    if (std::string(damage) == "garbage") {
+      // Not a cache at all: left as it is.
+      ASSERT_EQ(warnings.size(), 2u);
+      EXPECT_NE(warnings[1].find("is not a vkinterp pipeline cache; it is left as it is"), std::string::npos)
+          << warnings[1];
+      EXPECT_EQ(file(), bad);
+    } else {
+      // A damaged cache is rewritten whole.
+      EXPECT_EQ(warnings.size(), 1u);
+      EXPECT_FALSE(detail::unwrap_pipeline_cache(file(), id, why).empty()) << why;
+    }
   }
+}
+
+// A path that names something else by mistake (the job, the output, /dev/null, a folder) is
+// never replaced; a link is followed to the cache it names; an empty file becomes a cache.
+TEST_F(PipelineCache, WhatIsNotACacheIsNeverReplaced) {
+  const batch b = random_batch(11);
+  const samples want = uncached(b);
+  std::vector<std::string> warnings;
+  gpu_options o = with_cache(warnings);
+  const std::string job = "{\"curves\": [{\"points\": [[0, 0], [1, 1]]}]}\n";
+  const auto read = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const auto contains = [&warnings](const std::string& text) {
+    for (const std::string& w : warnings) {
+      if (w.find(text) != std::string::npos) return true;
+    }
+    return false;
+  };
+
+  // A file that is there before the engine, and one the application writes while it runs.
+  o.pipeline_cache = (dir_ / "job.json").string();
+  std::ofstream(dir_ / "job.json") << job;
+  evaluate_with(o, b, want);
+  EXPECT_EQ(read(dir_ / "job.json"), job);
+  EXPECT_TRUE(contains("job.json' is not a vkinterp pipeline cache; it is left as it is")) << warnings.size();
+  warnings.clear();
+  o.pipeline_cache = (dir_ / "out.csv").string();
+  {
+    auto engine = make_gpu_evaluator(ctx_, o);
+    engine->evaluate(b);
+    std::ofstream(dir_ / "out.csv") << "x,y\n";
+  }
+  EXPECT_EQ(read(dir_ / "out.csv"), "x,y\n");
+  EXPECT_TRUE(contains("out.csv' is not a vkinterp pipeline cache")) << warnings.size();
+
+  // A folder: warnings, no error, and still a folder.
+  warnings.clear();
+  fs::create_directories(dir_ / "folder");
+  o.pipeline_cache = (dir_ / "folder").string();
+  evaluate_with(o, b, want);
+  EXPECT_TRUE(fs::is_directory(dir_ / "folder"));
+  EXPECT_TRUE(contains("folder' ignored: not a regular file")) << warnings.size();
+  EXPECT_TRUE(contains("is not a regular file; it is left as it is")) << warnings.size();
+
+  // An empty file becomes a cache, which a link to it then reads and rewrites in place.
+  warnings.clear();
+  std::ofstream(dir_ / "empty.bin").close();
+  o.pipeline_cache = (dir_ / "empty.bin").string();
+  evaluate_with(o, b, want);
+  std::string why;
+  EXPECT_FALSE(detail::unwrap_pipeline_cache(file_at(dir_ / "empty.bin"), this_device(), why).empty()) << why;
+  EXPECT_FALSE(contains("not written")) << warnings.size();
+  warnings.clear();
+  fs::create_symlink(dir_ / "empty.bin", dir_ / "link.bin");
+  o.pipeline_cache = (dir_ / "link.bin").string();
+  evaluate_with(o, b, want);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.bin"));
+  EXPECT_GT(initial_data_bytes, 0u) << "the linked cache's data did not reach the driver";
+  EXPECT_FALSE(detail::unwrap_pipeline_cache(file_at(dir_ / "empty.bin"), this_device(), why).empty()) << why;
 }
 
 TEST_F(PipelineCache, AnUnwritableFileIsAWarningNotAnError) {
