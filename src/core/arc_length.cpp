@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "vkinterp/error.hpp"
+
 namespace vkinterp::detail {
 
 namespace {
@@ -103,10 +105,12 @@ arc_table build_arc_table(const curve& c, const glm::vec4* derivatives) {
   return t;
 }
 
-std::vector<sample_parameter> equal_arc_parameters(const curve& c, const arc_table& table, std::uint32_t count) {
+std::vector<sample_parameter> equal_arc_parameters(const curve& c, const arc_table& table, std::uint32_t count,
+                                                   const std::atomic<bool>* cancel) {
   const std::uint64_t segments = c.segment_count();
   std::vector<sample_parameter> out(count);
   for (std::uint32_t k = 0; k < count; ++k) {
+    if (k % 4096 == 0 && cancel && cancel->load(std::memory_order_relaxed)) throw cancelled_error();
     if (k + 1 == count) {
       out[k] = {static_cast<std::uint32_t>(segments - 1), 1.0f};
       continue;

@@ -6,6 +6,7 @@
 // points) and the inversion are host code shared by both back ends.
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -33,6 +34,9 @@ struct arc_table {
 arc_table build_arc_table(const curve& c, const glm::vec4* derivatives);
 
 // The parameters of `count` samples equally spaced in arc length, first and last at the ends.
-std::vector<sample_parameter> equal_arc_parameters(const curve& c, const arc_table& table, std::uint32_t count);
+// `cancel`, when set and it becomes true, stops the work with cancelled_error (checked every
+// few thousand samples: a curve may ask for a billion).
+std::vector<sample_parameter> equal_arc_parameters(const curve& c, const arc_table& table, std::uint32_t count,
+                                                   const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace vkinterp::detail

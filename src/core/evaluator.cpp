@@ -100,7 +100,7 @@ detail::prepared_inputs evaluator::prepare(const batch& b, const eval_options& o
     const auto tables = arc_tables(b, by_length, p.natural_tangents, options);
     for (std::size_t k = 0; k < by_length.size(); ++k) {
       const curve& c = b.curves[by_length[k]];
-      p.parameters[by_length[k]] = detail::equal_arc_parameters(c, tables[k], c.arc_length_samples);
+      p.parameters[by_length[k]] = detail::equal_arc_parameters(c, tables[k], c.arc_length_samples, options.cancel);
     }
   }
   return p;

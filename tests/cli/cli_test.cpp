@@ -156,12 +156,12 @@ TEST_F(Cli, AnExistingOutputSurvivesAFailedRun) {
 }
 
 TEST_F(Cli, AWriteThatFailsMidwayLeavesNothingBehind) {
-  // A 4 KiB file-size limit makes the writes fail after the output has been started.
+  // A 4 KiB file-size limit makes the writes fail after the output has been started (the tool
+  // ignores the SIGXFSZ that would otherwise end it there).
   write("out.csv", "precious");
   write("job.json", R"({"curves": [{"points": [[0, 0], [1, 1], [2, 0]], "samples_per_segment": 5000}]})");
-  const std::string cmd = "cd '" + dir_.string() +
-                          "' && sh -c \"ulimit -f 4; trap '' XFSZ; '" VKINTERP_CLI
-                          "' eval --job job.json --out out.csv\" 2>&1";
+  const std::string cmd =
+      "cd '" + dir_.string() + "' && sh -c \"ulimit -f 4; '" VKINTERP_CLI "' eval --job job.json --out out.csv\" 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   ASSERT_TRUE(p);
   std::string output;
@@ -169,6 +169,7 @@ TEST_F(Cli, AWriteThatFailsMidwayLeavesNothingBehind) {
   std::size_t n;
   while ((n = std::fread(buf, 1, sizeof(buf), p)) > 0) output.append(buf, n);
   const int status = ::pclose(p);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by a signal: " << output;
   EXPECT_EQ(WEXITSTATUS(status), 1) << output;
   EXPECT_NE(output.find("cannot write output 'out.csv'"), std::string::npos) << output;
   EXPECT_EQ(read("out.csv"), "precious");

@@ -2,12 +2,15 @@
 // with its error bound, against independent computations.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <functional>
 
+#include "core/arc_length.hpp"
 #include "support/family_checks.hpp"
 #include "support/recording_sink.hpp"
+#include "vkinterp/error.hpp"
 
 namespace vkinterp::test {
 namespace {
@@ -145,6 +148,36 @@ TEST(ArcLength, SamplesAreEquallySpacedWithinTheBound) {
       EXPECT_NEAR(at, L * k / 32, lengths[i].error_bound + 4e-7 * L) << "curve " << i << " sample " << k;
     }
   }
+}
+
+// A curve may ask for a billion equally spaced samples, placed before any row is written: the
+// placement itself stops when the job is cancelled (as the rows' chunks do).
+TEST(ArcLength, PlacingTheSamplesStopsWhenCancelled) {
+  curve c;
+  c.components = 2;
+  c.points = {0, 0, 1, 0, 2, 0};
+  c.arc_length_samples = 1u << 20;
+  detail::arc_table table;  // a unit speed along x: the length is the parameter
+  table.components = 2;
+  table.derivative.assign(c.segment_count(), {});
+  for (auto& d : table.derivative) d[2 * 4] = 1.0;  // the constant term c of x' on each segment
+  table.cumulative = {0.0, 1.0, 2.0};
+  table.length = 2.0;
+  std::atomic<bool> cancel{true};
+  EXPECT_THROW(detail::equal_arc_parameters(c, table, c.arc_length_samples, &cancel), cancelled_error);
+  cancel = false;
+  const auto placed = detail::equal_arc_parameters(c, table, 5, &cancel);
+  ASSERT_EQ(placed.size(), 5u);
+  EXPECT_EQ(placed.back().segment, 1u);
+  EXPECT_EQ(placed.back().u, 1.0f);
+  cancel = true;
+  eval_options o;
+  o.cancel = &cancel;
+  recording_sink sink;
+  batch b;
+  b.curves.push_back(c);
+  EXPECT_THROW(make_cpu_evaluator()->evaluate(b, o, sink), cancelled_error);
+  EXPECT_TRUE(sink.parameters.empty());
 }
 
 TEST(ArcLength, AStraightLineGetsEqualSteps) {
