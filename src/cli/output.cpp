@@ -19,24 +19,35 @@ namespace vkinterp::cli {
 
 namespace fs = std::filesystem;
 
-atomic_file::atomic_file(fs::path target) : target_(std::move(target)) {
+atomic_file::atomic_file(fs::path target) : name_(target), target_(std::move(target)) {
   std::error_code ec;
   if (fs::is_directory(target_, ec)) {
-    throw input_error(fmt::format("cannot write output '{}': it is a directory", target_.string()));
+    throw input_error(fmt::format("cannot write output '{}': it is a directory", name_.string()));
+  }
+  if (fs::symlink_status(target_, ec).type() == fs::file_type::symlink) {
+    target_ = fs::weakly_canonical(target_, ec);
+    if (ec) throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), ec.message()));
+  }
+  struct stat existing {};
+  if (::stat(target_.c_str(), &existing) == 0) {
+    if (::access(target_.c_str(), W_OK) != 0) {
+      throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), std::strerror(errno)));
+    }
+    mode_ = existing.st_mode & 07777;
   }
   const fs::path dir = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   // A short name of its own, so that a target name near the file-system's limit still works.
   std::string pattern = (dir / ".vkinterp-XXXXXX.tmp").string();
   const int fd = ::mkstemps(pattern.data(), 4);
   if (fd < 0) {
-    throw input_error(fmt::format("cannot write output '{}': {}", target_.string(), std::strerror(errno)));
+    throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), std::strerror(errno)));
   }
   temp_ = pattern;
   file_ = ::fdopen(fd, "wb");
   if (!file_) {
     ::close(fd);
     fs::remove(temp_, ec);
-    throw input_error(fmt::format("cannot write output '{}': {}", target_.string(), std::strerror(errno)));
+    throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), std::strerror(errno)));
   }
   std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
 }
@@ -51,7 +62,7 @@ atomic_file::~atomic_file() {
 
 void atomic_file::write(const void* data, std::size_t bytes) {
   if (bytes && std::fwrite(data, 1, bytes, file_) != bytes) {
-    throw input_error(fmt::format("cannot write output '{}': {}", target_.string(), std::strerror(errno)));
+    throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), std::strerror(errno)));
   }
 }
 
@@ -62,19 +73,24 @@ void atomic_file::finish() {
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
   if (!ok || !closed) {
-    throw input_error(fmt::format("cannot write output '{}': {}", target_.string(), std::strerror(err)));
+    throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), std::strerror(err)));
   }
 }
 
 void atomic_file::commit() {
   finish();
-  // mkstemp creates 0600; give the file the permissions a plain create would.
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::chmod(temp_.c_str(), 0666 & ~mask);
+  // mkstemp creates 0600; give the file the permissions of the one it replaces, or those a plain
+  // create would.
+  mode_t mode = mode_;
+  if (!mode) {
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    mode = 0666 & ~mask;
+  }
+  ::chmod(temp_.c_str(), mode);
   std::error_code ec;
   fs::rename(temp_, target_, ec);
-  if (ec) throw input_error(fmt::format("cannot write output '{}': {}", target_.string(), ec.message()));
+  if (ec) throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), ec.message()));
   committed_ = true;
 }
 

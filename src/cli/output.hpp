@@ -1,9 +1,11 @@
 #pragma once
 // Output files that appear complete or not at all, and the row writers of `vkinterp eval`.
 
+#include <sys/types.h>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -17,7 +19,9 @@ namespace vkinterp::cli {
 // commit (an error, an interruption), it removes the temporary: no half-written output is left.
 class atomic_file {
  public:
-  // Throws input_error naming the path when the file cannot be created there.
+  // Throws input_error naming the path when the file cannot be created there, or when an existing
+  // file there is not writable (a read-only output is left as it is). A symbolic link is followed:
+  // the file it names is replaced and the link stays.
   explicit atomic_file(std::filesystem::path target);
   ~atomic_file();
   atomic_file(const atomic_file&) = delete;
@@ -30,11 +34,13 @@ class atomic_file {
   void finish();
   // Finishes and renames onto the target.
   void commit();
-  const std::filesystem::path& target() const noexcept { return target_; }
+  const std::filesystem::path& target() const noexcept { return name_; }
 
  private:
-  std::filesystem::path target_;
+  std::filesystem::path name_;    // as the user gave it, for messages
+  std::filesystem::path target_;  // the file renamed onto: name_, or what a link there names
   std::filesystem::path temp_;
+  mode_t mode_ = 0;  // an existing target's permissions, which the new file keeps (0: none)
   std::FILE* file_ = nullptr;
   bool committed_ = false;
 };

@@ -155,6 +155,25 @@ TEST_F(Cli, AnExistingOutputSurvivesAFailedRun) {
   EXPECT_EQ(read("out.csv"), "precious");
 }
 
+// Replacing an output keeps what the user set on it: its permissions, and a link stays a link
+// to the file it names, which receives the rows.
+TEST_F(Cli, ReplacingAnOutputKeepsItsPermissionsAndLinks) {
+  write("job.json", R"({"curves": [{"points": [[0, 0], [1, 1], [2, 0]], "samples_per_segment": 4}]})");
+  write("out.csv", "old");
+  fs::permissions(dir_ / "out.csv", fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  ASSERT_EQ(run("--device cpu eval --job job.json --out out.csv").status, 0);
+  EXPECT_NE(read("out.csv").find("curve,"), std::string::npos) << read("out.csv");
+  EXPECT_EQ(fs::status(dir_ / "out.csv").permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+
+  fs::create_directories(dir_ / "results");
+  write("results/rows.csv", "old");
+  fs::create_symlink("results/rows.csv", dir_ / "link.csv");
+  ASSERT_EQ(run("--device cpu eval --job job.json --out link.csv").status, 0);
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
+  EXPECT_EQ(read("results/rows.csv"), read("out.csv"));
+}
+
 TEST_F(Cli, AWriteThatFailsMidwayLeavesNothingBehind) {
   // A 4 KiB file-size limit makes the writes fail after the output has been started (the tool
   // ignores the SIGXFSZ that would otherwise end it there).
