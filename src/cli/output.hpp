@@ -2,10 +2,10 @@
 // Output files that appear complete or not at all, and the row writers of `vkinterp eval`.
 
 #include <sys/types.h>
+
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
-
 #include <filesystem>
 #include <memory>
 #include <string>
