@@ -1,5 +1,7 @@
 // vkinterp: the command-line tool (docs/CLI.md).
+#include <charconv>
 #include <csignal>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
@@ -145,7 +147,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1000ull, 200'000'000ull));
   demo_cmd->add_option("--samples", demo.samples, "Samples per segment")->check(CLI::Range(1u, 256u));
   demo_cmd->add_option("--out", demo.out, "Picture of some of the curves (SVG)");
-  demo_cmd->add_option("--seed", demo.seed, "Seed of the random batch");
+  demo_cmd->add_option("--seed", demo.seed, "Seed of the random batch")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            // Digits only, within 64 bits: strtoull would take "-1" and saturate a longer number.
+            std::uint64_t value = 0;
+            const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+            const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+            return digits && ec == std::errc() && end == text.data() + text.size()
+                       ? std::string()
+                       : fmt::format("'{}' is not a whole number from 0 to {}", text, UINT64_MAX);
+          },
+          "UINT64"));
 
   plot_args plot;
   CLI::App* plot_cmd = app.add_subcommand("plot", "Draw the curves of a job with their control points (SVG)");
@@ -264,6 +277,26 @@ int main(int argc, char** argv) {
   if (app.get_option("--device")->count() > 0 && common.device.empty()) {
     fmt::print(stderr, "vkinterp: error: --device '' is not one of auto, cpu, gpu, gpu:N\n");
     return exit_error;
+  }
+  // An empty value ("--raw ''", "--scale ''") is a mistake, not a default: a number or an optional
+  // output says so rather than reading it as 0 or as "not given" (the other text options refuse
+  // an empty value in their own words).
+  std::vector<const CLI::App*> apps = {&app};
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App* a) { return a->parsed(); })) apps.push_back(sub);
+  for (const CLI::App* a : apps) {
+    for (const CLI::Option* opt : a->get_options()) {
+      const std::string name = opt->get_name();
+      const bool optional_output = name == "--raw" || name == "--plot" || (a == demo_cmd && name == "--out");
+      if (opt->get_type_size() == 0 || opt->count() == 0 || (opt->get_type_name() == "TEXT" && !optional_output)) {
+        continue;
+      }
+      for (const std::string& value : opt->results()) {
+        if (value.empty()) {
+          fmt::print(stderr, "vkinterp: error: {}: the value is empty\nRun with --help for more information.\n", name);
+          return exit_usage;
+        }
+      }
+    }
   }
 
   install_signal_handlers();

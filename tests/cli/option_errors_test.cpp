@@ -136,6 +136,10 @@ INSTANTIATE_TEST_SUITE_P(
         bad_option{"demo --segments nan", usage, "--segments"}, bad_option{"demo --samples 0", usage, "--samples"},
         bad_option{"demo --samples 257", usage, "--samples"}, bad_option{"demo --samples x", usage, "--samples"},
         bad_option{"demo --seed x", usage, "--seed"}, bad_option{"demo --seed 1.5", usage, "--seed"},
+        bad_option{"demo --seed -1", usage, "--seed: '-1' is not a whole number from 0 to 18446744073709551615"},
+        bad_option{"demo --seed 18446744073709551616", usage, "--seed: '18446744073709551616' is not a whole number"},
+        bad_option{"demo --seed ''", usage, "--seed: '' is not a whole number"},
+        bad_option{"demo --out ''", usage, "--out: the value is empty"},
         bad_option{"demo --out demo.png", refused, "--out 'demo.png': the picture must be a .svg file"},
         bad_option{"demo --out demo.svg --out demo.svg", usage, "--out"}));
 
@@ -184,6 +188,8 @@ INSTANTIATE_TEST_SUITE_P(
         bad_option{"replan --job job.json --at 0.5 --out n.json", usage, "--points is required"},
         bad_option{"replan --job job.json --at 0.5 --points [[2,2]]", usage, "--out is required"},
         bad_option{"replan --job missing.json --at 0.5 --points [[2,2]] --out n.json", refused, "missing.json"},
+        bad_option{"replan --job job.json --at 0.5 --points [[2,2]] --out n.json --plot ''", usage,
+                   "--plot: the value is empty"},
         bad_option{"replan --job job.json --curve -1 --at 0.5 --points [[2,2]] --out n.json", usage, "--curve"},
         bad_option{"replan --job job.json --curve 1 --at 0.5 --points [[2,2]] --out n.json", refused,
                    "--curve 1: the job has 1 curve"},
@@ -285,6 +291,7 @@ INSTANTIATE_TEST_SUITE_P(
         bad_option{GRADIENT "--out g.svg", refused, "--out 'g.svg': the picture must be a .png file"},
         bad_option{GRADIENT "--out file/g.png", refused, "cannot write output 'file/g.png'"},
         bad_option{GRADIENT "--out g.png --raw g.csv", refused, "--raw 'g.csv': the floats go to a .npy file"},
+        bad_option{GRADIENT "--out g.png --raw ''", usage, "--raw: the value is empty"},
         bad_option{GRADIENT "--out g.png --raw file/g.npy", refused, "cannot write output 'file/g.npy'"}));
 
 INSTANTIATE_TEST_SUITE_P(
@@ -324,7 +331,8 @@ INSTANTIATE_TEST_SUITE_P(
         bad_option{UPSCALE "--bits 4 --out u.png", usage, "--bits"},
         bad_option{UPSCALE "--out u.jpg", refused, "--out 'u.jpg': the picture must be a .png file"},
         bad_option{UPSCALE "--out file/u.png", refused, "cannot write output 'file/u.png'"},
-        bad_option{UPSCALE "--out u.png --raw u.csv", refused, "--raw 'u.csv': the floats go to a .npy file"}));
+        bad_option{UPSCALE "--out u.png --raw u.csv", refused, "--raw 'u.csv': the floats go to a .npy file"},
+        bad_option{"upscale --in ok.png --scale '' --out u.png", usage, "--scale: the value is empty"}));
 
 INSTANTIATE_TEST_SUITE_P(
     Compare, OptionErrors,
