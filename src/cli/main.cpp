@@ -67,7 +67,14 @@ backend open_backend(const common_options& common, bool allow_cpu) {
   context_options options;
   options.validation = common.validation;
   try {
-    options.device = parse_device_choice(spec, source);
+    const device_choice choice = parse_device_choice(spec, source);
+    // A choice from the environment is left for the context to read, so that its messages name
+    // VKINTERP_DEVICE ("VKINTERP_DEVICE=gpu:7: device 7 does not exist").
+    if (common.device.empty()) {
+      options.device = std::nullopt;
+    } else {
+      options.device = choice;
+    }
   } catch (const input_error&) {
     throw input_error(fmt::format("{} '{}' is not one of auto, {}gpu, gpu:N", source, spec, allow_cpu ? "cpu, " : ""));
   }

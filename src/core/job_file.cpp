@@ -327,6 +327,11 @@ batch parse_job(std::string_view json_text, const std::filesystem::path& base_di
     }
     return true;
   };
+  // The parser takes a NUL byte for the end of the text; JSON has none, so what follows one would
+  // be dropped unseen.
+  if (const auto nul = json_text.find('\0'); nul != std::string_view::npos) {
+    throw input_error(fmt::format("malformed JSON: a NUL byte at offset {}", nul));
+  }
   try {
     doc = json::parse(json_text.begin(), json_text.end(), check_keys);
   } catch (const json::exception& e) {

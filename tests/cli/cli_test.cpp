@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -172,6 +173,21 @@ TEST_F(Cli, ReplacingAnOutputKeepsItsPermissionsAndLinks) {
   ASSERT_EQ(run("--device cpu eval --job job.json --out link.csv").status, 0);
   EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
   EXPECT_EQ(read("results/rows.csv"), read("out.csv"));
+}
+
+// A device chosen by the environment is named by it in the error.
+TEST_F(Cli, ADeviceThatDoesNotExistIsNamedByWhereItWasChosen) {
+  write("job.json", R"({"curves": [{"points": [[0, 0], [1, 1]]}]})");
+  ::setenv("VKINTERP_DEVICE", "gpu:4000", 1);
+  const result from_env = run("eval --job job.json --out out.csv");
+  ::unsetenv("VKINTERP_DEVICE");
+  EXPECT_EQ(from_env.status, 1) << from_env.output;
+  EXPECT_NE(from_env.output.find("VKINTERP_DEVICE=gpu:4000: device 4000 does not exist"), std::string::npos)
+      << from_env.output;
+  const result from_option = run("--device gpu:4000 eval --job job.json --out out.csv");
+  EXPECT_EQ(from_option.status, 1) << from_option.output;
+  EXPECT_NE(from_option.output.find("error: device 4000 does not exist"), std::string::npos) << from_option.output;
+  expect_only({"job.json"});
 }
 
 TEST_F(Cli, AWriteThatFailsMidwayLeavesNothingBehind) {

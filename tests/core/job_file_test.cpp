@@ -97,6 +97,18 @@ struct bad_job {
   const char* message;
 };
 
+// nlohmann's parser stops at a NUL byte: the garbage after one must still be refused.
+TEST(JobFile, ANulByteIsRefusedRatherThanTakenForTheEnd) {
+  using namespace std::string_literals;
+  const std::string text = R"({"curves": [{"points": [[0, 0], [1, 1]]}]})"s + "\0garbage"s;
+  try {
+    parse_job(text, ".");
+    FAIL() << "accepted a job with a NUL byte";
+  } catch (const input_error& e) {
+    EXPECT_EQ(std::string(e.what()), "malformed JSON: a NUL byte at offset 42");
+  }
+}
+
 class JobFileErrors : public ::testing::TestWithParam<bad_job> {};
 
 TEST_P(JobFileErrors, NameTheDatum) {
