@@ -53,7 +53,18 @@ curve replan(evaluator& e, const curve& old, const replan_request& request) {
       next.tangents[i * n + k] = a * (after - P(i - 1, k));
     }
   }
-  validate(next, 0);
+  try {
+    validate(next, 0);
+  } catch (const input_error& e) {
+    // The velocity at the switch is the only value the ratio scales: name it when it is the cause.
+    if (request.duration_ratio == 1.0) throw;
+    std::string velocity;
+    for (std::uint32_t k = 0; k < n; ++k) velocity += fmt::format("{}{:.6g}", k ? ", " : "", next.tangents[k]);
+    throw input_error(
+        fmt::format("replan: duration ratio {} makes the velocity at the switch ({}) too large for the "
+                    "new path: {}",
+                    request.duration_ratio, velocity, e.what()));
+  }
   return next;
 }
 

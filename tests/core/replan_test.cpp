@@ -82,6 +82,10 @@ TEST(Replan, RejectsWhatCannotBeReplanned) {
   EXPECT_EQ(error({1, {}, 1}), "replan: no new points");
   EXPECT_EQ(error({1, {3, 3, 4}, 1}), "replan: the new points have 3 values, not a whole number of 2-component points");
   EXPECT_EQ(error({1, {3, 3}, 0}), "replan: duration ratio 0 must be a positive number");
+  // A ratio that scales the velocity at the switch beyond float32 is named as the cause.
+  const std::string huge = error({0.5, {3, 3}, 1e39});
+  EXPECT_EQ(huge.rfind("replan: duration ratio 1e+39 makes the velocity at the switch (", 0), 0u) << huge;
+  EXPECT_NE(huge.find("too large for the new path: "), std::string::npos) << huge;
 }
 
 }  // namespace
