@@ -8,6 +8,7 @@
 #include "cli/cli.hpp"
 #include "cli/output.hpp"
 #include "cli/raster.hpp"
+#include "core/numbers.hpp"
 #include "vkinterp/analysis.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/npy.hpp"
@@ -62,9 +63,13 @@ glm::vec2 parse_point(const std::string& text, const char* option) {
       std::string_view(text).substr(0, comma),
       comma == std::string::npos ? std::string_view() : std::string_view(text).substr(comma + 1)};
   for (int i = 0; i < 2; ++i) {
-    const auto [end, ec] = std::from_chars(parts[i].data(), parts[i].data() + parts[i].size(), v[i]);
-    if (parts[i].empty() || ec != std::errc() || end != parts[i].data() + parts[i].size() || !std::isfinite(v[i])) {
-      throw input_error(fmt::format("{} '{}' is not x,y", option, text));
+    switch (detail::parse_float_text(parts[i], v[i])) {
+      case detail::number_text::ok:
+        break;
+      case detail::number_text::beyond_float:
+        throw input_error(fmt::format("{} '{}': {} is beyond float32's range", option, text, parts[i]));
+      case detail::number_text::malformed:
+        throw input_error(fmt::format("{} '{}' is not x,y", option, text));
     }
   }
   return {v[0], v[1]};

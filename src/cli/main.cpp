@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli.hpp"
+#include "core/numbers.hpp"
 #include "vkinterp/curve.hpp"
 #include "vkinterp/devices.hpp"
 #include "vkinterp/error.hpp"
@@ -39,6 +40,27 @@ void install_signal_handlers() {
   sigemptyset(&ignore.sa_mask);
   sigaction(SIGXFSZ, &ignore, nullptr);
 }
+
+// A number for a float32 option, refused in its own words when float32 cannot hold it (CLI11
+// would read 1e300 as infinity and 1e-300 as 0, and the later message would name those).
+const CLI::Validator float32_number(
+    [](std::string& text) {
+      float v = 0;
+      switch (detail::parse_float_text(text, v)) {
+        case detail::number_text::beyond_float:
+          return fmt::format("'{}' is beyond float32's range", text);
+        case detail::number_text::ok:
+          if (v == 0.0f && text.find_first_of("123456789") != std::string::npos &&
+              text.find_first_of("123456789") < text.find_first_of("eE")) {
+            return fmt::format("'{}' is too small for float32 (it would be 0)", text);
+          }
+          return std::string();
+        case detail::number_text::malformed:
+          break;
+      }
+      return std::string();  // CLI11's own conversion names what is not a number
+    },
+    "FLOAT");
 
 }  // namespace
 
@@ -177,8 +199,11 @@ int main(int argc, char** argv) {
   basis_args basis;
   CLI::App* basis_cmd = app.add_subcommand("plot-basis", "Draw a family's blending polynomials and derivatives");
   basis_cmd->add_option("--type", basis.type, "linear, cardinal, hermite, bspline, kochanek-bartels or matrix");
-  basis_cmd->add_option("--tension", basis.tension, "cardinal: the tension a (0.5: Catmull-Rom)");
-  basis_cmd->add_option("--tcb", basis.tcb, "kochanek-bartels: tension continuity bias")->expected(3);
+  basis_cmd->add_option("--tension", basis.tension, "cardinal: the tension a (0.5: Catmull-Rom)")
+      ->check(float32_number);
+  basis_cmd->add_option("--tcb", basis.tcb, "kochanek-bartels: tension continuity bias")
+      ->expected(3)
+      ->check(float32_number);
   basis_cmd->add_option("--matrix", basis.matrix,
                         "matrix: JSON, 4 rows of 4 numbers \"[[...], [...], [...], [...]]\", rows u^3, u^2, u, 1");
   basis_cmd->add_option("--out", basis.out, "Picture: FILE.svg")->required();
@@ -215,7 +240,8 @@ int main(int argc, char** argv) {
   gradient_cmd->add_option("--from", gradient.from, "linear: x,y of position 0 (default: left edge, middle)");
   gradient_cmd->add_option("--to", gradient.to, "linear: x,y of position 1 (default: right edge, middle)");
   gradient_cmd->add_option("--center", gradient.center, "radial: x,y of position 0 (default: the image's centre)");
-  gradient_cmd->add_option("--radius", gradient.radius, "radial: distance of position 1 (default: to the far corner)");
+  gradient_cmd->add_option("--radius", gradient.radius, "radial: distance of position 1 (default: to the far corner)")
+      ->check(float32_number);
   gradient_cmd->add_option("--spread", gradient.spread, "pad (default), repeat or reflect beyond [0, 1]");
   gradient_cmd->add_option("--bits", gradient.bits, "8 (default) or 16 bits per channel")
       ->check(CLI::IsMember({8, 16}));
@@ -225,7 +251,7 @@ int main(int argc, char** argv) {
   upscale_args upscale;
   CLI::App* upscale_cmd = app.add_subcommand("upscale", "Upscale a PNG on the device");
   upscale_cmd->add_option("--in", upscale.in, "Input picture (PNG)")->required();
-  upscale_cmd->add_option("--scale", upscale.scale, "Factor, e.g. 4")->required();
+  upscale_cmd->add_option("--scale", upscale.scale, "Factor, e.g. 4")->required()->check(float32_number);
   upscale_cmd->add_option("--method", upscale.method, "artifact-free (default), cubic, linear or nearest");
   upscale_cmd->add_option("--space", upscale.space, "srgb, linear (default) or oklab");
   upscale_cmd->add_option("--bits", upscale.bits, "8 or 16 (default: the input's)")->check(CLI::IsMember({0, 8, 16}));
@@ -237,7 +263,7 @@ int main(int argc, char** argv) {
       "compare", "One labelled row per colour method for the same stops, or one panel per upscale method (PNG)");
   compare_cmd->add_option("--stops", compare.stops, "pos:colour,...");
   compare_cmd->add_option("--in", compare.in, "Or a picture to upscale with every method (PNG)");
-  compare_cmd->add_option("--scale", compare.scale, "With --in: the upscale factor (default 8)");
+  compare_cmd->add_option("--scale", compare.scale, "With --in: the upscale factor (default 8)")->check(float32_number);
   compare_cmd->add_option("--space", compare.space, "srgb, linear or oklab (default: oklab, linear with --in)");
   compare_cmd->add_option("--width", compare.width, "Width of each row in pixels")->check(CLI::Range(16u, 8192u));
   compare_cmd->add_option("--out", compare.out, "Picture: FILE.png")->required();
@@ -247,7 +273,7 @@ int main(int argc, char** argv) {
       app.add_subcommand("analyze", "Measure overshoot, clipping, slope jumps, flat spots, hue shift");
   analyze_cmd->add_option("--stops", analyze.stops, "A gradient's stops");
   analyze_cmd->add_option("--in", analyze.in, "Or an input picture to upscale (PNG)");
-  analyze_cmd->add_option("--scale", analyze.scale, "The upscale factor (default 4)");
+  analyze_cmd->add_option("--scale", analyze.scale, "The upscale factor (default 4)")->check(float32_number);
   analyze_cmd->add_option("--method", analyze.method, "A method, or all (default)");
   analyze_cmd->add_option("--space", analyze.space, "srgb, linear or oklab (default)");
   analyze_cmd->add_option("--samples", analyze.samples, "Gradient samples (default 4096)")

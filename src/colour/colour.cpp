@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/numbers.hpp"
 #include "cpu/ieee_math.hpp"
 #include "vkinterp/error.hpp"
 
@@ -64,11 +65,15 @@ glm::vec4 oklab_to_linear(glm::vec4 c) {
 
 float parse_float(std::string_view text, std::size_t stop, const char* what) {
   float v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v)) {
-    fail(stop, fmt::format("{} '{}' is not a finite number", what, text));
+  switch (detail::parse_float_text(text, v)) {
+    case detail::number_text::ok:
+      return v;
+    case detail::number_text::beyond_float:
+      fail(stop, fmt::format("{} '{}' is beyond float32's range", what, text));
+    case detail::number_text::malformed:
+      break;
   }
-  return v;
+  fail(stop, fmt::format("{} '{}' is not a finite number", what, text));
 }
 
 std::string_view trim(std::string_view s) {

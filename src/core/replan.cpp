@@ -55,7 +55,7 @@ curve replan(evaluator& e, const curve& old, const replan_request& request) {
   }
   try {
     validate(next, 0);
-  } catch (const input_error& e) {
+  } catch (const input_error& cause) {
     // The velocity at the switch is the only value the ratio scales: name it when it is the cause.
     if (request.duration_ratio == 1.0) throw;
     std::string velocity;
@@ -63,7 +63,7 @@ curve replan(evaluator& e, const curve& old, const replan_request& request) {
     throw input_error(
         fmt::format("replan: duration ratio {} makes the velocity at the switch ({}) too large for the "
                     "new path: {}",
-                    request.duration_ratio, velocity, e.what()));
+                    request.duration_ratio, velocity, cause.what()));
   }
   return next;
 }

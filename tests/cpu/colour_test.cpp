@@ -703,6 +703,15 @@ TEST(Stops, AcceptsEveryColourForm) {
     for (int k = 0; k < 4; ++k)
       EXPECT_EQ(shorthand[i].colour[k], full[i].colour[k]) << "stop " << i << " channel " << k;
   }
+  // A channel too small for float32 is its nearest float, not an error; one beyond it is named.
+  const std::vector<colour_stop> tiny = parse_stops("0:(0.5,0.5,0.5,1e-50),1:#fff");
+  EXPECT_EQ(tiny[0].colour.a, 0.0f);
+  try {
+    parse_stops("0:(1e39,0,0),1:#fff");
+    ADD_FAILURE() << "a channel beyond float32 was accepted";
+  } catch (const input_error& e) {
+    EXPECT_EQ(std::string(e.what()), "stop 0: channel '1e39' is beyond float32's range");
+  }
 }
 
 }  // namespace
