@@ -112,7 +112,7 @@ struct compare_args {
 int run_compare(const common_options& common, const compare_args& args);
 
 struct analyze_args {
-  std::string stops, in, method = "all", space = "oklab";
+  std::string stops, in, method = "all", space;  // space: oklab for stops, linear for an upscale
   float scale = 4;
   std::uint32_t samples = 4096;
   bool json = false;

@@ -317,7 +317,7 @@ int run_analyze(const common_options& common, const analyze_args& args) {
   std::vector<std::pair<std::string, artifact_report>> rows;
   if (!args.stops.empty()) {
     const std::vector<colour_stop> stops = parse_stops(args.stops);
-    const colour_space space = space_of(args.space);
+    const colour_space space = space_of(args.space.empty() ? "oklab" : args.space);
     std::vector<colour_method> methods;
     if (args.method == "all") {
       for (std::size_t m = 0; m < colour_method_count; ++m) methods.push_back(static_cast<colour_method>(m));
@@ -340,7 +340,7 @@ int run_analyze(const common_options& common, const analyze_args& args) {
     if (!parse_upscale_method(args.method == "all" ? "artifact-free" : args.method, spec.method)) {
       throw input_error(fmt::format("--method '{}' is not one of nearest, linear, cubic, artifact-free", args.method));
     }
-    spec.space = space_of(args.space);
+    spec.space = space_of(args.space.empty() ? "linear" : args.space);  // as upscale's default
     std::vector<upscale_method> methods;
     if (args.method == "all") {
       methods = {upscale_method::nearest, upscale_method::linear, upscale_method::cubic, upscale_method::artifact_free};

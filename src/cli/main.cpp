@@ -275,7 +275,8 @@ int main(int argc, char** argv) {
   analyze_cmd->add_option("--in", analyze.in, "Or an input picture to upscale (PNG)");
   analyze_cmd->add_option("--scale", analyze.scale, "The upscale factor (default 4)")->check(float32_number);
   analyze_cmd->add_option("--method", analyze.method, "A method, or all (default)");
-  analyze_cmd->add_option("--space", analyze.space, "srgb, linear or oklab (default)");
+  analyze_cmd->add_option("--space", analyze.space,
+                          "srgb, linear or oklab (default: oklab for --stops, linear for --in, as upscale)");
   analyze_cmd->add_option("--samples", analyze.samples, "Gradient samples (default 4096)")
       ->check(CLI::Range(16u, 1u << 20));
   analyze_cmd->add_flag("--json", analyze.json, "Print JSON");

@@ -63,6 +63,12 @@ TEST_F(ColourCli, UpscaleComparesAndAnalyzes) {
     }
   }
   EXPECT_EQ(run("analyze --in small.png --scale 3 -q").status, 0);
+  // An upscale is analysed in upscale's default space (linear) unless told otherwise.
+  const result by_default = run("analyze --in small.png --scale 3 --method cubic --json -q");
+  const result linear = run("analyze --in small.png --scale 3 --method cubic --space linear --json -q");
+  const result oklab = run("analyze --in small.png --scale 3 --method cubic --space oklab --json -q");
+  EXPECT_EQ(by_default.output, linear.output);
+  EXPECT_NE(by_default.output, oklab.output);
 
   // compare --in: one panel per upscale method, artifact-free last, each the upscale itself.
   ASSERT_EQ(run("compare --in small.png --scale 4 -q --out panels.png").status, 0);
