@@ -41,6 +41,34 @@ void install_signal_handlers() {
   sigaction(SIGXFSZ, &ignore, nullptr);
 }
 
+// A message on one line of valid UTF-8, whatever the user's text in it: control characters
+// (a newline in --stops) and bytes that are not UTF-8 are written as \n, \t or \xNN.
+std::string one_line(std::string_view text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    bool valid = length > 0 && i + length <= text.size();
+    for (std::size_t k = 1; valid && k < length; ++k) valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (valid && length > 1) {
+      out.append(text.substr(i, length));
+      i += length;
+      continue;
+    }
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f || c >= 0x80) {
+      out += fmt::format("\\x{:02x}", c);
+    } else {
+      out += static_cast<char>(c);
+    }
+    ++i;
+  }
+  return out;
+}
+
 // A number for a float32 option, refused in its own words when float32 cannot hold it (CLI11
 // would read 1e300 as infinity and 1e-300 as 0, and the later message would name those).
 const CLI::Validator float32_number(
@@ -305,7 +333,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    fmt::print(stderr, "vkinterp: error: {}\nRun with --help for more information.\n", e.what());
+    fmt::print(stderr, "vkinterp: error: {}\nRun with --help for more information.\n", one_line(e.what()));
     return exit_usage;
   }
   if (app.get_option("--device")->count() > 0 && common.device.empty()) {
@@ -350,7 +378,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "vkinterp: interrupted; no output written\n");
     return exit_interrupted;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "vkinterp: error: {}\n", e.what());
+    fmt::print(stderr, "vkinterp: error: {}\n", one_line(e.what()));
     return exit_error;
   }
   return exit_usage;

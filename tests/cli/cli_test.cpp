@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -173,6 +174,19 @@ TEST_F(Cli, ReplacingAnOutputKeepsItsPermissionsAndLinks) {
   ASSERT_EQ(run("--device cpu eval --job job.json --out link.csv").status, 0);
   EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
   EXPECT_EQ(read("results/rows.csv"), read("out.csv"));
+}
+
+// An error is one line of valid UTF-8 whatever the user typed: a newline or a byte that is not
+// UTF-8 in a value is written as an escape.
+TEST_F(Cli, AnErrorIsOneLineWhateverTheInput) {
+  const result newline = run("--device cpu gradient --stops '0:#000,1:#ffg\n' --size 4x4 --out g.png");
+  EXPECT_EQ(newline.status, 1) << newline.output;
+  EXPECT_EQ(newline.output, "vkinterp: error: stop 1: colour '#ffg\\n' has a bad hex digit\n");
+  const result bytes = run("--device cpu gradient --stops '0:#000,1:\xff\xc3\xa9' --size 4x4 --out g.png");
+  EXPECT_EQ(bytes.status, 1) << bytes.output;
+  EXPECT_NE(bytes.output.find("colour '\\xff\xc3\xa9' is not"), std::string::npos) << bytes.output;
+  EXPECT_EQ(std::count(bytes.output.begin(), bytes.output.end(), '\n'), 1) << bytes.output;
+  expect_only({});
 }
 
 // A device chosen by the environment is named by it in the error.
