@@ -1,5 +1,7 @@
 #include "cli/raster.hpp"
 
+#include <sys/stat.h>
+
 #include <png.h>
 
 #include <ft2build.h>
@@ -34,7 +36,7 @@ namespace {
 // The reader's state, shared with the callbacks through libpng's error and io pointers.
 struct png_reader {
   std::FILE* file = nullptr;
-  unsigned char prefix[16] = {};  // the bytes after the signature, read before libpng started
+  unsigned char prefix[18] = {};  // the bytes after the signature, read before libpng started
   std::size_t prefix_size = 0;
   std::size_t prefix_used = 0;
   char detail[128] = {};
@@ -235,7 +237,22 @@ raster read_png(std::FILE* file, const std::string& name) {
   // libpng allocates anything, and with a clearer message than libpng's.
   in.prefix_size = std::fread(in.prefix, 1, sizeof in.prefix, file);
   if (in.prefix_size == sizeof in.prefix && std::memcmp(in.prefix + 4, "IHDR", 4) == 0) {
-    check_size(name, big_endian_32(in.prefix + 8), big_endian_32(in.prefix + 12));
+    const std::uint32_t w = big_endian_32(in.prefix + 8), h = big_endian_32(in.prefix + 12);
+    check_size(name, w, h);
+    // Deflate packs at most about 1032 bytes into one, so a file far smaller than its pixels'
+    // filtered rows over that cannot hold them: refuse it before allocating the picture (a
+    // 141-byte file claiming 16384 x 16384 would otherwise cost gigabytes first).
+    const int depth = in.prefix[16], colour = in.prefix[17];
+    const int channels = colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 1;
+    const std::uint64_t row_bytes = (std::uint64_t{w} * channels * std::max(depth, 1) + 7) / 8;
+    const std::uint64_t least = std::uint64_t{h} * (1 + row_bytes) / 1040;
+    struct stat st {};
+    if (::fstat(::fileno(file), &st) == 0 && S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) < least) {
+      throw input_error(
+          fmt::format("'{}': invalid PNG data: {} x {} pixels need at least {} bytes of compressed "
+                      "data, and the file has {}",
+                      name, w, h, least, st.st_size));
+    }
   }
 
   const png_read_guard guard(in);

@@ -43,6 +43,9 @@ constexpr const char* ok_png =
 // IHDR says 100000 x 100000, then the image ends.
 constexpr const char* huge_png =
     "89504e470d0a1a0a0000000d49484452000186a0000186a00806000000a8520bc80000000049454e44ae426082";
+// IHDR says 16384 x 16384 16-bit RGBA (2 GiB of pixels), then the image ends: 45 bytes.
+constexpr const char* claims_png =
+    "89504e470d0a1a0a0000000d4948445200004000000040001006000000f958ccc70000000049454e44ae426082";
 // IHDR says 4 x 8; IDAT holds 4 rows.
 constexpr const char* short_png =
     "89504e470d0a1a0a0000000d4948445200000004000000080806000000de335e050000000f49444154789c636840030ca40b000040802001"
@@ -62,6 +65,7 @@ class OptionErrors : public Cli, public ::testing::WithParamInterface<bad_option
     write("job.json", R"({"curves": [{"points": [[0, 0], [1, 1], [2, 0]]}]})");
     write("ok.png", from_hex(ok_png));
     write("huge.png", from_hex(huge_png));
+    write("claims.png", from_hex(claims_png));
     write("short.png", from_hex(short_png));
     write("zero.png", from_hex(zero_png));
     write("chunk.png", from_hex(bad_chunk_png));
@@ -79,8 +83,8 @@ TEST_P(OptionErrors, FailCleanly) {
   EXPECT_EQ(r.status, c.status) << r.output;
   EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("vkinterp: error: "), std::string::npos) << r.output;
-  expect_only({"job.json", "ok.png", "huge.png", "short.png", "zero.png", "chunk.png", "sig.png", "cut.png",
-               "empty.png", "empty.json", "file"});
+  expect_only({"job.json", "ok.png", "huge.png", "claims.png", "short.png", "zero.png", "chunk.png", "sig.png",
+               "cut.png", "empty.png", "empty.json", "file"});
 }
 
 #define GRADIENT "gradient --stops 0:#000,1:#fff --size 8x8 "
@@ -326,6 +330,9 @@ INSTANTIATE_TEST_SUITE_P(
                    "'zero.png' is 0 x 4 pixels: a PNG's width and height must be at least 1"},
         bad_option{"upscale --in huge.png --scale 2 --out u.png", refused,
                    "'huge.png' is 100000 x 100000 pixels; at most 268435456 are supported"},
+        bad_option{"upscale --in claims.png --scale 2 --out u.png", refused,
+                   "'claims.png': invalid PNG data: 16384 x 16384 pixels need at least 2064903 bytes of compressed "
+                   "data, and the file has 45"},
         bad_option{"upscale --in ok.png --scale 0 --out u.png", refused, "upscale: scale 0 must be a positive number"},
         bad_option{"upscale --in ok.png --scale -2 --out u.png", refused,
                    "upscale: scale -2 must be a positive number"},
