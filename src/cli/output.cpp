@@ -30,6 +30,10 @@ atomic_file::atomic_file(fs::path target) : name_(target), target_(std::move(tar
   }
   struct stat existing {};
   if (::stat(target_.c_str(), &existing) == 0) {
+    // Renaming onto a device (a link to /dev/null) or a pipe would replace it, not write to it.
+    if (!S_ISREG(existing.st_mode)) {
+      throw input_error(fmt::format("cannot write output '{}': it is not a regular file", name_.string()));
+    }
     if (::access(target_.c_str(), W_OK) != 0) {
       throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), std::strerror(errno)));
     }

@@ -174,6 +174,14 @@ TEST_F(Cli, ReplacingAnOutputKeepsItsPermissionsAndLinks) {
   ASSERT_EQ(run("--device cpu eval --job job.json --out link.csv").status, 0);
   EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
   EXPECT_EQ(read("results/rows.csv"), read("out.csv"));
+
+  // A link to a device is refused: renaming onto it would replace the device.
+  fs::create_symlink("/dev/null", dir_ / "null.csv");
+  const result to_device = run("--device cpu eval --job job.json --out null.csv");
+  EXPECT_EQ(to_device.status, 1) << to_device.output;
+  EXPECT_NE(to_device.output.find("cannot write output 'null.csv': it is not a regular file"), std::string::npos)
+      << to_device.output;
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
 }
 
 // An error is one line of valid UTF-8 whatever the user typed: a newline or a byte that is not
