@@ -416,14 +416,14 @@ class vulkan_image_engine final : public gpu_image_engine {
     j.views = std::move(views);
   }
 
-  void buffer_barrier(VkCommandBuffer cmd, VkBuffer buffer, VkPipelineStageFlags src_stage, VkAccessFlags src,
+  void buffer_barrier(VkCommandBuffer cmd, VkBuffer target, VkPipelineStageFlags src_stage, VkAccessFlags src,
                       VkPipelineStageFlags dst_stage, VkAccessFlags dst) const {
     VkBufferMemoryBarrier b{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
     b.srcAccessMask = src;
     b.dstAccessMask = dst;
     b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.buffer = buffer;
+    b.buffer = target;
     b.offset = 0;
     b.size = VK_WHOLE_SIZE;
     vk_.vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 0, nullptr, 1, &b, 0, nullptr);
