@@ -65,6 +65,7 @@ glm::vec2 parse_point(const std::string& text, const char* option) {
   for (int i = 0; i < 2; ++i) {
     switch (detail::parse_float_text(parts[i], v[i])) {
       case detail::number_text::ok:
+      case detail::number_text::rounds_to_zero:  // its nearest float
         break;
       case detail::number_text::beyond_float:
         throw input_error(fmt::format("{} '{}': {} is beyond float32's range", option, text, parts[i]));

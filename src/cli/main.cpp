@@ -77,11 +77,9 @@ const CLI::Validator float32_number(
       switch (detail::parse_float_text(text, v)) {
         case detail::number_text::beyond_float:
           return fmt::format("'{}' is beyond float32's range", text);
+        case detail::number_text::rounds_to_zero:
+          return fmt::format("'{}' is too small for float32 (it would be 0)", text);
         case detail::number_text::ok:
-          if (v == 0.0f && text.find_first_of("123456789") != std::string::npos &&
-              text.find_first_of("123456789") < text.find_first_of("eE")) {
-            return fmt::format("'{}' is too small for float32 (it would be 0)", text);
-          }
           return std::string();
         case detail::number_text::malformed:
           break;

@@ -67,6 +67,7 @@ float parse_float(std::string_view text, std::size_t stop, const char* what) {
   float v = 0;
   switch (detail::parse_float_text(text, v)) {
     case detail::number_text::ok:
+    case detail::number_text::rounds_to_zero:  // its nearest float
       return v;
     case detail::number_text::beyond_float:
       fail(stop, fmt::format("{} '{}' is beyond float32's range", what, text));

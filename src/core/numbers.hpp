@@ -13,7 +13,9 @@
 
 namespace vkinterp::detail {
 
-enum class number_text { ok, malformed, beyond_float };
+// ok, or ok but a number other than 0 that float32 rounds to 0 (`out` is then 0), or not a number,
+// or larger than float32 holds.
+enum class number_text { ok, rounds_to_zero, malformed, beyond_float };
 
 // `text` must be a whole decimal number (std::from_chars syntax: no leading '+', no spaces).
 inline number_text parse_float_text(std::string_view text, float& out) {
@@ -26,13 +28,15 @@ inline number_text parse_float_text(std::string_view text, float& out) {
     errno = 0;
     v = std::strtod(copy.c_str(), nullptr);
     if (std::fabs(v) > 1) return number_text::beyond_float;
+    out = 0.0f;  // below double, so below float32
+    return number_text::rounds_to_zero;
   } else if (ec != std::errc()) {
     return number_text::malformed;
   }
   if (!std::isfinite(v)) return number_text::malformed;  // "inf", "nan"
   if (std::fabs(v) > std::numeric_limits<float>::max()) return number_text::beyond_float;
   out = static_cast<float>(v);
-  return number_text::ok;
+  return v != 0.0 && out == 0.0f ? number_text::rounds_to_zero : number_text::ok;
 }
 
 }  // namespace vkinterp::detail

@@ -92,8 +92,7 @@ struct recorded_gradient::state {
   detail::mapped_buffer counter;  // the clip counter, zeroed by the command buffer
   detail::mapped_buffer unused;   // a texel for the bindings this build does not write
   detail::unique_descriptor_pool descriptor_pool;
-  std::vector<detail::unique_buffer_view> views;
-  bool recorded = false;
+  std::vector<detail::unique_buffer_view> views;  // empty until recorded
 
   VkDeviceSize pixel_bytes() const { return bits == 16 ? 8 : 4; }
 };
@@ -136,9 +135,8 @@ void recorded_gradient::record(VkCommandBuffer commands, const buffer_region& in
   const char* caller = "recorded_gradient::record";
   detail::check_region(caller, inputs, "input", input_bytes(), state_->alignment, "the gradient");
   detail::check_region(caller, outputs, "output", output_bytes(), state_->alignment, "the gradient");
-  if (state_->recorded) throw input_error("recorded_gradient::record: the gradient is recorded already");
+  if (!state_->views.empty()) throw input_error("recorded_gradient::record: the gradient is recorded already");
   state_->record(*state_, commands, inputs, outputs);
-  state_->recorded = true;
 }
 
 image recorded_gradient::unpack(const void* outputs) const {

@@ -704,7 +704,8 @@ TEST(Stops, AcceptsEveryColourForm) {
       EXPECT_EQ(shorthand[i].colour[k], full[i].colour[k]) << "stop " << i << " channel " << k;
   }
   // A channel too small for float32 is its nearest float, not an error; one beyond it is named.
-  const std::vector<colour_stop> tiny = parse_stops("0:(0.5,0.5,0.5,1e-50),1:#fff");
+  const std::vector<colour_stop> tiny = parse_stops("0:(0.5,0.5,1e-400,1e-50),1:#fff");  // below double too
+  EXPECT_EQ(tiny[0].colour.b, 0.0f);
   EXPECT_EQ(tiny[0].colour.a, 0.0f);
   try {
     parse_stops("0:(1e39,0,0),1:#fff");

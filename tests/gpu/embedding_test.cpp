@@ -560,6 +560,17 @@ void barrier(VkCommandBuffer cmd, VkPipelineStageFlags src_stage, VkAccessFlags 
   vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 1, &b, 0, nullptr, 0, nullptr);
 }
 
+// `call` must throw an input_error whose message contains `text` (and nothing else happen).
+template <class Call>
+void expect_refused(Call call, const std::string& text) {
+  try {
+    call();
+    ADD_FAILURE() << "accepted; expected an error with: " << text;
+  } catch (const input_error& e) {
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  }
+}
+
 TEST(Borrowed, RecordsIntoTheApplicationsCommandBufferAndBuffers) {
   Application app(true);
   ASSERT_TRUE(app.device);
@@ -616,28 +627,24 @@ TEST(Borrowed, RecordsIntoTheApplicationsCommandBufferAndBuffers) {
       EXPECT_THROW(job.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at, job.output_bytes()}),
                    input_error);
       recorded_job other = engine->prepare_record(b, o);
-      try {
-        other.record(cmd, {in.handle, in_at + 4, job.input_bytes()}, {out.handle, out_at, job.output_bytes()});
-        ADD_FAILURE() << "a misaligned offset was accepted";
-      } catch (const input_error& e) {
-        EXPECT_NE(std::string(e.what()).find("the input offset"), std::string::npos) << e.what();
-      }
-      try {
-        other.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at, job.output_bytes() - 16});
-        ADD_FAILURE() << "a short output range was accepted";
-      } catch (const input_error& e) {
-        EXPECT_NE(std::string(e.what()).find("the output range holds"), std::string::npos) << e.what();
-      }
+      expect_refused(
+          [&] {
+            other.record(cmd, {in.handle, in_at + 4, job.input_bytes()}, {out.handle, out_at, job.output_bytes()});
+          },
+          "the input offset");
+      expect_refused(
+          [&] {
+            other.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at, job.output_bytes() - 16});
+          },
+          "the output range holds");
       auto doomed = make_gpu_evaluator(ctx);
       recorded_job orphan = doomed->prepare_record(b, o);
       doomed.reset();
-      try {
-        orphan.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at, job.output_bytes()});
-        ADD_FAILURE() << "a job whose engine is destroyed was recorded";
-      } catch (const input_error& e) {
-        EXPECT_NE(std::string(e.what()).find("engine that prepared the job is destroyed"), std::string::npos)
-            << e.what();
-      }
+      expect_refused(
+          [&] {
+            orphan.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at, job.output_bytes()});
+          },
+          "engine that prepared the job is destroyed");
       vkDestroyFence(app.device, fence, nullptr);
       vkDestroyCommandPool(app.device, pool, nullptr);
       for (Application::buffer* buf : {&upload, &in, &out, &readback}) app.free(*buf);
@@ -791,25 +798,13 @@ TEST(Borrowed, RecordsAGradientIntoTheApplicationsImage) {
           {refusals, {in.handle, in_at, job.input_bytes() - 16}, out_region, "the input range holds"},
           {refusals, in_region, {out.handle, out_at, job.output_bytes() - 4}, "the output range holds"},
       };
-      for (const auto& r : refused) {
-        try {
-          other.record(r.cmd, r.in, r.out);
-          ADD_FAILURE() << "accepted: " << r.message;
-        } catch (const input_error& e) {
-          EXPECT_NE(std::string(e.what()).find(r.message), std::string::npos) << e.what();
-        }
-      }
+      for (const auto& r : refused) expect_refused([&] { other.record(r.cmd, r.in, r.out); }, r.message);
       // A gradient whose engine is gone refuses too, rather than reach into the freed engine.
       auto doomed = make_gpu_image_engine(ctx);
       recorded_gradient orphan = doomed->prepare_gradient(g);
       doomed.reset();
-      try {
-        orphan.record(refusals, in_region, out_region);
-        ADD_FAILURE() << "a gradient whose engine is destroyed was recorded";
-      } catch (const input_error& e) {
-        EXPECT_NE(std::string(e.what()).find("engine that prepared the gradient is destroyed"), std::string::npos)
-            << e.what();
-      }
+      expect_refused([&] { orphan.record(refusals, in_region, out_region); },
+                     "engine that prepared the gradient is destroyed");
       vkEndCommandBuffer(refusals);
       vkDestroyCommandPool(app.device, refusals_pool, nullptr);
       vkDestroyFence(app.device, fence, nullptr);
