@@ -6,6 +6,14 @@ option(VKINTERP_BUILD_CLI "Build the vkinterp command-line tool" ${PROJECT_IS_TO
 option(VKINTERP_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(VKINTERP_BUILD_BENCH "Build the Google Benchmark program" ${PROJECT_IS_TOP_LEVEL})
 option(VKINTERP_BUILD_FUZZ "Build the libFuzzer targets and run them as tests (clang)" OFF)
+# On by default where the flags ask for LeakSanitizer (AddressSanitizer includes it).
+set(vkinterp_leak_sanitizer OFF)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*(address|leak)")
+  set(vkinterp_leak_sanitizer ON)
+endif()
+option(VKINTERP_KEEP_LOADED_MODULES
+       "Link a dlclose() that keeps modules loaded into every executable (LeakSanitizer builds)"
+       ${vkinterp_leak_sanitizer})
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -28,6 +36,16 @@ add_library(vkinterp_warnings INTERFACE)
 target_compile_options(vkinterp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                    -Wno-sign-conversion
                                                    -Wno-missing-field-initializers)
+
+# Linked into every executable this project builds. Under LeakSanitizer (the sanitize and debug
+# presets) it carries a dlclose() that keeps the Vulkan driver and layers loaded after
+# vkDestroyInstance, so that the blocks they hold in their globals are not reported as leaks of
+# "<unknown module>" (tests/support/keep_loaded_modules.cpp). Empty otherwise.
+add_library(vkinterp_executable INTERFACE)
+if(VKINTERP_KEEP_LOADED_MODULES)
+  target_sources(vkinterp_executable INTERFACE ${PROJECT_SOURCE_DIR}/tests/support/keep_loaded_modules.cpp)
+  target_link_options(vkinterp_executable INTERFACE -Wl,--export-dynamic-symbol=dlclose)
+endif()
 
 # The CPU twins must round exactly like the shaders: no contraction into FMA (MATH.md section 8).
 add_library(vkinterp_fp INTERFACE)
@@ -115,7 +133,7 @@ if(VKINTERP_BUILD_CLI)
   set_target_properties(vkinterp_cli PROPERTIES OUTPUT_NAME vkinterp)
   target_link_libraries(vkinterp_cli PRIVATE vkinterp::vkinterp CLI11::CLI11 fmt::fmt
                                              nlohmann_json::nlohmann_json vkinterp_warnings)
-  target_link_libraries(vkinterp_cli PRIVATE vkinterp_raster)
+  target_link_libraries(vkinterp_cli PRIVATE vkinterp_raster vkinterp_executable)
 endif()
 
 # The package: headers, the library and vkinterpConfig.cmake (find_package(vkinterp)).

@@ -1,6 +1,13 @@
 #!/bin/sh
 # Installs the Debian 12 packages vkinterp needs to build, test and benchmark.
-# Idempotent: when everything is present it only checks, in well under a second.
+#
+# On a developer's machine it installs only what is missing: when everything is present it only
+# checks, in well under a second, and the packages keep the versions of the day they were
+# installed. Under CI=true (or VKINTERP_SETUP_CURRENT=1) it does what a fresh machine does:
+# reads today's package lists and brings every listed package to the version a fresh machine
+# would get (installing or upgrading it), fails if one is still behind, and prints the versions
+# of the Vulkan stack and the CPU (lavapipe allocates differently by CPU vendor). So a new point
+# release of Mesa, the loader or the layers reaches CI before it reaches users.
 set -eu
 
 packages="build-essential cmake ninja-build pkg-config git
@@ -10,20 +17,57 @@ packages="build-essential cmake ninja-build pkg-config git
   libgtest-dev libgmock-dev libbenchmark-dev libboost-math-dev imagemagick
   clang-format clang libclang-rt-14-dev llvm"
 
-missing=""
-for p in $packages; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    missing="$missing $p"
-  fi
-done
+# The packages whose versions decide what the GPU tests see, printed under CI.
+vulkan_stack="mesa-vulkan-drivers libvulkan1 libvulkan-dev vulkan-validationlayers glslang-tools
+  spirv-tools libllvm15 clang-14 libclang-rt-14-dev"
 
-if [ -z "$missing" ]; then
-  echo "setup: all packages present"
+current=0
+if [ "${CI:-}" = true ] || [ "${VKINTERP_SETUP_CURRENT:-0}" = 1 ]; then current=1; fi
+
+if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
+
+installed_version() { dpkg-query -W -f='${Status} ${Version}' "$1" 2>/dev/null | sed -n 's/^install ok installed //p'; }
+candidate_version() { LC_ALL=C apt-cache policy "$1" | sed -n 's/^ *Candidate: //p'; }
+
+if [ "$current" -eq 0 ]; then
+  # One query for all: a package that is not installed prints no "installed" line.
+  # shellcheck disable=SC2086
+  present=$(dpkg-query -W -f='${Package} ${Status}\n' $packages 2>/dev/null | sed -n 's/ install ok installed$//p')
+  missing=""
+  for p in $packages; do
+    if ! printf '%s\n' "$present" | grep -qx "$p"; then missing="$missing $p"; fi
+  done
+  if [ -z "$missing" ]; then
+    echo "setup: all packages present"
+    exit 0
+  fi
+  echo "setup: installing$missing"
+  $sudo apt-get update -q
+  # shellcheck disable=SC2086
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends $missing
   exit 0
 fi
 
-if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
-echo "setup: installing$missing"
+echo "setup: bringing every package to today's version (CI=${CI:-}, VKINTERP_SETUP_CURRENT=${VKINTERP_SETUP_CURRENT:-0})"
 $sudo apt-get update -q
+# Installing a package that is present upgrades it to the candidate, as a fresh machine gets it.
 # shellcheck disable=SC2086
-DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends $missing
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends $packages
+
+behind=""
+for p in $packages; do
+  have=$(installed_version "$p")
+  want=$(candidate_version "$p")
+  if [ "$have" != "$want" ]; then behind="$behind $p ($have, a fresh machine gets $want)"; fi
+done
+
+echo "setup: the Vulkan stack:"
+for p in $vulkan_stack; do
+  printf '  %-26s %s\n' "$p" "$(installed_version "$p" || true)"
+done
+echo "setup: cpu: $(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -n 1) ($(nproc) cores)"
+
+if [ -n "$behind" ]; then
+  echo "setup: packages behind what a fresh machine gets:$behind" >&2
+  exit 1
+fi

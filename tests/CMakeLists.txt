@@ -3,7 +3,8 @@ include(GoogleTest)
 
 add_library(vkinterp_test_support INTERFACE)
 target_include_directories(vkinterp_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vkinterp_test_support INTERFACE vkinterp::vkinterp GTest::gtest GTest::gtest_main)
+target_link_libraries(vkinterp_test_support INTERFACE vkinterp::vkinterp GTest::gtest GTest::gtest_main
+                                                     vkinterp_executable)
 
 # CPU reference, job file, .npy and chunking: no Vulkan device needed.
 add_executable(vkinterp_cpu_tests
@@ -24,7 +25,6 @@ gtest_discover_tests(vkinterp_cpu_tests TEST_PREFIX "cpu." DISCOVERY_TIMEOUT 60 
 
 # The Vulkan engine on the default device (lavapipe here), validation layer on.
 add_executable(vkinterp_gpu_tests
-  support/gpu_main.cpp
   gpu/cardinal_conformance_test.cpp
   gpu/hermite_conformance_test.cpp
   gpu/engine_test.cpp
@@ -35,7 +35,8 @@ add_executable(vkinterp_gpu_tests
   gpu/soak_test.cpp
   gpu/embedding_test.cpp
   gpu/pipeline_cache_test.cpp)
-target_link_libraries(vkinterp_gpu_tests PRIVATE vkinterp::vkinterp GTest::gtest vkinterp_warnings ${CMAKE_DL_LIBS})
+target_link_libraries(vkinterp_gpu_tests PRIVATE vkinterp::vkinterp GTest::gtest GTest::gtest_main vkinterp_warnings
+                                                 vkinterp_executable)
 # The engine tests reach into the context's internals.
 target_include_directories(vkinterp_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 gtest_discover_tests(vkinterp_gpu_tests TEST_PREFIX "gpu." DISCOVERY_TIMEOUT 60)
@@ -57,6 +58,34 @@ if(TARGET vkinterp_cli)
   gtest_discover_tests(vkinterp_raster_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
 endif()
 
+# What LeakSanitizer reports: a module that keeps a block in a global and is unloaded (as the
+# Vulkan loader unloads the driver) is reported as a leak of "<unknown module>" without the kept
+# modules, and not with them; a run on the device is clean; a leak in vkinterp's own code is
+# still reported, through cmake/lsan.supp, naming the function that allocated it.
+if(VKINTERP_KEEP_LOADED_MODULES)
+  add_library(vkinterp_held_block_module MODULE sanitizer/held_block_module.cpp)
+  foreach(probe leak_probe leak_probe_unkept)
+    add_executable(${probe} sanitizer/leak_probe.cpp)
+    target_include_directories(${probe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(${probe} PRIVATE vkinterp::vkinterp vkinterp_warnings ${CMAKE_DL_LIBS})
+    add_dependencies(${probe} vkinterp_held_block_module)
+  endforeach()
+  target_link_libraries(leak_probe PRIVATE vkinterp_executable)
+  set(check sh ${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/check_leak_report.sh)
+  add_test(NAME sanitizer.AnUnloadedModulesBlockIsReportedWithoutKeptModules
+           COMMAND ${check} leak "Direct leak of 128 byte"
+                   $<TARGET_FILE:leak_probe_unkept> module $<TARGET_FILE:vkinterp_held_block_module>)
+  add_test(NAME sanitizer.AnUnloadedModulesBlockIsNotALeakWithKeptModules
+           COMMAND ${check} clean $<TARGET_FILE:leak_probe> module $<TARGET_FILE:vkinterp_held_block_module>)
+  add_test(NAME sanitizer.ARunOnTheDeviceIsClean COMMAND ${check} clean $<TARGET_FILE:leak_probe> gpu)
+  add_test(NAME sanitizer.ALeakInVkinterpIsReportedByName
+           COMMAND ${check} leak "in vkinterp::make_cpu_evaluator" $<TARGET_FILE:leak_probe> gpu-leak)
+  set_tests_properties(sanitizer.AnUnloadedModulesBlockIsReportedWithoutKeptModules
+                       sanitizer.AnUnloadedModulesBlockIsNotALeakWithKeptModules
+                       sanitizer.ARunOnTheDeviceIsClean sanitizer.ALeakInVkinterpIsReportedByName
+                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+
 # Formatting drift fails the suite.
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
@@ -67,7 +96,8 @@ endif()
 add_test(NAME install.example
          COMMAND sh ${PROJECT_SOURCE_DIR}/cmake/check_example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/install_example ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_FLAGS}"
-                 "${CMAKE_EXE_LINKER_FLAGS}")
+                 "${CMAKE_EXE_LINKER_FLAGS}"
+                 "$<$<BOOL:${VKINTERP_KEEP_LOADED_MODULES}>:${CMAKE_CURRENT_SOURCE_DIR}/support/keep_loaded_modules.cpp>")
 set_tests_properties(install.example PROPERTIES TIMEOUT 300)
 
 # bench/kit.sh's portable folder, packed from this build and run with one test and one benchmark.

@@ -40,11 +40,7 @@ class Cli : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   result run(const std::string& args) {
-    // Under the debug preset's LeakSanitizer, the validation layer's own unfreed allocations
-    // cannot be told from ours once it is unloaded (see support/gpu_main.cpp).
-    const std::string env =
-        args.find("--validation") != std::string::npos ? "ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 " : "";
-    const std::string cmd = "cd '" + dir_.string() + "' && " + env + "'" VKINTERP_CLI "' " + args + " 2>&1";
+    const std::string cmd = "cd '" + dir_.string() + "' && '" VKINTERP_CLI "' " + args + " 2>&1";
     result r;
     FILE* p = ::popen(cmd.c_str(), "r");
     if (!p) return r;
