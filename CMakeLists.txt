@@ -47,7 +47,7 @@ if(VKINTERP_KEEP_LOADED_MODULES)
   target_link_options(vkinterp_executable INTERFACE -Wl,--export-dynamic-symbol=dlclose)
 endif()
 
-# The CPU twins must round exactly like the shaders: no contraction into FMA (MATH.md section 8).
+# The CPU twins must round exactly like the shaders: no FMA contraction (docs/MATH.md section 8).
 add_library(vkinterp_fp INTERFACE)
 target_compile_options(vkinterp_fp INTERFACE -ffp-contract=off)
 

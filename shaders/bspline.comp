@@ -1,5 +1,5 @@
 #version 450
-// Uniform cubic B-spline (MATH.md section 5): approximating, C2. With reflected ends the curve
+// Uniform cubic B-spline (docs/MATH.md section 5): approximating, C2. With reflected ends the curve
 // starts and ends at the end points. CPU twin: src/cpu/bspline.cpp.
 #extension GL_GOOGLE_include_directive : require
 #include "common/chunk.glsl"

@@ -1,8 +1,9 @@
 #version 450
-// Cardinal spline with the seed's tension a (MATH.md section 1) and knot exponent e (section 4:
-// 0 uniform, 0.5 centripetal, 1 chordal), as a Hermite segment per invocation block. KERNEL_VARIANT:
-// 0 uniform, 1 any other exponent, 2 centripetal, 3 chordal (compile-time, so that no curve pays
-// for another exponent's arithmetic).
+// Cardinal spline with the tension a of Ogniewski's lecture on interpolation splines
+// (docs/MATH.md section 1) and knot exponent e (section 4: 0 uniform, 0.5 centripetal, 1 chordal),
+// as a Hermite segment per invocation block. KERNEL_VARIANT: 0 uniform, 1 any other exponent,
+// 2 centripetal, 3 chordal (compile-time, so that no curve pays for another exponent's
+// arithmetic).
 // CPU twin: src/cpu/cardinal.cpp.
 #extension GL_GOOGLE_include_directive : require
 #include "common/chunk.glsl"
@@ -37,7 +38,7 @@ void main() {
   float a = s.tension;
   precise vec4 m0, m1;
   if (KERNEL_VARIANT == 0u) {
-    // Uniform knots: the seed's formula, m0 = a (P1 - P-1), m1 = a (P2 - P0).
+    // Uniform knots: the lecture's formula, m0 = a (P1 - P-1), m1 = a (P2 - P0).
     m0 = a * (p1 - pm1);
     m1 = a * (p2 - p0);
   } else {

@@ -1,5 +1,5 @@
 #version 450
-// Hermite segments with the tangents given per point (MATH.md section 2), or solved by
+// Hermite segments with the tangents given per point (docs/MATH.md section 2), or solved by
 // natural.comp for natural splines. CPU twin: src/cpu/hermite.cpp.
 #extension GL_GOOGLE_include_directive : require
 #include "common/chunk.glsl"

@@ -1,6 +1,7 @@
 #version 450
-// A user-supplied 4x4 basis matrix applied to P-1, P0, P1, P2 (MATH.md section 5: the seed's
-// "own creation of interpolation methods"). CPU twin: src/cpu/matrix.cpp.
+// A user-supplied 4x4 basis matrix applied to P-1, P0, P1, P2 (docs/MATH.md section 5: the
+// "own creation of interpolation methods" of Ogniewski's lecture on interpolation splines).
+// CPU twin: src/cpu/matrix.cpp.
 #extension GL_GOOGLE_include_directive : require
 #include "common/chunk.glsl"
 #include "common/sample.glsl"

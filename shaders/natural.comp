@@ -1,5 +1,5 @@
 #version 450
-// Tangents of interpolating natural cubic splines (MATH.md section 5), one invocation per curve:
+// Tangents of interpolating natural cubic splines (docs/MATH.md section 5), one invocation a curve:
 // with unit knot spacing, D[i-1] + 4 D[i] + D[i+1] = 3 (P[i+1] - P[i-1]) inside, and at open ends
 // either zero second derivative (2 D0 + D1 = 3 (P1 - P0), D[n-2] + 2 D[n-1] = 3 (P[n-1] - P[n-2]))
 // or the given tangents. Solved by the Thomas algorithm; closed curves by the cyclic variant

@@ -1,7 +1,8 @@
-// A gradient's colour at position t, by each method of the lecture's sequence (MATH.md sections
-// 6 and 7, uneven positions as docs/COLOUR.md derives). The stops come from a texel buffer laid
-// out as src/colour/stop_table.hpp describes; `stop_texel(i)` reads it. The result is
-// premultiplied, in the interpolation space. CPU twin: src/cpu/colour_interp.hpp.
+// A gradient's colour at position t, by each method of the sequence in Ogniewski's lecture on
+// interpolation splines (docs/MATH.md sections 6 and 7, uneven positions as docs/COLOUR.md
+// derives). The stops come from a texel buffer laid out as src/colour/stop_table.hpp describes;
+// `stop_texel(i)` reads it. The result is premultiplied, in the interpolation space. CPU twin:
+// src/cpu/colour_interp.hpp.
 
 const uint method_linear = 0u;
 const uint method_cubic = 1u;

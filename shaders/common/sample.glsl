@@ -1,4 +1,4 @@
-// Sampling a segment given as four vectors and the weights of a basis (MATH.md sections 2, 5):
+// Sampling a segment given as four vectors and the weights of a basis (docs/MATH.md sections 2, 5):
 // F(u) = w0 v0 + w1 v1 + w2 v2 + w3 v3, and its derivatives with the weights' derivatives.
 // CPU twin: src/cpu/segment.hpp.
 

@@ -1,7 +1,7 @@
 // One axis of an upscale: the value between samples c0 and c1 at u in [0, 1), from the four
 // samples around it at unit spacing. CPU twin: src/cpu/upscale.cpp.
 
-// Ogniewski's limited tangent scale at a sample between the chords d0 and d1 (MATH.md
+// Ogniewski's limited tangent scale at a sample between the chords d0 and d1 (docs/MATH.md
 // section 7): 0 where a channel turns, at most 1, flat channels abstain.
 float limited_scale(vec4 d0, vec4 d1) {
   float scale = 1.0;

@@ -1,5 +1,6 @@
 // vkinterp plot (the curves of a job with their control points) and vkinterp plot-basis (the
-// blending polynomials of a family and their derivatives, like the seed's slides).
+// blending polynomials of a family and their derivatives, like the slides of Ogniewski's lecture
+// on interpolation splines).
 #include <fmt/format.h>
 
 #include "cli/cli.hpp"
@@ -129,7 +130,7 @@ int run_plot_basis(const common_options& common, const basis_args& args) {
   options.derivatives = 1;
   const samples s = be.eval->evaluate(batch{{c}}, options);
 
-  // The seed's colours: red, green, blue, cyan.
+  // The lecture's colours: red, green, blue, cyan.
   static const char* const colours[] = {"#d62728", "#2ca02c", "#1f77b4", "#17becf"};
   std::string title =
       std::string(args.type) + (c.type == curve_type::cardinal ? fmt::format(", a = {}", args.tension) : "");

@@ -1,5 +1,5 @@
-// vkinterp replan: change an ongoing interpolation (the seed's obstacle example), and vkinterp
-// length: each curve's arc length with its error bound.
+// vkinterp replan: change an ongoing interpolation (the obstacle example of Ogniewski's lecture
+// on interpolation splines), and vkinterp length: each curve's arc length with its error bound.
 #include <cmath>
 
 #include <fmt/format.h>

@@ -30,7 +30,7 @@ inline constexpr std::size_t max_trigonometric_stops = 64;
 stop_table build_stop_table(const std::vector<colour_stop>& stops, colour_method method, colour_space space);
 
 // Ogniewski's limited tangent scale for the chords d0, d1 on intervals of width h0, h1
-// (MATH.md section 7, generalised to uneven spacing in docs/COLOUR.md); 0 when they disagree.
+// (docs/MATH.md section 7, generalised to uneven spacing in docs/COLOUR.md); 0 when they disagree.
 float limited_scale(glm::vec4 d0, float h0, glm::vec4 d1, float h1);
 
 }  // namespace vkinterp::detail

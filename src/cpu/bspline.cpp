@@ -1,4 +1,4 @@
-// CPU twin of shaders/bspline.comp: the uniform cubic B-spline (MATH.md section 5).
+// CPU twin of shaders/bspline.comp: the uniform cubic B-spline (docs/MATH.md section 5).
 #include "cpu/segment.hpp"
 
 namespace vkinterp::detail::cpu {

@@ -1,5 +1,5 @@
-// CPU twin of shaders/cardinal.comp: cardinal spline with the seed's tension a (MATH.md
-// section 1) and knot exponent e (section 4).
+// CPU twin of shaders/cardinal.comp: cardinal spline with the tension a of Ogniewski's lecture
+// on interpolation splines (docs/MATH.md section 1) and knot exponent e (section 4).
 #include <algorithm>
 #include <bit>
 #include <cmath>

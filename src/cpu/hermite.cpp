@@ -1,5 +1,5 @@
-// CPU twin of shaders/hermite.comp: Hermite segments with tangents given per point (MATH.md
-// section 2), or solved for natural splines.
+// CPU twin of shaders/hermite.comp: Hermite segments with tangents given per point
+// (docs/MATH.md section 2), or solved for natural splines (section 5).
 #include "cpu/segment.hpp"
 
 namespace vkinterp::detail::cpu {

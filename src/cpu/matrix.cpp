@@ -1,4 +1,4 @@
-// CPU twin of shaders/matrix.comp: a user-supplied 4x4 basis matrix (MATH.md section 5).
+// CPU twin of shaders/matrix.comp: a user-supplied 4x4 basis matrix (docs/MATH.md section 5).
 #include "cpu/segment.hpp"
 
 namespace vkinterp::detail::cpu {

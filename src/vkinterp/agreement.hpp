@@ -1,6 +1,6 @@
 #pragma once
 // How closely two evaluations of the same batch agree, in ULPs of each curve's scale
-// (MATH.md section 8: relative ULPs are meaningless near zero after cancellation).
+// (docs/MATH.md section 8: relative ULPs are meaningless near zero after cancellation).
 
 #include <cstdint>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Measuring the artifacts of the lecture's sequence on a gradient or an upscale: overshoot
+// Measuring the artifacts of Ogniewski's sequence (docs/MATH.md section 6) on a gradient or an upscale: overshoot
 // beyond the neighbouring stops or pixels, clipped values, slope jumps (a C1 check), flat spots
 // and the hue shift clipping causes (docs/COLOUR.md).
 

@@ -1,6 +1,7 @@
 #pragma once
-// Colour interpolation: stops, colour spaces and the methods of the lecture's sequence, from
-// linear to artifact-free (MATH.md sections 6 and 7; docs/COLOUR.md).
+// Colour interpolation: stops, colour spaces and the methods of the sequence in Ogniewski's
+// lecture on interpolation splines, from linear to artifact-free (docs/MATH.md sections 6, 7 and
+// 12; docs/COLOUR.md).
 
 #include <cstdint>
 #include <string_view>

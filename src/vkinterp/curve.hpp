@@ -8,10 +8,11 @@
 
 namespace vkinterp {
 
-// The spline family of a curve (docs/FAMILIES.md; the formulas are in MATH.md).
+// The spline family of a curve (docs/FAMILIES.md; the formulas, from Ogniewski's lecture on
+// interpolation splines and the papers it cites, are in docs/MATH.md).
 enum class curve_type : std::uint8_t {
   linear,            // straight segments, C0
-  cardinal,          // tangents a (P[i+1] - P[i-1]) from the seed's tension a, any knot exponent
+  cardinal,          // tangents a (P[i+1] - P[i-1]) from the lecture's tension a, any knot exponent
   hermite,           // tangents given per point
   bspline,           // uniform cubic B-spline, approximating, C2
   natural,           // interpolating natural cubic spline, C2 (a tridiagonal solve per curve)
@@ -41,7 +42,7 @@ struct curve {
   std::vector<float> tangents;  // hermite only: one tangent (dP/du) per point
   // A closed curve has a segment from the last point back to the first; neighbours wrap around.
   bool closed = false;
-  // cardinal: the seed's tension a; tangents are scaled by 2a, so 0.5 is Catmull-Rom. The
+  // cardinal: the lecture's tension a; tangents are scaled by 2a, so 0.5 is Catmull-Rom. The
   // classic cardinal tension c relates as a = (1 - c) / 2.
   float tension = 0.5f;
   // cardinal: knot exponent e in [0, 1]: 0 uniform, 0.5 centripetal, 1 chordal.

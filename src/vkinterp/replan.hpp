@@ -1,8 +1,8 @@
 #pragma once
-// Changing an ongoing interpolation (MATH.md section 3, the seed's obstacle example): the
-// motion is somewhere on a curve when new control points replace the upcoming ones; the new
-// path starts where the motion is, with the velocity it has, and then continues as a
-// Catmull-Rom spline through the new points.
+// Changing an ongoing interpolation (docs/MATH.md section 3, the obstacle example of Ogniewski's
+// lecture on interpolation splines): the motion is somewhere on a curve when new control points
+// replace the upcoming ones; the new path starts where the motion is, with the velocity it has,
+// and then continues as a Catmull-Rom spline through the new points.
 
 #include <cstdint>
 #include <vector>

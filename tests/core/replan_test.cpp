@@ -1,5 +1,6 @@
-// Changing an ongoing interpolation (MATH.md section 3): position and velocity are continuous
-// across the switch, and the new path is the normal Catmull-Rom after its first segment.
+// Changing an ongoing interpolation (docs/MATH.md section 3): position and velocity are
+// continuous across the switch, and the new path is the normal Catmull-Rom after its first
+// segment.
 #include <gtest/gtest.h>
 
 #include "support/family_checks.hpp"

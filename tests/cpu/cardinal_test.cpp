@@ -1,5 +1,5 @@
-// The CPU twin of shaders/cardinal.comp against the seed's formula in double precision, and
-// the properties MATH.md section 1 lists.
+// The CPU twin of shaders/cardinal.comp against the formula of Ogniewski's lecture on
+// interpolation splines in double precision, and the properties docs/MATH.md section 1 lists.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -95,7 +95,7 @@ TEST(CardinalCpu, BlendingPolynomialsAreTheSeedsAndSumToOne) {
       EXPECT_NEAR(sum, 1.0, 4 * spacing(1)) << "a " << a << " u " << u;
       EXPECT_NEAR(dsum, 0.0, 16 * spacing(1)) << "a " << a << " u " << u;
     }
-    // At u = 0 every blending polynomial is exactly 0 or 1 (seed, slide 2).
+    // At u = 0 every blending polynomial is exactly 0 or 1 (the lecture, slide 2).
     for (int q = 0; q < 4; ++q) EXPECT_EQ(s.position[64][q], q == 1 ? 1.0f : 0.0f);
   }
 }

@@ -1,5 +1,5 @@
 // The CPU twins of every family against the independent double-precision reference, and the
-// property that sets each family apart (MATH.md sections 1-5).
+// property that sets each family apart (docs/MATH.md sections 1-5, 9 and 10).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -282,7 +282,7 @@ TEST(Matrix, TheCatmullRomAndBSplineMatricesGiveThoseFamilies) {
   curve cr = base, bs = base, mcr = base, mbs = base;
   bs.type = curve_type::bspline;
   mcr.type = mbs.type = curve_type::matrix;
-  // Rows u^3, u^2, u, 1; columns P-1, P0, P1, P2 (MATH.md section 5).
+  // Rows u^3, u^2, u, 1; columns P-1, P0, P1, P2 (docs/MATH.md section 5).
   mcr.matrix = {-0.5f, 1.5f, -1.5f, 0.5f, 1.0f, -2.5f, 2.0f, -0.5f, -0.5f, 0.0f, 0.5f, 0.0f, 0.0f, 1.0f, 0.0f, 0.0f};
   const float s6 = 1.0f / 6.0f;
   mbs.matrix = {-s6, 3 * s6, -3 * s6, s6, 3 * s6, -6 * s6, 3 * s6, 0, -3 * s6, 0, 3 * s6, 0, s6, 4 * s6, s6, 0};

@@ -1,5 +1,5 @@
 // The CPU twin of shaders/hermite.comp against the power-basis Hermite form in double
-// precision (MATH.md section 2).
+// precision (docs/MATH.md section 2).
 #include <gtest/gtest.h>
 
 #include "support/check.hpp"
@@ -40,7 +40,8 @@ TEST(HermiteCpu, HitsTheGivenPointsAndTangentsExactly) {
 }
 
 TEST(HermiteCpu, ZeroTangentsGiveTheSmoothstepBlend) {
-  // m0 = m1 = 0 leaves F = P0 + (3u^2 - 2u^3)(P1 - P0), the seed's "zero derivative" blend.
+  // m0 = m1 = 0 leaves F = P0 + (3u^2 - 2u^3)(P1 - P0), the "zero derivative" blend of
+  // Ogniewski's lecture on interpolation splines.
   curve c;
   c.type = curve_type::hermite;
   c.components = 1;

@@ -1,5 +1,6 @@
 // shaders/cardinal.comp on the Vulkan device against its CPU twin (within gpu_ulp_budget,
-// bit-identical fraction reported) and against the seed's formula in double precision.
+// bit-identical fraction reported) and against the formula of Ogniewski's lecture on
+// interpolation splines in double precision.
 #include <gtest/gtest.h>
 
 #include <cstdio>

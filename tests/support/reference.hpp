@@ -1,10 +1,10 @@
 #pragma once
-// Independent double-precision evaluation of the curves, written from the formulas in
-// shared MATH.md, the seed and the cited papers, not from the library's code: the seed's four
-// blending polynomials for uniform cardinal curves, the Barry-Goldman pyramid for other knot
-// exponents, the power-basis Hermite form, a dense Gaussian elimination for natural splines,
-// the classic B-spline blending functions, Steffen's branches, and the sampling contract of
-// docs/JOB_FORMAT.md.
+// Independent double-precision evaluation of the curves, written from the formulas of
+// docs/MATH.md and the papers it cites, not from the library's code: the four blending
+// polynomials of Ogniewski's lecture on interpolation splines for uniform cardinal curves, the
+// Barry-Goldman pyramid for other knot exponents, the power-basis Hermite form, a dense Gaussian
+// elimination for natural splines, the classic B-spline blending functions, the Kochanek-Bartels
+// tangents, Steffen's branches, and the sampling contract of docs/JOB_FORMAT.md.
 
 #include <algorithm>
 #include <array>
@@ -44,7 +44,7 @@ struct reference_row {
   dvec4 second{};      // d2/du2
 };
 
-// The seed's blending polynomials of P-1, P0, P1, P2 at u for tension a, and their derivatives.
+// The lecture's blending polynomials of P-1, P0, P1, P2 at u for tension a, and their derivatives.
 inline std::array<double, 4> seed_blend(double a, double u) {
   const double u2 = u * u, u3 = u2 * u;
   return {-a * u3 + 2 * a * u2 - a * u, (2 - a) * u3 + (a - 3) * u2 + 1, (a - 2) * u3 + (3 - 2 * a) * u2 + a * u,
@@ -122,7 +122,7 @@ inline value differentiate(const std::function<dvec4(double)>& f, double u) {
   return v;
 }
 
-// Barry-Goldman pyramid (MATH.md section 4) for the segment P1..P2 at u in [0, 1].
+// Barry-Goldman pyramid (docs/MATH.md section 4) for the segment P1..P2 at u in [0, 1].
 inline dvec4 barry_goldman(const dvec4& P0, const dvec4& P1, const dvec4& P2, const dvec4& P3, double t0, double t1,
                            double t2, double t3, double u) {
   const double t = t1 + u * (t2 - t1);
@@ -296,7 +296,7 @@ inline value evaluate_segment(const curve& c, const std::vector<dvec4>& natural,
                t3 = t2 + std::pow(norm(p2 - p1), e);
   auto curve_at = [&](double x) { return barry_goldman(pm1, p0, p1, p2, t0, t1, t2, t3, x); };
   if (a == 0.5 && !(given && (first || last))) return differentiate(curve_at, u);
-  // Other tensions scale the pyramid's end tangents by 2a (MATH.md section 4).
+  // Other tensions scale the pyramid's end tangents by 2a (docs/MATH.md section 4).
   dvec4 m0 = (2 * a) * differentiate(curve_at, 0).derivative, m1 = (2 * a) * differentiate(curve_at, 1).derivative;
   override_ends(m0, m1);
   return hermite_value(p0, m0, p1, m1, u);
