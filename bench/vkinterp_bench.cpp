@@ -1018,6 +1018,8 @@ class ratio_reporter final : public benchmark::ConsoleReporter {
       if (!runs_[name].kernel.empty()) sweep[backend + " kernels"].emplace_back(n, median(runs_[name].kernel));
     }
     if (sweep.empty()) return;
+    // The runs come in the order they were registered or repeated, not by size.
+    for (auto& [backend, points] : sweep) std::sort(points.begin(), points.end());
     const double w = 720, h = 440, left = 70, right = 170, top = 50, bottom = 50;
     double x0 = 1e300, x1 = 0, y0 = 1e300, y1 = 0;
     for (const auto& [backend, points] : sweep) {
