@@ -13,7 +13,8 @@ struct batch {
   std::vector<curve> curves;
 };
 
-// Where each curve's samples land in the output: rows in job order, curve after curve.
+// Where each curve's samples land in the output: rows in job order, curve after curve. Immutable
+// once made: any threads may read it.
 class batch_layout {
  public:
   explicit batch_layout(const batch& b);

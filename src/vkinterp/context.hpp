@@ -59,6 +59,9 @@ struct borrowed_device {
   std::function<void()> lock_queue, unlock_queue;
 };
 
+// Threads: create() and borrow() may be called from several threads at once, and every member
+// of a context from any thread: engines on different threads share one context (their
+// submissions take the context's queue lock). Destroy it after every engine made from it.
 class context {
  public:
   // Creates an instance and a device of its own. Returns null, with the reason in *why, when

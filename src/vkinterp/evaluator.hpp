@@ -48,6 +48,9 @@ struct arc_length {
   double error_bound = 0;  // |length - the true arc length| is below this
 };
 
+// Threads: one evaluate() or arc_lengths() at a time per evaluator; different evaluators (CPU or
+// GPU, on one context or several) may run on different threads at once. last_stats() describes
+// the last call, for the thread that made it. gpu_engine adds submit() (gpu_engine.hpp).
 class evaluator {
  public:
   virtual ~evaluator() = default;

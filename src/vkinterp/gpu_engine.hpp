@@ -63,7 +63,8 @@ struct gpu_options {
 enum class wait_status { ready, timeout };
 
 // A submitted job. Move-only; destroying a ticket whose job is still running waits for the
-// device to finish it (its buffers are in use), unless the device was lost.
+// device to finish it (its buffers are in use), unless the device was lost. Threads: one thread
+// at a time per ticket; different tickets, of one engine or several, from any threads.
 class ticket {
  public:
   ticket() = default;
@@ -104,7 +105,8 @@ class ticket {
 //      (a copy, a vertex fetch, HOST / HOST_READ);
 //   6. unpack(bytes) turns a host copy of the output region into rows.
 // The recorded_job and the engine must outlive the command buffer's execution. The bound
-// pipeline and descriptor sets are not restored.
+// pipeline and descriptor sets are not restored. Threads: one thread at a time per recorded_job,
+// and record() not while another thread uses its engine; its getters from any thread.
 class recorded_job {
  public:
   struct state;

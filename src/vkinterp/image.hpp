@@ -82,6 +82,8 @@ struct image_result {
   double device_seconds = -1;  // from timestamps, on a GPU that has them
 };
 
+// Threads: one gradient() or upscale() at a time per image engine; different image engines, and
+// curve evaluators, on different threads at once (on one context or several).
 class image_engine {
  public:
   virtual ~image_engine() = default;
@@ -129,7 +131,8 @@ class image_engine {
 // The command buffer may be submitted again (every frame, say). The recorded_gradient and its
 // engine must outlive the command buffer's execution, and record() must come before the engine
 // is destroyed (input_error after); the bound pipeline and descriptor sets are not restored. Raw
-// colours are not returned in record mode.
+// colours are not returned in record mode. Threads: as recorded_job (gpu_engine.hpp): one thread
+// at a time, and record() not while another thread uses its engine.
 class recorded_gradient {
  public:
   struct state;

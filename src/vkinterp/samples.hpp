@@ -43,7 +43,8 @@ struct sample_destination {
 
 // Receives results as they stream out of an evaluation, for jobs whose output does not fit in
 // memory. consume() is called with consecutive row ranges in increasing order; the pointers
-// are valid only during the call.
+// are valid only during the call. Threads: destination() and consume() are called on the thread
+// that called evaluate(), one call at a time.
 class sample_sink {
  public:
   virtual ~sample_sink() = default;
