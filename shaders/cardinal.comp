@@ -21,9 +21,9 @@ float knot_interval(vec4 v, float e) {
   precise vec4 q = v * r;
   precise float dd = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
   precise float d = sqrt(dd) / r;
-  if (KERNEL_VARIANT == 3u) return d;
+  if (KERNEL_VARIANT == VKI_VARIANT_CHORDAL) return d;
   precise float c = sqrt(d);
-  if (KERNEL_VARIANT == 2u) return c;
+  if (KERNEL_VARIANT == VKI_VARIANT_CENTRIPETAL) return c;
   return ieee_pow(d, e);
 }
 
@@ -37,7 +37,7 @@ void main() {
   vec4 p2 = texelFetch(points, p + 3);
   float a = s.tension;
   precise vec4 m0, m1;
-  if (KERNEL_VARIANT == 0u) {
+  if (KERNEL_VARIANT == VKI_VARIANT_UNIFORM) {
     // Uniform knots: the lecture's formula, m0 = a (P1 - P-1), m1 = a (P2 - P0).
     m0 = a * (p1 - pm1);
     m1 = a * (p2 - p0);

@@ -4,31 +4,26 @@
 // writes 8- or 16-bit RGBA (and, on request, the float colour before clipping). CPU twin:
 // src/cpu/gradient.cpp.
 #extension GL_GOOGLE_include_directive : require
-layout(local_size_x_id = 0) in;
-layout(constant_id = 1) const uint METHOD = 5u;
-layout(constant_id = 2) const uint SPACE = 2u;
-layout(constant_id = 3) const uint SHAPE = 0u;   // 0 linear, 1 radial
-layout(constant_id = 4) const uint SPREAD = 0u;  // 0 pad, 1 repeat, 2 reflect
-layout(constant_id = 5) const uint BITS16 = 0u;
-layout(constant_id = 6) const uint RAW = 0u;
+#include "common/wire.h"
+layout(local_size_x_id = VKI_CONSTANT_LOCAL_SIZE) in;
+layout(constant_id = VKI_CONSTANT_METHOD) const uint METHOD = VKI_METHOD_ARTIFACT_FREE;
+layout(constant_id = VKI_CONSTANT_SPACE) const uint SPACE = VKI_SPACE_OKLAB;
+layout(constant_id = VKI_CONSTANT_SHAPE) const uint SHAPE = VKI_SHAPE_LINEAR;
+layout(constant_id = VKI_CONSTANT_SPREAD) const uint SPREAD = VKI_SPREAD_PAD;
+layout(constant_id = VKI_CONSTANT_BITS16) const uint BITS16 = 0u;
+layout(constant_id = VKI_CONSTANT_RAW) const uint RAW = 0u;
 
-layout(set = 0, binding = 0) uniform samplerBuffer stops;
-layout(set = 0, binding = 2, r32ui) uniform writeonly uimageBuffer out8;
-layout(set = 0, binding = 3, rg32ui) uniform writeonly uimageBuffer out16;
-layout(set = 0, binding = 4, rgba32f) uniform writeonly imageBuffer out_raw;
-layout(set = 0, binding = 5) buffer clip_counter {
+layout(set = 0, binding = VKI_BINDING_STOPS) uniform samplerBuffer stops;
+layout(set = 0, binding = VKI_BINDING_OUT8, r32ui) uniform writeonly uimageBuffer out8;
+layout(set = 0, binding = VKI_BINDING_OUT16, rg32ui) uniform writeonly uimageBuffer out16;
+layout(set = 0, binding = VKI_BINDING_RAW, rgba32f) uniform writeonly imageBuffer out_raw;
+layout(set = 0, binding = VKI_BINDING_COUNTER) buffer clip_counter {
   uint clipped;
 };
 
 // clang-format off
 layout(push_constant) uniform gradient_constants {
-  uint width;
-  uint first_row;
-  uint rows;
-  uint stop_count;
-  uint coefficients;
-  vec2 origin;
-  vec2 axis;
+  VKI_GRADIENT_CONSTANTS
 } pc;
 // clang-format on
 
@@ -50,15 +45,15 @@ void main() {
   if (x >= pc.width || row >= pc.rows) return;
   precise vec2 p = vec2(float(x) + 0.5, float(pc.first_row + row) + 0.5) - pc.origin;
   precise float t;
-  if (SHAPE == 0u) {
+  if (SHAPE == VKI_SHAPE_LINEAR) {
     t = p.x * pc.axis.x + p.y * pc.axis.y;
   } else {
     precise float r = sqrt(p.x * p.x + p.y * p.y);
     t = r * pc.axis.x;
   }
-  if (SPREAD == 1u) {
+  if (SPREAD == VKI_SPREAD_REPEAT) {
     t = t - floor(t);
-  } else if (SPREAD == 2u) {
+  } else if (SPREAD == VKI_SPREAD_REFLECT) {
     precise float r = t - 2.0 * floor(t * 0.5);
     t = r <= 1.0 ? r : 2.0 - r;
   }

@@ -5,11 +5,14 @@
 // or the given tangents. Solved by the Thomas algorithm; closed curves by the cyclic variant
 // (Sherman-Morrison, as in Numerical Recipes' cyclic()). The tangents then feed hermite.comp.
 // CPU twin: src/cpu/natural.cpp.
-layout(local_size_x_id = 0) in;
+#extension GL_GOOGLE_include_directive : require
+#include "common/wire.h"
 
-layout(set = 0, binding = 1) uniform usamplerBuffer curves;  // (_, p0, _, q0), (_, _, n, flags)
-layout(set = 0, binding = 2) uniform samplerBuffer points;
-layout(set = 0, binding = 4) uniform samplerBuffer params;  // given end tangents
+layout(local_size_x_id = VKI_CONSTANT_LOCAL_SIZE) in;
+
+layout(set = 0, binding = VKI_BINDING_CURVES) uniform usamplerBuffer curves;  // (_, p0, _, q0), (_, _, n, flags)
+layout(set = 0, binding = VKI_BINDING_POINTS) uniform samplerBuffer points;
+layout(set = 0, binding = VKI_BINDING_PARAMS) uniform samplerBuffer params;  // given end tangents
 // The tangents, and the scratch (x: c', y: z of the cyclic solve): storage texel buffers, or
 // storage buffers in the builds with VKINTERP_STORAGE_OUTPUT (as in common/chunk.glsl).
 #ifdef VKINTERP_STORAGE_OUTPUT
@@ -31,11 +34,11 @@ layout(set = 0, binding = 4) uniform samplerBuffer params;  // given end tangent
 #define TO_PAIR(v) (v)
 #define FROM_PAIR(w) (w)
 #endif
-layout(set = 0, binding = 6) buffer tangent_rows {
+layout(set = 0, binding = VKI_BINDING_POSITION) buffer tangent_rows {
   TANGENT rows[];
 }
 tangents;
-layout(set = 0, binding = 7) buffer scratch_rows {
+layout(set = 0, binding = VKI_BINDING_FIRST) buffer scratch_rows {
   PAIR rows[];
 }
 scratch;
@@ -44,8 +47,8 @@ scratch;
 #define LOAD2(b, i) FROM_PAIR(b.rows[i])
 #define STORE2(b, i, value) b.rows[i] = TO_PAIR(value)
 #else
-layout(set = 0, binding = 6, rgba32f) uniform imageBuffer tangents;
-layout(set = 0, binding = 7, rgba32f) uniform imageBuffer scratch;
+layout(set = 0, binding = VKI_BINDING_POSITION, rgba32f) uniform imageBuffer tangents;
+layout(set = 0, binding = VKI_BINDING_FIRST, rgba32f) uniform imageBuffer scratch;
 #define LOAD(b, i) imageLoad(b, int(i))
 #define STORE(b, i, value) imageStore(b, int(i), (value))
 #define LOAD2(b, i) imageLoad(b, int(i)).xy
@@ -54,14 +57,12 @@ layout(set = 0, binding = 7, rgba32f) uniform imageBuffer scratch;
 
 // clang-format off
 layout(push_constant) uniform chunk_constants {
-  uint table_begin;
-  uint table_count;
-  uint row_base[3];  // unused here: the solve's buffers are bound whole
+  VKI_CHUNK_CONSTANTS  // row_base is unused here: the solve's buffers are bound whole
 } pc;
 // clang-format on
 
-const uint flag_start_tangent = 1u;
-const uint flag_closed = 4u;
+const uint flag_start_tangent = VKI_CURVE_FLAG_START_TANGENT;
+const uint flag_closed = VKI_CURVE_FLAG_CLOSED;
 
 // P[i] for i in -1..n: the neighbours of a closed curve wrap around by a comparison (an integer
 // division costs SIMD drivers a scalar divide per lane).

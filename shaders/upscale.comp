@@ -5,32 +5,27 @@
 // output row and finishes the pixel. Nearest, linear, Catmull-Rom, or the artifact-free scheme
 // with one limited tangent per sample per axis. CPU twin: src/cpu/upscale.cpp.
 #extension GL_GOOGLE_include_directive : require
-layout(local_size_x_id = 0) in;
-layout(constant_id = 1) const uint METHOD = 3u;  // 0 nearest, 1 linear, 2 cubic, 3 artifact-free
-layout(constant_id = 2) const uint SPACE = 1u;
-layout(constant_id = 3) const uint PASS = 0u;  // 0 along the rows, 1 down the columns
-layout(constant_id = 5) const uint BITS16 = 0u;
-layout(constant_id = 6) const uint RAW = 0u;
+#include "common/wire.h"
+layout(local_size_x_id = VKI_CONSTANT_LOCAL_SIZE) in;
+layout(constant_id = VKI_CONSTANT_METHOD) const uint METHOD = VKI_UPSCALE_ARTIFACT_FREE;
+layout(constant_id = VKI_CONSTANT_SPACE) const uint SPACE = VKI_SPACE_LINEAR;
+layout(constant_id = VKI_CONSTANT_PASS) const uint PASS = 0u;  // 0 along the rows, 1 down the columns
+layout(constant_id = VKI_CONSTANT_BITS16) const uint BITS16 = 0u;
+layout(constant_id = VKI_CONSTANT_RAW) const uint RAW = 0u;
 
-layout(set = 0, binding = 1) uniform samplerBuffer source;  // input rows [band_first, ...)
-layout(set = 0, binding = 2, r32ui) uniform writeonly uimageBuffer out8;
-layout(set = 0, binding = 3, rg32ui) uniform writeonly uimageBuffer out16;
-layout(set = 0, binding = 4, rgba32f) uniform writeonly imageBuffer out_raw;
-layout(set = 0, binding = 5) buffer clip_counter {
+layout(set = 0, binding = VKI_BINDING_SOURCE) uniform samplerBuffer source;  // input rows [band_first, ...)
+layout(set = 0, binding = VKI_BINDING_OUT8, r32ui) uniform writeonly uimageBuffer out8;
+layout(set = 0, binding = VKI_BINDING_OUT16, rg32ui) uniform writeonly uimageBuffer out16;
+layout(set = 0, binding = VKI_BINDING_RAW, rgba32f) uniform writeonly imageBuffer out_raw;
+layout(set = 0, binding = VKI_BINDING_COUNTER) buffer clip_counter {
   uint clipped;
 };
 // (band rows, out_width): input rows [band_first, ...) at the output columns
-layout(set = 0, binding = 6, rgba32f) uniform imageBuffer between;
+layout(set = 0, binding = VKI_BINDING_BETWEEN, rgba32f) uniform imageBuffer between;
 
 // clang-format off
 layout(push_constant) uniform upscale_constants {
-  uint in_width;
-  uint in_height;
-  uint out_width;
-  uint first_row;   // PASS 1: the first output row of this dispatch
-  uint rows;        // PASS 0: band rows; PASS 1: output rows
-  uint band_first;  // the first input row of the band
-  vec2 ratio;       // input pixels per output pixel
+  VKI_UPSCALE_CONSTANTS
 } pc;
 // clang-format on
 
@@ -60,18 +55,18 @@ vec4 between_at(uint x, int y) {
 void along_rows(uint x, uint band_row) {
   precise float s = (float(x) + 0.5) * pc.ratio.x - 0.5;
   vec4 v;
-  if (METHOD == 0u) {
+  if (METHOD == VKI_UPSCALE_NEAREST) {
     v = source_at(int(floor(s + 0.5)), band_row);
   } else {
     precise float f0 = floor(s);
     int x0 = int(f0);
     precise float u = s - f0;
-    if (METHOD == 1u) {
+    if (METHOD == VKI_UPSCALE_LINEAR) {
       v = linear_1d(source_at(x0, band_row), source_at(x0 + 1, band_row), u);
     } else {
       vec4 cm1 = source_at(x0 - 1, band_row), c0 = source_at(x0, band_row), c1 = source_at(x0 + 1, band_row),
            c2 = source_at(x0 + 2, band_row);
-      v = METHOD == 2u ? catmull_rom_1d(cm1, c0, c1, c2, u) : artifact_free_1d(cm1, c0, c1, c2, u);
+      v = METHOD == VKI_UPSCALE_CUBIC ? catmull_rom_1d(cm1, c0, c1, c2, u) : artifact_free_1d(cm1, c0, c1, c2, u);
     }
   }
   imageStore(between, int(band_row * pc.out_width + x), v);
@@ -80,17 +75,17 @@ void along_rows(uint x, uint band_row) {
 void down_columns(uint x, uint row) {
   precise float s = (float(pc.first_row + row) + 0.5) * pc.ratio.y - 0.5;
   vec4 v;
-  if (METHOD == 0u) {
+  if (METHOD == VKI_UPSCALE_NEAREST) {
     v = between_at(x, int(floor(s + 0.5)));
   } else {
     precise float f0 = floor(s);
     int y0 = int(f0);
     precise float u = s - f0;
-    if (METHOD == 1u) {
+    if (METHOD == VKI_UPSCALE_LINEAR) {
       v = linear_1d(between_at(x, y0), between_at(x, y0 + 1), u);
     } else {
       vec4 rm1 = between_at(x, y0 - 1), r0 = between_at(x, y0), r1 = between_at(x, y0 + 1), r2 = between_at(x, y0 + 2);
-      v = METHOD == 2u ? catmull_rom_1d(rm1, r0, r1, r2, u) : artifact_free_1d(rm1, r0, r1, r2, u);
+      v = METHOD == VKI_UPSCALE_CUBIC ? catmull_rom_1d(rm1, r0, r1, r2, u) : artifact_free_1d(rm1, r0, r1, r2, u);
     }
   }
   vec4 c = finish_pixel(v, SPACE);

@@ -86,6 +86,9 @@ if(VKINTERP_KEEP_LOADED_MODULES)
                        PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
+# The shaders take every binding and constant id from shaders/common/wire.h.
+add_test(NAME wire COMMAND sh ${PROJECT_SOURCE_DIR}/cmake/check_wire.sh)
+
 # Formatting drift fails the suite.
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)

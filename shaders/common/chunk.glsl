@@ -1,50 +1,53 @@
 // Bindings, specialization constants and the packed chunk layout shared by the curve kernels
-// (src/core/chunking.hpp describes the layout; src/cpu/segment.hpp is the CPU twin).
+// (the numbers are those of common/wire.h; src/core/chunking.hpp describes the layout;
+// src/cpu/segment.hpp is the CPU twin).
 
-layout(local_size_x_id = 0) in;
+#include "common/wire.h"
+
+layout(local_size_x_id = VKI_CONSTANT_LOCAL_SIZE) in;
 // S samples per segment, B samples per invocation (blocks of one segment), derivative order,
-// and the sampling mode: 0 = S samples per segment, 1 = explicit parameters (at[]).
-layout(constant_id = 1) const uint S = 8u;
-layout(constant_id = 2) const uint B = 8u;
-layout(constant_id = 3) const uint DERIVATIVES = 0u;
-layout(constant_id = 4) const uint MODE = 0u;
-// A kernel's compile-time variant: bits 0-1 its own (cardinal.comp: the knot exponent), bit 2 set
-// where an entry of the dispatch takes a given end tangent, bit 3 for a dispatch of group
-// records (below). SIMD drivers such as lavapipe run both sides of a branch, so what no entry
-// needs is left out of the build.
-layout(constant_id = 5) const uint VARIANT = 0u;
+// and the sampling mode (VKI_MODE_*).
+layout(constant_id = VKI_CONSTANT_S) const uint S = 8u;
+layout(constant_id = VKI_CONSTANT_B) const uint B = 8u;
+layout(constant_id = VKI_CONSTANT_DERIVATIVES) const uint DERIVATIVES = 0u;
+layout(constant_id = VKI_CONSTANT_MODE) const uint MODE = VKI_MODE_PER_SEGMENT;
+// A kernel's compile-time variant (VKI_VARIANT_*): its own bits (cardinal.comp: the knot
+// exponent), where an entry of the dispatch takes a given end tangent, and for a dispatch of
+// group records (below). SIMD drivers such as lavapipe run both sides of a branch, so what no
+// entry needs is left out of the build.
+layout(constant_id = VKI_CONSTANT_VARIANT) const uint VARIANT = 0u;
 // The bits of u = k / S for k < S, segments of one block (S <= 16), as the host's correctly
 // rounded float division gives them: a device may round a division differently (Vulkan allows
 // 2.5 ULP) or multiply by 1 / S instead, which is another number for some k (docs/PRECISION.md).
 // clang-format off
-layout(constant_id = 6) const uint U_BITS_0 = 0u;
-layout(constant_id = 7) const uint U_BITS_1 = 0u;
-layout(constant_id = 8) const uint U_BITS_2 = 0u;
-layout(constant_id = 9) const uint U_BITS_3 = 0u;
-layout(constant_id = 10) const uint U_BITS_4 = 0u;
-layout(constant_id = 11) const uint U_BITS_5 = 0u;
-layout(constant_id = 12) const uint U_BITS_6 = 0u;
-layout(constant_id = 13) const uint U_BITS_7 = 0u;
-layout(constant_id = 14) const uint U_BITS_8 = 0u;
-layout(constant_id = 15) const uint U_BITS_9 = 0u;
-layout(constant_id = 16) const uint U_BITS_10 = 0u;
-layout(constant_id = 17) const uint U_BITS_11 = 0u;
-layout(constant_id = 18) const uint U_BITS_12 = 0u;
-layout(constant_id = 19) const uint U_BITS_13 = 0u;
-layout(constant_id = 20) const uint U_BITS_14 = 0u;
-layout(constant_id = 21) const uint U_BITS_15 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 0) const uint U_BITS_0 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 1) const uint U_BITS_1 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 2) const uint U_BITS_2 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 3) const uint U_BITS_3 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 4) const uint U_BITS_4 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 5) const uint U_BITS_5 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 6) const uint U_BITS_6 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 7) const uint U_BITS_7 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 8) const uint U_BITS_8 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 9) const uint U_BITS_9 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 10) const uint U_BITS_10 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 11) const uint U_BITS_11 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 12) const uint U_BITS_12 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 13) const uint U_BITS_13 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 14) const uint U_BITS_14 = 0u;
+layout(constant_id = VKI_CONSTANT_U_BITS + 15) const uint U_BITS_15 = 0u;
 // clang-format on
-const uint KERNEL_VARIANT = VARIANT & 3u;
-const bool END_TANGENTS = (VARIANT & 4u) != 0u;
-const bool GROUPED = (VARIANT & 8u) != 0u;
+const uint KERNEL_VARIANT = VARIANT & VKI_VARIANT_KERNEL_MASK;
+const bool END_TANGENTS = (VARIANT & VKI_VARIANT_END_TANGENTS) != 0u;
+const bool GROUPED = (VARIANT & VKI_VARIANT_GROUPED) != 0u;
 const uint BLOCKS = (S + B - 1u) / B;
 
-layout(set = 0, binding = 0) uniform usamplerBuffer table;   // (point, row, lc | bits, tension)
-layout(set = 0, binding = 1) uniform usamplerBuffer curves;  // 2 texels per curve
-layout(set = 0, binding = 2) uniform samplerBuffer points;
-layout(set = 0, binding = 3) uniform samplerBuffer point_data;  // tangents, or (t, c, b, 0)
-layout(set = 0, binding = 4) uniform samplerBuffer params;      // matrix rows, end tangents
-layout(set = 0, binding = 5) uniform usamplerBuffer at;         // explicit (segment, bits of u)
+layout(set = 0, binding = VKI_BINDING_TABLE) uniform usamplerBuffer table;    // (point, row, lc | bits, tension)
+layout(set = 0, binding = VKI_BINDING_CURVES) uniform usamplerBuffer curves;  // 2 texels per curve
+layout(set = 0, binding = VKI_BINDING_POINTS) uniform samplerBuffer points;
+layout(set = 0, binding = VKI_BINDING_POINT_DATA) uniform samplerBuffer point_data;  // tangents, or (t, c, b, 0)
+layout(set = 0, binding = VKI_BINDING_PARAMS) uniform samplerBuffer params;          // matrix rows, end tangents
+layout(set = 0, binding = VKI_BINDING_AT) uniform usamplerBuffer at;                 // explicit (segment, bits of u)
 // The results: position, d/du, d2/du2, one vec4 a row. Three builds of every kernel: storage
 // texel buffers; (VKINTERP_STORAGE_OUTPUT) storage buffers, which lavapipe writes about 1.5x as
 // fast in these kernels; and (also VKINTERP_STORE_64) storage buffers written in two 64-bit
@@ -59,42 +62,39 @@ layout(set = 0, binding = 5) uniform usamplerBuffer at;         // explicit (seg
 #define ROW vec4
 #define ROW_VALUE(v) (v)
 #endif
-layout(set = 0, binding = 6) writeonly buffer position_rows {
+layout(set = 0, binding = VKI_BINDING_POSITION) writeonly buffer position_rows {
   ROW rows[];
 }
 out_position;
-layout(set = 0, binding = 7) writeonly buffer first_rows {
+layout(set = 0, binding = VKI_BINDING_FIRST) writeonly buffer first_rows {
   ROW rows[];
 }
 out_first;
-layout(set = 0, binding = 8) writeonly buffer second_rows {
+layout(set = 0, binding = VKI_BINDING_SECOND) writeonly buffer second_rows {
   ROW rows[];
 }
 out_second;
 #define STORE_ROW(out, k, row, value) out.rows[pc.row_base[k] + (row)] = ROW_VALUE(value)
 #else
-layout(set = 0, binding = 6, rgba32f) uniform writeonly imageBuffer out_position;
-layout(set = 0, binding = 7, rgba32f) uniform writeonly imageBuffer out_first;
-layout(set = 0, binding = 8, rgba32f) uniform writeonly imageBuffer out_second;
+layout(set = 0, binding = VKI_BINDING_POSITION, rgba32f) uniform writeonly imageBuffer out_position;
+layout(set = 0, binding = VKI_BINDING_FIRST, rgba32f) uniform writeonly imageBuffer out_first;
+layout(set = 0, binding = VKI_BINDING_SECOND, rgba32f) uniform writeonly imageBuffer out_second;
 #define STORE_ROW(out, k, row, value) imageStore(out, int(pc.row_base[k] + (row)), (value))
 #endif
 
-// This dispatch's section of the table: the entries of one kernel, and the row of each output
-// binding that holds the chunk's first sample (non-zero only where a storage buffer's
-// descriptor offset had to be rounded down to the device's alignment).
+// This dispatch's section of the table (the entries of one kernel) and the row base of each
+// output binding: position, d/du, d2/du2.
 // clang-format off
 layout(push_constant) uniform chunk_constants {
-  uint table_begin;
-  uint table_count;
-  uint row_base[3];  // position, d/du, d2/du2
+  VKI_CHUNK_CONSTANTS
 } pc;
 // clang-format on
 
-const uint entry_start_tangent = 1u << 28;
-const uint entry_end_tangent = 1u << 29;
-const uint entry_first = 1u << 30;
-const uint entry_last = 1u << 31;
-const uint entry_curve_mask = entry_start_tangent - 1u;
+const uint entry_start_tangent = VKI_ENTRY_START_TANGENT;
+const uint entry_end_tangent = VKI_ENTRY_END_TANGENT;
+const uint entry_first = VKI_ENTRY_FIRST;
+const uint entry_last = VKI_ENTRY_LAST;
+const uint entry_curve_mask = VKI_ENTRY_CURVE_MASK;
 
 struct segment_ref {
   uint point;  // index of the segment's first point (P[j-1] or P[j], by kernel)
@@ -129,8 +129,8 @@ bool locate_segment(out segment_ref s) {
     return true;
   }
   uint invocation = gl_GlobalInvocationID.x;
-  uint l = MODE == 0u ? invocation / BLOCKS : invocation;
-  s.block = invocation - l * (MODE == 0u ? BLOCKS : 1u);
+  uint l = MODE == VKI_MODE_PER_SEGMENT ? invocation / BLOCKS : invocation;
+  s.block = invocation - l * (MODE == VKI_MODE_PER_SEGMENT ? BLOCKS : 1u);
   if (l >= pc.table_count) return false;
   uint t = pc.table_begin + l;
   // One fetch: what a segment needs, resolved when the chunk was packed.
@@ -142,7 +142,7 @@ bool locate_segment(out segment_ref s) {
   s.first = (e.z & entry_first) != 0u;
   s.last = (e.z & entry_last) != 0u;
   s.tension = uintBitsToFloat(e.w);
-  s.u = MODE == 0u ? 0.0 : uintBitsToFloat(texelFetch(at, int(t)).y);
+  s.u = MODE == VKI_MODE_PER_SEGMENT ? 0.0 : uintBitsToFloat(texelFetch(at, int(t)).y);
   return true;
 }
 

@@ -3,9 +3,10 @@
 // Negative values are extended symmetrically (as CSS Color 4 does), so out-of-gamut colours
 // survive a round trip.
 
-const uint space_srgb = 0u;
-const uint space_linear = 1u;
-const uint space_oklab = 2u;
+#include "common/wire.h"
+const uint space_srgb = VKI_SPACE_SRGB;
+const uint space_linear = VKI_SPACE_LINEAR;
+const uint space_oklab = VKI_SPACE_OKLAB;
 
 float srgb_decode(float c) {
   float a = abs(c);

@@ -4,13 +4,14 @@
 // `stop_texel(i)` reads it. The result is premultiplied, in the interpolation space. CPU twin:
 // src/cpu/colour_interp.hpp.
 
-const uint method_linear = 0u;
-const uint method_cubic = 1u;
-const uint method_trigonometric = 2u;
-const uint method_smoothstep = 3u;
-const uint method_cosine = 4u;
-const uint method_artifact_free = 5u;
-const uint method_monotone = 6u;
+#include "common/wire.h"
+const uint method_linear = VKI_METHOD_LINEAR;
+const uint method_cubic = VKI_METHOD_CUBIC;
+const uint method_trigonometric = VKI_METHOD_TRIGONOMETRIC;
+const uint method_smoothstep = VKI_METHOD_SMOOTHSTEP;
+const uint method_cosine = VKI_METHOD_COSINE;
+const uint method_artifact_free = VKI_METHOD_ARTIFACT_FREE;
+const uint method_monotone = VKI_METHOD_MONOTONE;
 
 // sin(pi u / 2) for u in [0, 1], Taylor to x^11 (error below 6e-8), from basic operations.
 float sin_half_pi(float u) {

@@ -79,7 +79,7 @@ float sample_u(uint k) {
 // Writes this invocation's samples of a Hermite-form segment: a block of B in mode 0 (and the
 // closing u = 1 on the curve's last segment), the one explicit sample in mode 1.
 void emit_hermite(segment_ref s, vec4 p0, vec4 p1, vec4 m0, vec4 m1) {
-  if (MODE == 1u) {
+  if (MODE == VKI_MODE_EXPLICIT) {
     store_sample(s.row, hermite_weights(s.u), p0, p1, m0, m1);
     return;
   }
@@ -94,7 +94,7 @@ void emit_hermite(segment_ref s, vec4 p0, vec4 p1, vec4 m0, vec4 m1) {
 // The same for a segment in matrix form: the basis rows m3 (u^3) .. m0 (1), times `scale`,
 // weight v0..v3.
 void emit_matrix(segment_ref s, vec4 m3, vec4 m2, vec4 m1, vec4 m0, float scale, vec4 v0, vec4 v1, vec4 v2, vec4 v3) {
-  if (MODE == 1u) {
+  if (MODE == VKI_MODE_EXPLICIT) {
     store_sample(s.row, matrix_weights(m3, m2, m1, m0, scale, s.u), v0, v1, v2, v3);
     return;
   }

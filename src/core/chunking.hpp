@@ -1,7 +1,7 @@
 #pragma once
 // Splitting a batch into chunks that fit the device, and packing a chunk into the buffer layout
 // every kernel (GPU shader and CPU twin) reads. Shared by both back ends so that they see the
-// same numbers.
+// same numbers. The bindings, bits and constants are those of shaders/common/wire.h.
 //
 // A chunk holds whole or partial curves of one sampling mode (one S, or explicit samples); lc
 // is a curve's index within the chunk.
@@ -36,6 +36,7 @@
 #include <glm/ext/vector_uint4.hpp>
 #include <glm/vec4.hpp>
 
+#include "core/wire.hpp"
 #include "vkinterp/batch.hpp"
 #include "vkinterp/samples.hpp"
 
@@ -67,13 +68,14 @@ inline std::uint64_t extra_points(kernel_id k) noexcept {
   return reads_neighbours(k) ? 3 : 1;
 }
 
-inline constexpr std::uint32_t flag_start_tangent = 1u;
-inline constexpr std::uint32_t flag_end_tangent = 2u;
-inline constexpr std::uint32_t entry_start_tangent = 1u << 28;
-inline constexpr std::uint32_t entry_end_tangent = 1u << 29;
-inline constexpr std::uint32_t entry_first = 1u << 30;
-inline constexpr std::uint32_t entry_last = 1u << 31;
-inline constexpr std::uint32_t entry_curve_mask = entry_start_tangent - 1;
+// The bits of a curve record's flags and of a table entry (shaders/common/wire.h).
+inline constexpr std::uint32_t flag_start_tangent = wire::curve_flag_start_tangent;
+inline constexpr std::uint32_t flag_end_tangent = wire::curve_flag_end_tangent;
+using wire::entry_curve_mask;
+using wire::entry_end_tangent;
+using wire::entry_first;
+using wire::entry_last;
+using wire::entry_start_tangent;
 
 // Consecutive curves of one sampling mode: S samples per segment (a specialization constant of
 // every kernel), or explicit samples (S = 0).

@@ -35,8 +35,8 @@ namespace vkinterp {
 
 namespace detail {
 
-// The first output binding (shaders/common/chunk.glsl): position, then d/du and d2/du2.
-inline constexpr std::uint32_t first_output_binding = 6;
+// The first output binding (shaders/common/wire.h): position, then d/du and d2/du2.
+inline constexpr std::uint32_t first_output_binding = wire::position;
 
 // A job laid out for one submission: every chunk's bindings at offsets within one input and one
 // output region, and where its rows lie in the output region.
@@ -271,26 +271,26 @@ namespace {
 using detail::check;
 using detail::kernel_id;
 
-// Bindings of shaders/common/chunk.glsl: 0-5 read as uniform texel buffers, 6-8 written as
-// storage texel buffers.
+// Bindings of the curve kernels (shaders/common/wire.h): 0-5 read as uniform texel buffers,
+// 6-8 written as storage texel buffers or storage buffers.
 enum binding : std::uint32_t {
-  b_table,
-  b_curves,
-  b_points,
-  b_point_data,
-  b_params,
-  b_at,
-  b_position,
-  b_first,
-  b_second,
-  binding_count
+  b_table = detail::wire::table,
+  b_curves = detail::wire::curves,
+  b_points = detail::wire::points,
+  b_point_data = detail::wire::point_data,
+  b_params = detail::wire::params,
+  b_at = detail::wire::at,
+  b_position = detail::wire::position,
+  b_first = detail::wire::first,
+  b_second = detail::wire::second,
+  binding_count = detail::wire::curve_bindings
 };
 static_assert(b_position == detail::first_output_binding && b_first == b_position + 1 && b_second == b_position + 2);
 constexpr std::uint32_t first_output = b_position;
 
 constexpr std::uint32_t preferred_local_size = 64;
-constexpr std::uint64_t min_grouped_chunk = 16384;  // segments; see group_size()
-constexpr std::uint32_t max_block = 16;             // samples per invocation
+constexpr std::uint64_t min_grouped_chunk = 16384;               // segments; see group_size()
+constexpr std::uint32_t max_block = detail::wire::u_bits_count;  // samples per invocation
 
 std::uint32_t block_size(std::uint32_t S) {
   return std::min(S, max_block);
@@ -320,20 +320,23 @@ detail::shader_id shader_for(kernel_id k) {
   return detail::shader_id::cardinal;
 }
 
-// The VARIANT of kernel k's dispatch (shaders/common/chunk.glsl): for shaders/cardinal.comp, 0
-// uniform, 1 any knot exponent, 2 centripetal, 3 chordal; plus 4 where an entry of the dispatch
-// takes a given end tangent, or 8 for the dispatch of its group records (which never do).
+// The VARIANT of kernel k's dispatch (shaders/common/wire.h): for shaders/cardinal.comp, the
+// knot exponent's; plus the bit for a dispatch where an entry takes a given end tangent, or the
+// one for a dispatch of group records (which never do).
 std::uint32_t variant_of(kernel_id k, const detail::kernel_ranges& ranges, bool grouped = false) {
-  const std::uint32_t dispatch = grouped ? 8u : ranges.end_tangents[static_cast<std::size_t>(k)] ? 4u : 0u;
+  namespace wire = detail::wire;
+  const std::uint32_t dispatch = grouped                                            ? wire::variant_grouped
+                                 : ranges.end_tangents[static_cast<std::size_t>(k)] ? wire::variant_end_tangents
+                                                                                    : 0u;
   switch (k) {
     case kernel_id::cardinal_knots:
-      return 1 | dispatch;
+      return wire::variant_knots | dispatch;
     case kernel_id::cardinal_centripetal:
-      return 2 | dispatch;
+      return wire::variant_centripetal | dispatch;
     case kernel_id::cardinal_chordal:
-      return 3 | dispatch;
+      return wire::variant_chordal | dispatch;
     default:
-      return dispatch;
+      return wire::variant_uniform | dispatch;
   }
 }
 
@@ -576,7 +579,9 @@ class gpu_evaluator final : public gpu_engine {
         const bool clamped = effective_end(c.type, c.end) == end_condition::tangents;
         const auto lc = static_cast<std::uint32_t>(k - next);
         table[2 * lc] = glm::uvec4(0, at, 0, 2 * lc);
-        table[2 * lc + 1] = glm::uvec4(0, 0, n, (clamped ? 3u : 0u) | (c.closed ? 4u : 0u));
+        table[2 * lc + 1] = glm::uvec4(0, 0, n,
+                                       (clamped ? detail::flag_start_tangent | detail::flag_end_tangent : 0u) |
+                                           (c.closed ? detail::wire::curve_flag_closed : 0u));
         detail::copy_points(c.points.data(), c.components, n, pts + at);
         if (clamped) {
           params[2 * lc] = load(c.end_tangents, c.components, 0);
@@ -585,11 +590,12 @@ class gpu_evaluator final : public gpu_engine {
         at += n;
       }
       flush_inputs(s);
-      const std::uint32_t section[5] = {0, static_cast<std::uint32_t>(end - next), 0, 0, 0};
+      const detail::wire::chunk_constants section{0, static_cast<std::uint32_t>(end - next), {0, 0, 0}};
       record_and_submit(s, [&](VkCommandBuffer cmd) {
-        vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, get_pipeline(detail::shader_id::natural, 1, 0, 0));
-        vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(section), section);
-        vk_.vkCmdDispatch(cmd, (section[1] + local_size_ - 1) / local_size_, 1, 1);
+        vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
+                              get_pipeline(detail::shader_id::natural, 1, 0, detail::wire::mode_per_segment));
+        vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(section), &section);
+        vk_.vkCmdDispatch(cmd, (section.table_count + local_size_ - 1) / local_size_, 1, 1);
       });
       wait(s);
       read_timestamps(s);
@@ -873,7 +879,7 @@ class gpu_evaluator final : public gpu_engine {
   // Makes the pipelines a chunk's dispatches bind.
   void pipelines_for(const detail::run& r, const detail::kernel_ranges& ranges, int d) {
     const std::uint32_t spec_S = r.explicit_samples() ? 1 : r.samples_per_segment;
-    const std::uint32_t mode = r.explicit_samples() ? 1 : 0;
+    const std::uint32_t mode = r.explicit_samples() ? detail::wire::mode_explicit : detail::wire::mode_per_segment;
     for (std::size_t k = 0; k < detail::kernel_count; ++k) {
       const auto id = static_cast<kernel_id>(k);
       for_each_section(ranges, k, [&](std::uint32_t, std::uint32_t, bool grouped) {
@@ -1046,14 +1052,14 @@ class gpu_evaluator final : public gpu_engine {
   void record_dispatches(VkCommandBuffer cmd, const detail::run& r, const detail::kernel_ranges& ranges, int d,
                          std::uint32_t blocks, const std::array<std::uint32_t, 3>& row_base) {
     const std::uint32_t spec_S = r.explicit_samples() ? 1 : r.samples_per_segment;
-    const std::uint32_t mode = r.explicit_samples() ? 1 : 0;
+    const std::uint32_t mode = r.explicit_samples() ? detail::wire::mode_explicit : detail::wire::mode_per_segment;
     for (std::size_t k = 0; k < detail::kernel_count; ++k) {
       const auto id = static_cast<kernel_id>(k);
       for_each_section(ranges, k, [&](std::uint32_t begin, std::uint32_t count, bool grouped) {
-        const std::uint32_t section[5] = {begin, count, row_base[0], row_base[1], row_base[2]};
+        const detail::wire::chunk_constants section{begin, count, {row_base[0], row_base[1], row_base[2]}};
         vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
                               get_pipeline(shader_for(id), spec_S, d, mode, variant_of(id, ranges, grouped)));
-        vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(section), section);
+        vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(section), &section);
         // A work group per record, or enough for every entry's blocks.
         const std::uint64_t invocations = std::uint64_t{count} * blocks;
         vk_.vkCmdDispatch(
@@ -1262,7 +1268,7 @@ class gpu_evaluator final : public gpu_engine {
     check(vk_.vkCreateDescriptorSetLayout(device_, &set_info, nullptr, &set_layout), "vkCreateDescriptorSetLayout");
     set_layout_ = {vk_, device_, set_layout};
 
-    VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, 5 * sizeof(std::uint32_t)};
+    VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(detail::wire::chunk_constants)};
     VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     layout_info.setLayoutCount = 1;
     layout_info.pSetLayouts = &set_layout;
@@ -1341,14 +1347,20 @@ class gpu_evaluator final : public gpu_engine {
     const auto key = std::make_tuple(shader, S, derivatives, mode, variant);
     if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second.get();
 
-    // Constants 0-5 (shaders/common/chunk.glsl), then 6-21: the bits of k / S for k < min(S, 16),
+    // The constants of shaders/common/wire.h, the last ones the bits of k / S for k < min(S, 16),
     // divided here, correctly rounded, which the kernels take where S <= 16 so that every device
-    // samples at the CPU reference's parameters.
-    constexpr std::uint32_t count = 6 + max_block;
-    std::uint32_t values[count] = {local_size_, S,      block_size(S), static_cast<std::uint32_t>(derivatives),
-                                   mode,        variant};
+    // samples at the CPU reference's parameters. Constant i is values[i].
+    namespace wire = detail::wire;
+    constexpr std::uint32_t count = wire::curve_constants;
+    std::uint32_t values[count] = {};
+    values[wire::constant_local_size] = local_size_;
+    values[wire::constant_s] = S;
+    values[wire::constant_b] = block_size(S);
+    values[wire::constant_derivatives] = static_cast<std::uint32_t>(derivatives);
+    values[wire::constant_mode] = mode;
+    values[wire::constant_variant] = variant;
     for (std::uint32_t k = 0; k < max_block && k < S; ++k) {
-      values[6 + k] = std::bit_cast<std::uint32_t>(static_cast<float>(k) / static_cast<float>(S));
+      values[wire::constant_u_bits + k] = std::bit_cast<std::uint32_t>(static_cast<float>(k) / static_cast<float>(S));
     }
     VkSpecializationMapEntry entries[count];
     for (std::uint32_t i = 0; i < count; ++i) entries[i] = {i, i * 4u, 4u};

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "colour/image_jobs.hpp"
+#include "core/wire.hpp"
 #include "gpu/context_state.hpp"
 #include "gpu/handles.hpp"
 #include "gpu/resources.hpp"
@@ -25,8 +26,17 @@ namespace {
 
 using detail::check;
 
-// Bindings of shaders/gradient.comp and upscale.comp.
-enum binding : std::uint32_t { b_stops, b_source, b_out8, b_out16, b_raw, b_counter, b_between, binding_count };
+// Bindings of shaders/gradient.comp and upscale.comp (shaders/common/wire.h).
+enum binding : std::uint32_t {
+  b_stops = detail::wire::stops,
+  b_source = detail::wire::source,
+  b_out8 = detail::wire::out8,
+  b_out16 = detail::wire::out16,
+  b_raw = detail::wire::raw,
+  b_counter = detail::wire::counter,
+  b_between = detail::wire::between,
+  binding_count = detail::wire::image_bindings
+};
 
 constexpr std::uint32_t local_size = 64;
 constexpr std::uint64_t default_chunk_bytes = 64ull << 20;  // of output per chunk
@@ -53,14 +63,10 @@ std::uint64_t element_size(std::uint32_t b) {
   return b == b_out8 ? 4 : b == b_out16 ? 8 : b == b_counter ? 4 : 16;
 }
 
-struct gradient_constants {
-  std::uint32_t width, first_row, rows, stop_count, coefficients, pad[1];
-  float origin[2], axis[2];
-};
-struct upscale_constants {
-  std::uint32_t in_width, in_height, out_width, first_row, rows, band_first;
-  float ratio[2];
-};
+using detail::wire::gradient_constants;
+using detail::wire::upscale_constants;
+// Specialization constant i is element i (shaders/common/wire.h).
+using constants = std::array<std::uint32_t, detail::wire::image_constants>;
 
 // Packed pixels as the kernels write them (8 bits: one word a pixel, R in the low byte; 16
 // bits: two words, R and B in their low halves) into 16-bit channel values.
@@ -189,13 +195,15 @@ class vulkan_image_engine final : public gpu_image_engine {
 
  private:
   VkPipeline gradient_pipeline(const gradient_spec& spec) {
-    const std::uint32_t values[] = {local_size,
-                                    static_cast<std::uint32_t>(spec.method),
-                                    static_cast<std::uint32_t>(spec.space),
-                                    static_cast<std::uint32_t>(spec.shape),
-                                    static_cast<std::uint32_t>(spec.spread),
-                                    spec.bits == 16 ? 1u : 0u,
-                                    spec.raw ? 1u : 0u};
+    namespace wire = detail::wire;
+    constants values{};
+    values[wire::constant_local_size] = local_size;
+    values[wire::constant_method] = wire::value(spec.method);
+    values[wire::constant_space] = wire::value(spec.space);
+    values[wire::constant_shape] = wire::value(spec.shape);
+    values[wire::constant_spread] = wire::value(spec.spread);
+    values[wire::constant_bits16] = spec.bits == 16 ? 1u : 0u;
+    values[wire::constant_raw] = spec.raw ? 1u : 0u;
     return get_pipeline(detail::shader_id::gradient, values);
   }
 
@@ -233,15 +241,16 @@ class vulkan_image_engine final : public gpu_image_engine {
     const upscale_spec& spec = *job.spec;
     const std::uint32_t rows_per_chunk = chunk_rows(job.out_width, job.out_height, job.bits, spec.raw);
     ensure(b_stops, 1);
-    std::uint32_t values[] = {local_size,
-                              static_cast<std::uint32_t>(spec.method),
-                              static_cast<std::uint32_t>(spec.space),
-                              0u,
-                              0u,
-                              job.bits == 16 ? 1u : 0u,
-                              spec.raw ? 1u : 0u};
+    namespace wire = detail::wire;
+    constants values{};
+    values[wire::constant_local_size] = local_size;
+    values[wire::constant_method] = wire::value(spec.method);
+    values[wire::constant_space] = wire::value(spec.space);
+    values[wire::constant_pass] = 0u;
+    values[wire::constant_bits16] = job.bits == 16 ? 1u : 0u;
+    values[wire::constant_raw] = spec.raw ? 1u : 0u;
     const VkPipeline along_rows = get_pipeline(detail::shader_id::upscale, values);
-    values[3] = 1u;
+    values[wire::constant_pass] = 1u;
     const VkPipeline down_columns = get_pipeline(detail::shader_id::upscale, values);
     const float rx = static_cast<float>(job.in_width) / static_cast<float>(job.out_width);
     const float ry = static_cast<float>(job.in_height) / static_cast<float>(job.out_height);
@@ -458,7 +467,9 @@ class vulkan_image_engine final : public gpu_image_engine {
     VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
     check(vk_.vkCreateDescriptorSetLayout(device_, &set_info, nullptr, &set_layout), "vkCreateDescriptorSetLayout");
     set_layout_ = {vk_, device_, set_layout};
-    VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, 48};
+    VkPushConstantRange push{
+        VK_SHADER_STAGE_COMPUTE_BIT, 0,
+        static_cast<std::uint32_t>(std::max(sizeof(gradient_constants), sizeof(upscale_constants)))};
     VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     layout_info.setLayoutCount = 1;
     layout_info.pSetLayouts = &set_layout;
@@ -508,7 +519,7 @@ class vulkan_image_engine final : public gpu_image_engine {
     for (std::uint32_t b = b_out8; b < binding_count; ++b) ensure(b, 1);
   }
 
-  VkPipeline get_pipeline(detail::shader_id shader, const std::uint32_t (&values)[7]) {
+  VkPipeline get_pipeline(detail::shader_id shader, const constants& values) {
     const auto key = std::make_tuple(shader, std::vector<std::uint32_t>(std::begin(values), std::end(values)));
     if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second.get();
     if (!modules_[shader]) {
@@ -520,9 +531,9 @@ class vulkan_image_engine final : public gpu_image_engine {
       check(vk_.vkCreateShaderModule(device_, &info, nullptr, &m), "vkCreateShaderModule");
       modules_[shader] = {vk_, device_, m};
     }
-    VkSpecializationMapEntry entries[7];
-    for (std::uint32_t i = 0; i < 7; ++i) entries[i] = {i, i * 4u, 4u};
-    VkSpecializationInfo spec{7, entries, sizeof(values), values};
+    VkSpecializationMapEntry entries[detail::wire::image_constants];
+    for (std::uint32_t i = 0; i < detail::wire::image_constants; ++i) entries[i] = {i, i * 4u, 4u};
+    VkSpecializationInfo spec{detail::wire::image_constants, entries, sizeof(values), values.data()};
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
     info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;

@@ -1,0 +1,146 @@
+// The wire layout between the host and the kernels, in one place: binding numbers,
+// specialization-constant ids, the bits of a table entry, of a kernel's variant and of a curve's
+// flags, the push constants, and the numbers of the enums the kernels switch on. The shaders
+// include it as GLSL; the library as C++ through src/core/wire.hpp, which adds the checks C++
+// can make (the enums' values, the push constants' sizes). A value changed here changes both
+// sides; nothing else may spell these numbers.
+#ifndef VKINTERP_WIRE_H
+#define VKINTERP_WIRE_H
+
+#ifdef __cplusplus
+#define VKI_UINT std::uint32_t
+#define VKI_VEC2 std::array<float, 2>
+#else
+#define VKI_UINT uint
+#define VKI_VEC2 vec2
+#endif
+
+// ---- the curve kernels (common/chunk.glsl, natural.comp; src/core/chunking.hpp) ----
+
+// Bindings of set 0: the packed chunk, read as uniform texel buffers...
+#define VKI_BINDING_TABLE 0       // uvec4 per entry: (point, row, lc | entry bits, tension bits)
+#define VKI_BINDING_CURVES 1      // 2 uvec4 per curve
+#define VKI_BINDING_POINTS 2      // vec4 per point
+#define VKI_BINDING_POINT_DATA 3  // tangents, or (t, c, b, 0) per point
+#define VKI_BINDING_PARAMS 4      // matrix rows, given end tangents
+#define VKI_BINDING_AT 5          // explicit samples: (segment, bits of u)
+// ...and the results, one vec4 a row: position, d/du, d2/du2 (natural.comp: the solved tangents
+// and its scratch in the first two).
+#define VKI_BINDING_POSITION 6
+#define VKI_BINDING_FIRST 7
+#define VKI_BINDING_SECOND 8
+#define VKI_CURVE_BINDINGS 9
+
+// Specialization constants of every curve kernel.
+#define VKI_CONSTANT_LOCAL_SIZE 0  // invocations a work group
+#define VKI_CONSTANT_S 1           // samples per segment
+#define VKI_CONSTANT_B 2           // samples per invocation (a block of one segment)
+#define VKI_CONSTANT_DERIVATIVES 3
+#define VKI_CONSTANT_MODE 4     // VKI_MODE_*
+#define VKI_CONSTANT_VARIANT 5  // VKI_VARIANT_* bits
+// The bits of u = k / S for k < min(S, VKI_U_BITS_COUNT), divided on the host, correctly
+// rounded: ids VKI_CONSTANT_U_BITS + k.
+#define VKI_CONSTANT_U_BITS 6
+#define VKI_U_BITS_COUNT 16
+#define VKI_CURVE_CONSTANTS 22
+
+#define VKI_MODE_PER_SEGMENT 0u  // S samples per segment
+#define VKI_MODE_EXPLICIT 1u     // explicit (segment, u) per sample
+
+// A kernel's variant: bits 0-1 its own (cardinal.comp: the knot exponent), bit 2 where an entry
+// of the dispatch takes a given end tangent, bit 3 for a dispatch of group records.
+#define VKI_VARIANT_KERNEL_MASK 3u
+#define VKI_VARIANT_UNIFORM 0u      // cardinal: knot exponent 0
+#define VKI_VARIANT_KNOTS 1u        // cardinal: any other exponent
+#define VKI_VARIANT_CENTRIPETAL 2u  // cardinal: 0.5
+#define VKI_VARIANT_CHORDAL 3u      // cardinal: 1
+#define VKI_VARIANT_END_TANGENTS 4u
+#define VKI_VARIANT_GROUPED 8u
+
+// The third word of a table entry: the curve's index in the chunk (lc) and these bits.
+#define VKI_ENTRY_START_TANGENT (1u << 28)  // the curve's given start tangent replaces m0 here
+#define VKI_ENTRY_END_TANGENT (1u << 29)    // the curve's given end tangent replaces m1 here
+#define VKI_ENTRY_FIRST (1u << 30)          // the curve's first segment
+#define VKI_ENTRY_LAST (1u << 31)           // the curve's last segment
+#define VKI_ENTRY_CURVE_MASK (VKI_ENTRY_START_TANGENT - 1u)
+
+// The flags of a curve record (the last word of its second texel).
+#define VKI_CURVE_FLAG_START_TANGENT 1u
+#define VKI_CURVE_FLAG_END_TANGENT 2u
+#define VKI_CURVE_FLAG_CLOSED 4u  // natural.comp: solve the cyclic system
+
+// Push constants: this dispatch's section of the table, and the row of each output binding that
+// holds the chunk's first sample (non-zero only where a storage buffer's descriptor offset was
+// rounded down to the device's alignment).
+#define VKI_CHUNK_CONSTANTS \
+  VKI_UINT table_begin;     \
+  VKI_UINT table_count;     \
+  VKI_UINT row_base[3];
+
+// ---- the image kernels (gradient.comp, upscale.comp; src/gpu/gpu_image_engine.cpp) ----
+
+#define VKI_BINDING_STOPS 0    // uniform texel buffer: the stop table
+#define VKI_BINDING_SOURCE 1   // uniform texel buffer: the input rows an upscale reads
+#define VKI_BINDING_OUT8 2     // storage texel buffer r32ui: 8-bit pixels
+#define VKI_BINDING_OUT16 3    // storage texel buffer rg32ui: 16-bit pixels
+#define VKI_BINDING_RAW 4      // storage texel buffer rgba32f: the colours before quantizing
+#define VKI_BINDING_COUNTER 5  // storage buffer: the clipped channel values
+#define VKI_BINDING_BETWEEN 6  // storage texel buffer rgba32f: an upscale's first pass
+#define VKI_IMAGE_BINDINGS 7
+
+// Specialization constants (0 is VKI_CONSTANT_LOCAL_SIZE).
+#define VKI_CONSTANT_METHOD 1  // VKI_METHOD_* (gradients), VKI_UPSCALE_* (upscales)
+#define VKI_CONSTANT_SPACE 2   // VKI_SPACE_*
+#define VKI_CONSTANT_SHAPE 3   // gradients: VKI_SHAPE_*
+#define VKI_CONSTANT_PASS 3    // upscales: 0 along the rows, 1 down the columns
+#define VKI_CONSTANT_SPREAD 4  // gradients: VKI_SPREAD_*
+#define VKI_CONSTANT_BITS16 5  // 1: 16-bit pixels
+#define VKI_CONSTANT_RAW 6     // 1: also the raw colours
+#define VKI_IMAGE_CONSTANTS 7
+
+// vkinterp::colour_space, colour_method, gradient_shape, gradient_spread, upscale_method.
+#define VKI_SPACE_SRGB 0u
+#define VKI_SPACE_LINEAR 1u
+#define VKI_SPACE_OKLAB 2u
+#define VKI_METHOD_LINEAR 0u
+#define VKI_METHOD_CUBIC 1u
+#define VKI_METHOD_TRIGONOMETRIC 2u
+#define VKI_METHOD_SMOOTHSTEP 3u
+#define VKI_METHOD_COSINE 4u
+#define VKI_METHOD_ARTIFACT_FREE 5u
+#define VKI_METHOD_MONOTONE 6u
+#define VKI_SHAPE_LINEAR 0u
+#define VKI_SHAPE_RADIAL 1u
+#define VKI_SPREAD_PAD 0u
+#define VKI_SPREAD_REPEAT 1u
+#define VKI_SPREAD_REFLECT 2u
+#define VKI_UPSCALE_NEAREST 0u
+#define VKI_UPSCALE_LINEAR 1u
+#define VKI_UPSCALE_CUBIC 2u
+#define VKI_UPSCALE_ARTIFACT_FREE 3u
+
+// Push constants of a gradient dispatch: rows [first_row, first_row + rows) of the picture, the
+// stop table's size, and the shape's origin and axis (pad0 keeps origin at its 8-byte alignment).
+#define VKI_GRADIENT_CONSTANTS \
+  VKI_UINT width;              \
+  VKI_UINT first_row;          \
+  VKI_UINT rows;               \
+  VKI_UINT stop_count;         \
+  VKI_UINT coefficients;       \
+  VKI_UINT pad0;               \
+  VKI_VEC2 origin;             \
+  VKI_VEC2 axis;
+
+// Push constants of an upscale pass. first_row: the first output row (pass 1); rows: band rows
+// (pass 0) or output rows (pass 1); band_first: the first input row of the band; ratio: input
+// pixels per output pixel.
+#define VKI_UPSCALE_CONSTANTS \
+  VKI_UINT in_width;          \
+  VKI_UINT in_height;         \
+  VKI_UINT out_width;         \
+  VKI_UINT first_row;         \
+  VKI_UINT rows;              \
+  VKI_UINT band_first;        \
+  VKI_VEC2 ratio;
+
+#endif

@@ -1,0 +1,121 @@
+#pragma once
+// The wire layout between the host and the kernels (shaders/common/wire.h, which the shaders
+// include too) as C++: the values come from there, never from here.
+
+#include <array>
+#include <cstdint>
+
+#include "../../shaders/common/wire.h"
+#include "vkinterp/colour.hpp"
+#include "vkinterp/image.hpp"
+
+namespace vkinterp::detail::wire {
+
+// The curve kernels' bindings, in binding order.
+enum binding : std::uint32_t {
+  table = VKI_BINDING_TABLE,
+  curves = VKI_BINDING_CURVES,
+  points = VKI_BINDING_POINTS,
+  point_data = VKI_BINDING_POINT_DATA,
+  params = VKI_BINDING_PARAMS,
+  at = VKI_BINDING_AT,
+  position = VKI_BINDING_POSITION,
+  first = VKI_BINDING_FIRST,
+  second = VKI_BINDING_SECOND,
+};
+inline constexpr std::uint32_t curve_bindings = VKI_CURVE_BINDINGS;
+static_assert(table == 0 && curves == 1 && points == 2 && point_data == 3 && params == 4 && at == 5 && position == 6 &&
+                  first == 7 && second == 8 && curve_bindings == 9,
+              "the engine indexes its bindings 0..8 in this order, outputs last");
+
+inline constexpr std::uint32_t constant_local_size = VKI_CONSTANT_LOCAL_SIZE;
+inline constexpr std::uint32_t constant_s = VKI_CONSTANT_S;
+inline constexpr std::uint32_t constant_b = VKI_CONSTANT_B;
+inline constexpr std::uint32_t constant_derivatives = VKI_CONSTANT_DERIVATIVES;
+inline constexpr std::uint32_t constant_mode = VKI_CONSTANT_MODE;
+inline constexpr std::uint32_t constant_variant = VKI_CONSTANT_VARIANT;
+inline constexpr std::uint32_t constant_u_bits = VKI_CONSTANT_U_BITS;
+inline constexpr std::uint32_t u_bits_count = VKI_U_BITS_COUNT;
+inline constexpr std::uint32_t curve_constants = VKI_CURVE_CONSTANTS;
+static_assert(constant_u_bits + u_bits_count == curve_constants);
+
+inline constexpr std::uint32_t mode_per_segment = VKI_MODE_PER_SEGMENT;
+inline constexpr std::uint32_t mode_explicit = VKI_MODE_EXPLICIT;
+
+inline constexpr std::uint32_t variant_uniform = VKI_VARIANT_UNIFORM;
+inline constexpr std::uint32_t variant_knots = VKI_VARIANT_KNOTS;
+inline constexpr std::uint32_t variant_centripetal = VKI_VARIANT_CENTRIPETAL;
+inline constexpr std::uint32_t variant_chordal = VKI_VARIANT_CHORDAL;
+inline constexpr std::uint32_t variant_end_tangents = VKI_VARIANT_END_TANGENTS;
+inline constexpr std::uint32_t variant_grouped = VKI_VARIANT_GROUPED;
+
+inline constexpr std::uint32_t entry_start_tangent = VKI_ENTRY_START_TANGENT;
+inline constexpr std::uint32_t entry_end_tangent = VKI_ENTRY_END_TANGENT;
+inline constexpr std::uint32_t entry_first = VKI_ENTRY_FIRST;
+inline constexpr std::uint32_t entry_last = VKI_ENTRY_LAST;
+inline constexpr std::uint32_t entry_curve_mask = VKI_ENTRY_CURVE_MASK;
+
+inline constexpr std::uint32_t curve_flag_start_tangent = VKI_CURVE_FLAG_START_TANGENT;
+inline constexpr std::uint32_t curve_flag_end_tangent = VKI_CURVE_FLAG_END_TANGENT;
+inline constexpr std::uint32_t curve_flag_closed = VKI_CURVE_FLAG_CLOSED;
+
+struct chunk_constants {
+  VKI_CHUNK_CONSTANTS
+};
+static_assert(sizeof(chunk_constants) == 20, "std430: five 32-bit words");
+
+// The image kernels.
+enum image_binding : std::uint32_t {
+  stops = VKI_BINDING_STOPS,
+  source = VKI_BINDING_SOURCE,
+  out8 = VKI_BINDING_OUT8,
+  out16 = VKI_BINDING_OUT16,
+  raw = VKI_BINDING_RAW,
+  counter = VKI_BINDING_COUNTER,
+  between = VKI_BINDING_BETWEEN,
+};
+inline constexpr std::uint32_t image_bindings = VKI_IMAGE_BINDINGS;
+static_assert(stops == 0 && source == 1 && out8 == 2 && out16 == 3 && raw == 4 && counter == 5 && between == 6 &&
+                  image_bindings == 7,
+              "the image engine indexes its bindings 0..6 in this order");
+
+inline constexpr std::uint32_t constant_method = VKI_CONSTANT_METHOD;
+inline constexpr std::uint32_t constant_space = VKI_CONSTANT_SPACE;
+inline constexpr std::uint32_t constant_shape = VKI_CONSTANT_SHAPE;
+inline constexpr std::uint32_t constant_pass = VKI_CONSTANT_PASS;
+inline constexpr std::uint32_t constant_spread = VKI_CONSTANT_SPREAD;
+inline constexpr std::uint32_t constant_bits16 = VKI_CONSTANT_BITS16;
+inline constexpr std::uint32_t constant_raw = VKI_CONSTANT_RAW;
+inline constexpr std::uint32_t image_constants = VKI_IMAGE_CONSTANTS;
+
+struct gradient_constants {
+  VKI_GRADIENT_CONSTANTS
+};
+struct upscale_constants {
+  VKI_UPSCALE_CONSTANTS
+};
+static_assert(sizeof(gradient_constants) == 40 && sizeof(upscale_constants) == 32,
+              "std430: 32-bit words, each vec2 at a multiple of 8 bytes");
+
+// The enums the image kernels switch on, by the numbers the kernels give them.
+template <class E>
+constexpr std::uint32_t value(E e) noexcept {
+  return static_cast<std::uint32_t>(e);
+}
+static_assert(value(colour_space::srgb) == VKI_SPACE_SRGB && value(colour_space::linear) == VKI_SPACE_LINEAR &&
+              value(colour_space::oklab) == VKI_SPACE_OKLAB);
+static_assert(value(colour_method::linear) == VKI_METHOD_LINEAR && value(colour_method::cubic) == VKI_METHOD_CUBIC &&
+              value(colour_method::trigonometric) == VKI_METHOD_TRIGONOMETRIC &&
+              value(colour_method::smoothstep) == VKI_METHOD_SMOOTHSTEP &&
+              value(colour_method::cosine) == VKI_METHOD_COSINE &&
+              value(colour_method::artifact_free) == VKI_METHOD_ARTIFACT_FREE &&
+              value(colour_method::monotone) == VKI_METHOD_MONOTONE && colour_method_count == 7);
+static_assert(value(gradient_shape::linear) == VKI_SHAPE_LINEAR && value(gradient_shape::radial) == VKI_SHAPE_RADIAL);
+static_assert(value(gradient_spread::pad) == VKI_SPREAD_PAD && value(gradient_spread::repeat) == VKI_SPREAD_REPEAT &&
+              value(gradient_spread::reflect) == VKI_SPREAD_REFLECT);
+static_assert(value(upscale_method::nearest) == VKI_UPSCALE_NEAREST &&
+              value(upscale_method::linear) == VKI_UPSCALE_LINEAR &&
+              value(upscale_method::cubic) == VKI_UPSCALE_CUBIC &&
+              value(upscale_method::artifact_free) == VKI_UPSCALE_ARTIFACT_FREE);
+
+}  // namespace vkinterp::detail::wire
