@@ -51,6 +51,25 @@ endif()
 add_library(vkinterp_fp INTERFACE)
 target_compile_options(vkinterp_fp INTERFACE -ffp-contract=off)
 
+# The shaders and their CPU twins, from the table of src/core/kernels.def (one entry a shader).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/kernels.def)
+foreach(kind CURVE IMAGE)
+  file(STRINGS ${PROJECT_SOURCE_DIR}/src/core/kernels.def lines REGEX "^VKINTERP_${kind}_SHADER\\(")
+  set(vkinterp_${kind}_shaders "")
+  foreach(line IN LISTS lines)
+    string(REGEX REPLACE "^VKINTERP_${kind}_SHADER\\(([a-z0-9_]+)\\).*" "\\1" name "${line}")
+    list(APPEND vkinterp_${kind}_shaders ${name})
+  endforeach()
+endforeach()
+set(vkinterp_shader_sources "")
+set(vkinterp_twin_sources "")
+foreach(name IN LISTS vkinterp_CURVE_shaders vkinterp_IMAGE_shaders)
+  list(APPEND vkinterp_shader_sources shaders/${name}.comp)
+  list(APPEND vkinterp_twin_sources src/cpu/${name}.cpp)
+endforeach()
+list(TRANSFORM vkinterp_CURVE_shaders PREPEND shaders/ OUTPUT_VARIABLE vkinterp_curve_shader_sources)
+list(TRANSFORM vkinterp_curve_shader_sources APPEND .comp)
+
 add_library(vkinterp
   src/colour/analysis.cpp
   src/colour/colour.cpp
@@ -66,22 +85,14 @@ add_library(vkinterp
   src/core/job_file.cpp
   src/core/npy.cpp
   src/core/replan.cpp
-  src/cpu/bspline.cpp
-  src/cpu/cardinal.cpp
-  src/cpu/hermite.cpp
-  src/cpu/kochanek_bartels.cpp
-  src/cpu/linear.cpp
-  src/cpu/matrix.cpp
-  src/cpu/monotone.cpp
-  src/cpu/natural.cpp
-  src/cpu/gradient.cpp
-  src/cpu/upscale.cpp
+  ${vkinterp_twin_sources}
   src/cpu/cpu_evaluator.cpp
   src/gpu/vk_dispatch.cpp
   src/gpu/context.cpp
   src/gpu/devices.cpp
   src/gpu/shaders.cpp
   src/gpu/gpu_evaluator.cpp
+  src/gpu/jobs.cpp
   src/gpu/pipeline_cache.cpp
   src/gpu/gpu_image_engine.cpp
   src/gpu/resources.cpp)
@@ -93,24 +104,18 @@ target_link_libraries(vkinterp
   PUBLIC Vulkan::Vulkan glm::glm
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt $<BUILD_INTERFACE:vkinterp_warnings> $<BUILD_INTERFACE:vkinterp_fp>)
 target_compile_definitions(vkinterp PUBLIC GLM_FORCE_CXX17 GLM_FORCE_SIZE_T_LENGTH)
-vkinterp_compile_shaders(vkinterp
-  INCLUDE_DIR "${PROJECT_SOURCE_DIR}/shaders"
-  SOURCES shaders/linear.comp shaders/cardinal.comp shaders/hermite.comp shaders/bspline.comp
-          shaders/matrix.comp shaders/kochanek_bartels.comp shaders/monotone.comp shaders/natural.comp
-          shaders/gradient.comp shaders/upscale.comp)
+vkinterp_compile_shaders(vkinterp INCLUDE_DIR "${PROJECT_SOURCE_DIR}/shaders" SOURCES ${vkinterp_shader_sources})
 # The curve kernels again, writing their results through storage buffers instead of storage
 # texel buffers (shaders/common/chunk.glsl); the engine measures which is fastest per device.
 vkinterp_compile_shaders(vkinterp
   INCLUDE_DIR "${PROJECT_SOURCE_DIR}/shaders"
   SUFFIX _storage DEFINES VKINTERP_STORAGE_OUTPUT=1
-  SOURCES shaders/linear.comp shaders/cardinal.comp shaders/hermite.comp shaders/bspline.comp
-          shaders/matrix.comp shaders/kochanek_bartels.comp shaders/monotone.comp shaders/natural.comp)
+  SOURCES ${vkinterp_curve_shader_sources})
 # And writing each row as two 64-bit words.
 vkinterp_compile_shaders(vkinterp
   INCLUDE_DIR "${PROJECT_SOURCE_DIR}/shaders"
   SUFFIX _storage64 DEFINES VKINTERP_STORAGE_OUTPUT=1 VKINTERP_STORE_64=1
-  SOURCES shaders/linear.comp shaders/cardinal.comp shaders/hermite.comp shaders/bspline.comp
-          shaders/matrix.comp shaders/kochanek_bartels.comp shaders/monotone.comp shaders/natural.comp)
+  SOURCES ${vkinterp_curve_shader_sources})
 
 if(VKINTERP_BUILD_CLI)
   find_package(CLI11 REQUIRED)
@@ -138,7 +143,8 @@ endif()
 
 # The package: headers, the library and vkinterpConfig.cmake (find_package(vkinterp)).
 include(CMakePackageConfigHelpers)
-install(DIRECTORY src/vkinterp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY src/vkinterp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp"
+        PATTERN "*.def")
 install(TARGETS vkinterp EXPORT vkinterpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 set(VKINTERP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/vkinterp)

@@ -84,10 +84,7 @@ int run_plot_basis(const common_options& common, const basis_args& args) {
   check_extension("--out", args.out, ".svg", "the picture");
   curve c;
   if (!parse_curve_type(args.type, c.type)) {
-    throw input_error(
-        fmt::format("--type '{}' is not a family (linear, cardinal, hermite, bspline, natural, "
-                    "kochanek-bartels, monotone, matrix)",
-                    args.type));
+    throw input_error(fmt::format("--type '{}' is not a family ({})", args.type, curve_type_names(", ")));
   }
   if (c.type == curve_type::natural || c.type == curve_type::monotone) {
     throw input_error(fmt::format(

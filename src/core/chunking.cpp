@@ -42,10 +42,6 @@ kernel_id kernel_for(const curve& c) noexcept {
   return kernel_id::cardinal;
 }
 
-bool reads_neighbours(kernel_id k) noexcept {
-  return k != kernel_id::linear && k != kernel_id::hermite;
-}
-
 std::uint64_t param_count(const curve& c) noexcept {
   if (c.type == curve_type::matrix) return 4;
   return effective_end(c.type, c.end) == end_condition::tangents ? 2 : 0;

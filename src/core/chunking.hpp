@@ -31,6 +31,7 @@
 // Output rows are in job order, curve after curve, so a chunk's rows are one contiguous range.
 
 #include <cstdint>
+#include <iterator>
 #include <vector>
 
 #include <glm/ext/vector_uint4.hpp>
@@ -42,27 +43,26 @@
 
 namespace vkinterp::detail {
 
-// The kernels, one shader and one CPU twin each. Natural curves are evaluated by the Hermite
-// kernel once their tangents are solved; cardinal curves with knot exponents other than 0 by
-// variants of the cardinal shader, one for the centripetal exponent (0.5), one for the chordal
-// (1) and one for any other (specialization constants: a runtime branch would cost every curve
-// the arithmetic of all of them on SIMD drivers such as lavapipe, which run both sides).
+// The kernels of core/kernels.def, one shader variant and one CPU twin each. Natural curves are
+// evaluated by the Hermite kernel once their tangents are solved; cardinal curves with knot
+// exponents other than 0 by variants of the cardinal shader, one for the centripetal exponent
+// (0.5), one for the chordal (1) and one for any other (specialization constants: a runtime
+// branch would cost every curve the arithmetic of all of them on SIMD drivers such as lavapipe,
+// which run both sides).
 enum class kernel_id : std::uint8_t {
-  linear,
-  cardinal,
-  cardinal_knots,
-  cardinal_centripetal,
-  cardinal_chordal,
-  hermite,
-  bspline,
-  matrix,
-  kochanek_bartels,
-  monotone
+#define VKINTERP_KERNEL(id, shader, variant, neighbours) id,
+#include "core/kernels.def"
 };
-inline constexpr std::size_t kernel_count = 10;
+inline constexpr bool kernel_reads_neighbours[] = {
+#define VKINTERP_KERNEL(id, shader, variant, neighbours) neighbours,
+#include "core/kernels.def"
+};
+inline constexpr std::size_t kernel_count = std::size(kernel_reads_neighbours);
 kernel_id kernel_for(const curve& c) noexcept;
 // Kernels that read P[j-1]..P[j+2] for segment j; the others read P[j], P[j+1].
-bool reads_neighbours(kernel_id k) noexcept;
+inline bool reads_neighbours(kernel_id k) noexcept {
+  return kernel_reads_neighbours[static_cast<std::size_t>(k)];
+}
 // Points a curve adds to a chunk beyond one per segment (or per segment of the whole curve).
 inline std::uint64_t extra_points(kernel_id k) noexcept {
   return reads_neighbours(k) ? 3 : 1;

@@ -16,8 +16,6 @@ namespace {
 
 constexpr char component_name[] = "xyzw";
 
-constexpr std::string_view type_names[curve_type_count] = {"linear",  "cardinal",         "hermite",  "bspline",
-                                                           "natural", "kochanek-bartels", "monotone", "matrix"};
 constexpr std::string_view end_names[] = {"automatic", "reflect", "duplicate", "tangents", "natural"};
 
 const char* nan_or_inf(float v) {
@@ -222,20 +220,29 @@ void check_values(const curve& c, std::uint64_t index, std::uint32_t point_bits)
 }  // namespace detail
 
 std::string_view to_string(curve_type t) noexcept {
-  return type_names[static_cast<int>(t)];
+  return traits(t).name;
 }
 std::string_view to_string(end_condition e) noexcept {
   return end_names[static_cast<int>(e)];
 }
 
 bool parse_curve_type(std::string_view name, curve_type& out) noexcept {
-  for (std::size_t i = 0; i < curve_type_count; ++i) {
-    if (type_names[i] == name) {
-      out = static_cast<curve_type>(i);
+  for (const family_traits& f : families) {
+    if (f.name == name) {
+      out = f.type;
       return true;
     }
   }
   return false;
+}
+
+std::string curve_type_names(std::string_view last) {
+  std::string out;
+  for (std::size_t i = 0; i < curve_type_count; ++i) {
+    if (i > 0) out += i + 1 == curve_type_count ? last : std::string_view(", ");
+    out += families[i].name;
+  }
+  return out;
 }
 
 bool parse_end_condition(std::string_view name, end_condition& out) noexcept {

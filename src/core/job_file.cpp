@@ -183,9 +183,8 @@ curve read_curve(const json& j, std::size_t index, const std::filesystem::path& 
   if (auto it = j.find("type"); it != j.end()) {
     if (!it->is_string()) fail(index, fmt::format("\"type\" must be a string, got {}", kind(*it)));
     if (!parse_curve_type(it->get_ref<const std::string&>(), c.type)) {
-      fail(index, fmt::format("unknown type \"{}\" (expected linear, cardinal, hermite, bspline, natural, "
-                              "kochanek-bartels, monotone or matrix)",
-                              it->get_ref<const std::string&>()));
+      fail(index,
+           fmt::format("unknown type \"{}\" (expected {})", it->get_ref<const std::string&>(), curve_type_names()));
     }
   }
   for (const auto& item : j.items()) {

@@ -162,22 +162,16 @@ VKINTERP_HOT void emit_matrix(const chunk_view& in, const chunk_output& out, con
   if (s.last) store_sample(in, out, s.row + S, matrix_weights(m3, m2, m1, m0, scale, 1.0f, d), v0, v1, v2, v3);
 }
 
-// The kernels, one per shader, indexed by kernel_id.
-void linear(const chunk_view& in, const chunk_output& out);                // shaders/linear.comp
-void cardinal(const chunk_view& in, const chunk_output& out);              // shaders/cardinal.comp
-void cardinal_knots(const chunk_view& in, const chunk_output& out);        // shaders/cardinal.comp, VARIANT 1
-void cardinal_centripetal(const chunk_view& in, const chunk_output& out);  // VARIANT 2
-void cardinal_chordal(const chunk_view& in, const chunk_output& out);      // VARIANT 3
-void hermite(const chunk_view& in, const chunk_output& out);               // shaders/hermite.comp
-void bspline(const chunk_view& in, const chunk_output& out);               // shaders/bspline.comp
-void matrix(const chunk_view& in, const chunk_output& out);                // shaders/matrix.comp
-void kochanek_bartels(const chunk_view& in, const chunk_output& out);      // shaders/kochanek_bartels.comp
-void monotone(const chunk_view& in, const chunk_output& out);              // shaders/monotone.comp
+// The kernels of core/kernels.def, indexed by kernel_id: kernel `id` is the twin of its shader's
+// build with its VARIANT bits, in src/cpu/<shader>.cpp.
+#define VKINTERP_KERNEL(id, shader, variant, neighbours) void id(const chunk_view& in, const chunk_output& out);
+#include "core/kernels.def"
 
 using kernel_fn = void (*)(const chunk_view&, const chunk_output&);
 inline constexpr kernel_fn kernels[kernel_count] = {
-    &linear,  &cardinal, &cardinal_knots, &cardinal_centripetal, &cardinal_chordal,
-    &hermite, &bspline,  &matrix,         &kochanek_bartels,     &monotone};
+#define VKINTERP_KERNEL(id, shader, variant, neighbours) &id,
+#include "core/kernels.def"
+};
 
 // shaders/natural.comp: the tangents of the natural spline through `points` (n of them, 4
 // floats each), written to `tangents`, with `scratch` of n vec4. end_tangents is null unless

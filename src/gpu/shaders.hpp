@@ -3,24 +3,26 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <span>
+
+#include "core/wire.hpp"
 
 namespace vkinterp::detail {
 
-// The curve kernels, the natural-spline solve, and the colour kernels.
+// The curve kernels' shaders, the natural-spline solve, and the colour kernels: the shaders of
+// core/kernels.def, in its order.
 enum class shader_id : std::uint8_t {
-  linear,
-  cardinal,
-  hermite,
-  bspline,
-  matrix,
-  kochanek_bartels,
-  monotone,
-  natural,
-  gradient,
-  upscale
+#define VKINTERP_CURVE_SHADER(name) name,
+#define VKINTERP_IMAGE_SHADER(name) name,
+#include "core/kernels.def"
 };
-inline constexpr std::size_t shader_count = 10;
+inline constexpr bool shader_has_output_builds[] = {
+#define VKINTERP_CURVE_SHADER(name) true,
+#define VKINTERP_IMAGE_SHADER(name) false,
+#include "core/kernels.def"
+};
+inline constexpr std::size_t shader_count = std::size(shader_has_output_builds);
 
 // How the curve kernels and the natural-spline solve write their results: storage texel buffers
 // (imageStore), storage buffers, or storage buffers in 64-bit words. The colour kernels have one

@@ -3,24 +3,36 @@
 
 #include <array>
 #include <cstdint>
+#include <iterator>
+#include <string>
 #include <string_view>
 #include <vector>
 
 namespace vkinterp {
 
-// The spline family of a curve (docs/FAMILIES.md; the formulas, from Ogniewski's lecture on
-// interpolation splines and the papers it cites, are in docs/MATH.md).
+// The spline family of a curve, one per row of vkinterp/families.def (docs/FAMILIES.md; the
+// formulas, from Ogniewski's lecture on interpolation splines and the papers it cites, are in
+// docs/MATH.md).
 enum class curve_type : std::uint8_t {
-  linear,            // straight segments, C0
-  cardinal,          // tangents a (P[i+1] - P[i-1]) from the lecture's tension a, any knot exponent
-  hermite,           // tangents given per point
-  bspline,           // uniform cubic B-spline, approximating, C2
-  natural,           // interpolating natural cubic spline, C2 (a tridiagonal solve per curve)
-  kochanek_bartels,  // tension, continuity and bias per point (TCB)
-  monotone,          // per-component bounded cubic (Steffen 1990): no overshoot
-  matrix,            // a user-supplied 4x4 basis matrix
+#define VKINTERP_FAMILY(id, name, continuity, interpolates) id,
+#include "vkinterp/families.def"
 };
-inline constexpr std::size_t curve_type_count = 8;
+
+// What vkinterp/families.def says of a family.
+struct family_traits {
+  curve_type type;
+  std::string_view name;  // in job files and on the command line
+  int continuity;         // 0, 1, 2: C0, C1, C2 with default parameters; -1: depends on the curve
+  int interpolates;       // 1: through every point; 0: approximating; -1: depends on the curve
+};
+inline constexpr family_traits families[] = {
+#define VKINTERP_FAMILY(id, name, continuity, interpolates) {curve_type::id, name, continuity, interpolates},
+#include "vkinterp/families.def"
+};
+inline constexpr std::size_t curve_type_count = std::size(families);
+inline constexpr const family_traits& traits(curve_type t) noexcept {
+  return families[static_cast<std::size_t>(t)];
+}
 
 // What an open curve does at its ends.
 enum class end_condition : std::uint8_t {
@@ -83,6 +95,8 @@ std::string_view to_string(curve_type t) noexcept;
 std::string_view to_string(end_condition e) noexcept;
 // The job-file names ("kochanek-bartels"); false when `name` is none of them.
 bool parse_curve_type(std::string_view name, curve_type& out) noexcept;
+// Every family's name in table order, joined: "linear, cardinal, ..., monotone or matrix".
+std::string curve_type_names(std::string_view last = " or ");
 bool parse_end_condition(std::string_view name, end_condition& out) noexcept;
 
 // The end conditions family `t` accepts besides automatic, the first being its default.

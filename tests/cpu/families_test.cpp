@@ -51,15 +51,11 @@ TEST_P(Family, IsFiniteAndKeepsTheLayoutForCoincidentPoints) {
   EXPECT_TRUE(d.within_budget()) << d.position_ulps << " " << d.derivative_ulps << " " << d.second_ulps;
 }
 
-INSTANTIATE_TEST_SUITE_P(Every, Family,
-                         ::testing::Values(curve_type::linear, curve_type::cardinal, curve_type::hermite,
-                                           curve_type::bspline, curve_type::natural, curve_type::kochanek_bartels,
-                                           curve_type::monotone, curve_type::matrix),
-                         [](const auto& param_info) {
-                           std::string name(to_string(param_info.param));
-                           std::replace(name.begin(), name.end(), '-', '_');
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(Every, Family, ::testing::ValuesIn(all_families()), [](const auto& param_info) {
+  std::string name(to_string(param_info.param));
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+});
 
 // The largest |difference| of the value, first and second derivative across every joint.
 struct jumps {
@@ -101,23 +97,23 @@ TEST(Continuity, EachFamilyHasTheSmoothnessItPromises) {
   const double smooth = 0.02, rough = 0.1;
   for (std::uint32_t seed = 1; seed <= 4; ++seed) {
     for (bool closed : {false, true}) {
-      const jumps lin = joint_jumps(unit_curve(curve_type::linear, seed, closed));
-      EXPECT_LT(lin.value, smooth);
-      EXPECT_GT(lin.first, rough) << "linear is only C0";
-      for (curve_type t :
-           {curve_type::cardinal, curve_type::hermite, curve_type::kochanek_bartels, curve_type::monotone}) {
-        const jumps j = joint_jumps(unit_curve(t, seed, closed));
-        EXPECT_LT(j.value, smooth) << to_string(t);
-        EXPECT_LT(j.first, smooth) << to_string(t) << " is C1";
+      // The continuity vkinterp/families.def gives each family.
+      for (const family_traits& f : families) {
+        if (f.continuity < 0) continue;  // depends on the curve (a matrix)
+        const jumps j = joint_jumps(unit_curve(f.type, seed, closed));
+        EXPECT_LT(j.value, smooth) << f.name;
+        if (f.continuity == 0) {
+          EXPECT_GT(j.first, rough) << f.name << " is only C0";
+        } else {
+          EXPECT_LT(j.first, smooth) << f.name << " is C1";
+        }
+        if (f.continuity == 1 && f.type == curve_type::cardinal) {
+          EXPECT_GT(j.second, rough) << "Catmull-Rom is not C2, unlike the natural spline";
+        }
+        if (f.continuity >= 2) {
+          EXPECT_LT(j.second, 10 * smooth) << f.name << " is C2";
+        }
       }
-      for (curve_type t : {curve_type::bspline, curve_type::natural}) {
-        const jumps j = joint_jumps(unit_curve(t, seed, closed));
-        EXPECT_LT(j.value, smooth) << to_string(t);
-        EXPECT_LT(j.first, smooth) << to_string(t);
-        EXPECT_LT(j.second, 10 * smooth) << to_string(t) << " is C2";
-      }
-      EXPECT_GT(joint_jumps(unit_curve(curve_type::cardinal, seed, closed)).second, rough)
-          << "Catmull-Rom is not C2, unlike the natural spline";
     }
   }
 }
@@ -148,8 +144,7 @@ TEST(Continuity, NonUniformKnotsAreC1InTheKnotParameter) {
 }
 
 TEST(Interpolation, InterpolatingFamiliesPassThroughEveryPointExactly) {
-  for (curve_type t : {curve_type::linear, curve_type::cardinal, curve_type::hermite, curve_type::natural,
-                       curve_type::kochanek_bartels, curve_type::monotone}) {
+  for (curve_type t : families_where([](const family_traits& f) { return f.interpolates == 1; })) {
     for (bool closed : {false, true}) {
       curve c = unit_curve(t, 7, closed);
       c.samples_per_segment = 5;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "support/gpu_fixture.hpp"
+#include "support/random_batch.hpp"
 #include "vkinterp/vkinterp.hpp"
 
 namespace vkinterp::test {
@@ -67,8 +68,7 @@ std::vector<curve> curves_for(const edge_case& e) {
     add(curve_type::cardinal, exponent, false);
     add(curve_type::cardinal, exponent, true);
   }
-  for (curve_type t : {curve_type::linear, curve_type::hermite, curve_type::bspline, curve_type::natural,
-                       curve_type::kochanek_bartels, curve_type::monotone, curve_type::matrix}) {
+  for (curve_type t : families_where([](const family_traits& f) { return f.type != curve_type::cardinal; })) {
     add(t, 0.0f, false);
   }
   add(curve_type::natural, 0.0f, true);

@@ -49,18 +49,16 @@ TEST_P(FamilyGpu, AgreesWithTheCpuReferenceAndTheDoubleReference) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Every, FamilyGpu,
-    ::testing::Combine(::testing::Values(curve_type::linear, curve_type::cardinal, curve_type::hermite,
-                                         curve_type::bspline, curve_type::natural, curve_type::kochanek_bartels,
-                                         curve_type::monotone, curve_type::matrix),
-                       ::testing::Values(output_binding::texel_buffer, output_binding::storage_buffer,
-                                         output_binding::storage_buffer_64)),
-    [](const auto& param_info) {
-      std::string name(to_string(std::get<0>(param_info.param)));
-      std::replace(name.begin(), name.end(), '-', '_');
-      return name + "_" + to_string(std::get<1>(param_info.param));
-    });
+INSTANTIATE_TEST_SUITE_P(Every, FamilyGpu,
+                         ::testing::Combine(::testing::ValuesIn(all_families()),
+                                            ::testing::Values(output_binding::texel_buffer,
+                                                              output_binding::storage_buffer,
+                                                              output_binding::storage_buffer_64)),
+                         [](const auto& param_info) {
+                           std::string name(to_string(std::get<0>(param_info.param)));
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name + "_" + to_string(std::get<1>(param_info.param));
+                         });
 
 class MixedGpu : public gpu_test {};
 

@@ -88,12 +88,24 @@ inline batch random_batch(std::uint32_t seed, const batch_shape& shape = {}) {
   return b;
 }
 
+// The families of vkinterp/families.def whose traits satisfy `keep`, in table order.
+template <class Keep>
+std::vector<curve_type> families_where(Keep keep) {
+  std::vector<curve_type> out;
+  for (const family_traits& f : families) {
+    if (keep(f)) out.push_back(f.type);
+  }
+  return out;
+}
+inline std::vector<curve_type> all_families() {
+  return families_where([](const family_traits&) { return true; });
+}
+
 // Every family, with closed curves, explicit parameters, knot exponents and end tangents.
 inline batch_shape every_family(std::size_t curves = 80) {
   batch_shape s;
   s.curves = curves;
-  s.types = {curve_type::linear,  curve_type::cardinal,         curve_type::hermite,  curve_type::bspline,
-             curve_type::natural, curve_type::kochanek_bartels, curve_type::monotone, curve_type::matrix};
+  s.types = all_families();
   s.closed_fraction = 0.25;
   s.at_fraction = 0.2;
   s.exponents = true;
