@@ -8,7 +8,7 @@ option(VKINTERP_BUILD_BENCH "Build the Google Benchmark program" ${PROJECT_IS_TO
 option(VKINTERP_BUILD_FUZZ "Build the libFuzzer targets and run them as tests (clang)" OFF)
 # On by default where the flags ask for LeakSanitizer (AddressSanitizer includes it).
 set(vkinterp_leak_sanitizer OFF)
-if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*(address|leak)")
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=([^ ]*,)?(address|leak)(,| |$)")
   set(vkinterp_leak_sanitizer ON)
 endif()
 option(VKINTERP_KEEP_LOADED_MODULES
@@ -157,6 +157,8 @@ install(FILES ${PROJECT_BINARY_DIR}/vkinterpConfig.cmake ${PROJECT_BINARY_DIR}/v
 if(VKINTERP_BUILD_CLI)
   install(TARGETS vkinterp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+# For an application's LeakSanitizer builds (docs/RELIABILITY.md).
+install(FILES tests/support/keep_loaded_modules.cpp DESTINATION ${CMAKE_INSTALL_DATADIR}/vkinterp)
 
 if(VKINTERP_BUILD_TESTS)
   enable_testing()

@@ -26,13 +26,17 @@ if [ "${CI:-}" = true ] || [ "${VKINTERP_SETUP_CURRENT:-0}" = 1 ]; then current=
 
 if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
 
-installed_version() { dpkg-query -W -f='${Status} ${Version}' "$1" 2>/dev/null | sed -n 's/^install ok installed //p'; }
+# The installed version of a package (the first, where it is installed for several architectures;
+# a held package counts as installed), or nothing.
+installed_version() {
+  dpkg-query -W -f='${Status} ${Version}\n' "$1" 2>/dev/null | sed -n 's/^\(install\|hold\) ok installed //p' | head -n 1
+}
 candidate_version() { LC_ALL=C apt-cache policy "$1" | sed -n 's/^ *Candidate: //p'; }
 
 if [ "$current" -eq 0 ]; then
   # One query for all: a package that is not installed prints no "installed" line.
   # shellcheck disable=SC2086
-  present=$(dpkg-query -W -f='${Package} ${Status}\n' $packages 2>/dev/null | sed -n 's/ install ok installed$//p')
+  present=$(dpkg-query -W -f='${Package} ${Status}\n' $packages 2>/dev/null | sed -n 's/ \(install\|hold\) ok installed$//p')
   missing=""
   for p in $packages; do
     if ! printf '%s\n' "$present" | grep -qx "$p"; then missing="$missing $p"; fi
@@ -44,21 +48,24 @@ if [ "$current" -eq 0 ]; then
   echo "setup: installing$missing"
   $sudo apt-get update -q
   # shellcheck disable=SC2086
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends $missing
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $missing
   exit 0
 fi
 
 echo "setup: bringing every package to today's version (CI=${CI:-}, VKINTERP_SETUP_CURRENT=${VKINTERP_SETUP_CURRENT:-0})"
-$sudo apt-get update -q
-# Installing a package that is present upgrades it to the candidate, as a fresh machine gets it.
+# Lists that could not be read would be compared against as if they were today's.
+$sudo apt-get update -q --error-on=any
+# Installing a package that is present upgrades it to the candidate, as a fresh machine gets it;
+# the Vulkan stack's own libraries (LLVM for lavapipe) too, which a new Mesa may not require.
 # shellcheck disable=SC2086
-DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends $packages
+$sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
+  -o Dpkg::Options::=--force-confold $packages $vulkan_stack
 
 behind=""
-for p in $packages; do
+for p in $packages $vulkan_stack; do
   have=$(installed_version "$p")
   want=$(candidate_version "$p")
-  if [ "$have" != "$want" ]; then behind="$behind $p ($have, a fresh machine gets $want)"; fi
+  if [ "$have" != "$want" ]; then behind="$behind $p (installed ${have:-none}, candidate ${want:-none})"; fi
 done
 
 echo "setup: the Vulkan stack:"
@@ -68,6 +75,6 @@ done
 echo "setup: cpu: $(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -n 1) ($(nproc) cores)"
 
 if [ -n "$behind" ]; then
-  echo "setup: packages behind what a fresh machine gets:$behind" >&2
+  echo "setup: packages not at the version a fresh machine gets (held or pinned?):$behind" >&2
   exit 1
 fi

@@ -58,32 +58,40 @@ if(TARGET vkinterp_cli)
   gtest_discover_tests(vkinterp_raster_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
 endif()
 
-# What LeakSanitizer reports: a module that keeps a block in a global and is unloaded (as the
-# Vulkan loader unloads the driver) is reported as a leak of "<unknown module>" without the kept
-# modules, and not with them; a run on the device is clean; a leak in vkinterp's own code is
-# still reported, through cmake/lsan.supp, naming the function that allocated it.
+# What LeakSanitizer reports (docs/RELIABILITY.md). A module that keeps a block in a global and
+# is unloaded by a shared library (as the Vulkan loader unloads the driver) is reported as a leak
+# of "<unknown module>" without the kept modules, and not with them; a block a kept module loses
+# is still reported, by its function; a run on the device is clean; a leak in vkinterp's own
+# code is reported, through cmake/lsan.supp, naming the function that allocated it.
 if(VKINTERP_KEEP_LOADED_MODULES)
-  add_library(vkinterp_held_block_module MODULE sanitizer/held_block_module.cpp)
+  add_library(vkinterp_driver_like_module MODULE sanitizer/driver_like_module.cpp)
+  target_compile_options(vkinterp_driver_like_module PRIVATE -fno-sanitize=all)  # as a driver is built
+  add_library(vkinterp_module_loader SHARED sanitizer/module_loader.cpp)
+  target_link_libraries(vkinterp_module_loader PRIVATE ${CMAKE_DL_LIBS})
   foreach(probe leak_probe leak_probe_unkept)
     add_executable(${probe} sanitizer/leak_probe.cpp)
     target_include_directories(${probe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-    target_link_libraries(${probe} PRIVATE vkinterp::vkinterp vkinterp_warnings ${CMAKE_DL_LIBS})
-    add_dependencies(${probe} vkinterp_held_block_module)
+    target_link_libraries(${probe} PRIVATE vkinterp::vkinterp vkinterp_module_loader vkinterp_warnings)
+    add_dependencies(${probe} vkinterp_driver_like_module)
   endforeach()
   target_link_libraries(leak_probe PRIVATE vkinterp_executable)
   set(check sh ${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/check_leak_report.sh)
+  set(module $<TARGET_FILE:vkinterp_driver_like_module>)
   add_test(NAME sanitizer.AnUnloadedModulesBlockIsReportedWithoutKeptModules
-           COMMAND ${check} leak "Direct leak of 128 byte"
-                   $<TARGET_FILE:leak_probe_unkept> module $<TARGET_FILE:vkinterp_held_block_module>)
+           COMMAND ${check} leak "Direct leak of 128 byte" "unknown module" -- $<TARGET_FILE:leak_probe_unkept>
+                   module ${module})
   add_test(NAME sanitizer.AnUnloadedModulesBlockIsNotALeakWithKeptModules
-           COMMAND ${check} clean $<TARGET_FILE:leak_probe> module $<TARGET_FILE:vkinterp_held_block_module>)
-  add_test(NAME sanitizer.ARunOnTheDeviceIsClean COMMAND ${check} clean $<TARGET_FILE:leak_probe> gpu)
+           COMMAND ${check} clean -- $<TARGET_FILE:leak_probe> module ${module})
+  add_test(NAME sanitizer.ABlockAKeptModuleLosesIsReportedByName
+           COMMAND ${check} leak "Direct leak of 64 byte" "in vkinterp_test_lose_block" -- $<TARGET_FILE:leak_probe>
+                   module-leak ${module})
+  add_test(NAME sanitizer.ARunOnTheDeviceIsClean COMMAND ${check} clean -- $<TARGET_FILE:leak_probe> gpu)
   add_test(NAME sanitizer.ALeakInVkinterpIsReportedByName
-           COMMAND ${check} leak "in vkinterp::make_cpu_evaluator" $<TARGET_FILE:leak_probe> gpu-leak)
+           COMMAND ${check} leak "Direct leak of" "in vkinterp::make_cpu_evaluator" -- $<TARGET_FILE:leak_probe> gpu-leak)
   set_tests_properties(sanitizer.AnUnloadedModulesBlockIsReportedWithoutKeptModules
                        sanitizer.AnUnloadedModulesBlockIsNotALeakWithKeptModules
-                       sanitizer.ARunOnTheDeviceIsClean sanitizer.ALeakInVkinterpIsReportedByName
-                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+                       sanitizer.ABlockAKeptModuleLosesIsReportedByName sanitizer.ARunOnTheDeviceIsClean
+                       sanitizer.ALeakInVkinterpIsReportedByName PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
 # The shaders take every binding and constant id from shaders/common/wire.h.
@@ -100,7 +108,7 @@ add_test(NAME install.example
          COMMAND sh ${PROJECT_SOURCE_DIR}/cmake/check_example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/install_example ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_FLAGS}"
                  "${CMAKE_EXE_LINKER_FLAGS}"
-                 "$<$<BOOL:${VKINTERP_KEEP_LOADED_MODULES}>:${CMAKE_CURRENT_SOURCE_DIR}/support/keep_loaded_modules.cpp>")
+                 "$<$<BOOL:${VKINTERP_KEEP_LOADED_MODULES}>:keep-modules>")
 set_tests_properties(install.example PROPERTIES TIMEOUT 300)
 
 # bench/kit.sh's portable folder, packed from this build and run with one test and one benchmark.

@@ -208,14 +208,14 @@ class vulkan_image_engine final : public gpu_image_engine {
   }
 
   static gradient_constants gradient_pass(const detail::gradient_job& job, std::uint32_t first, std::uint32_t rows) {
-    return {job.spec->width,
-            first,
-            rows,
-            job.table.stops,
-            job.table.coefficients,
-            {0},
-            {job.origin.x, job.origin.y},
-            {job.axis.x, job.axis.y}};
+    return {.width = job.spec->width,
+            .first_row = first,
+            .rows = rows,
+            .stop_count = job.table.stops,
+            .coefficients = job.table.coefficients,
+            .pad0 = 0,
+            .origin = {job.origin.x, job.origin.y},
+            .axis = {job.axis.x, job.axis.y}};
   }
 
   void gradient_chunks(const detail::gradient_job& job, image_result& out) {

@@ -1,14 +1,14 @@
 // Shows what LeakSanitizer reports in the sanitizer builds (tests/CMakeLists.txt runs it through
 // tests/sanitizer/check_leak_report.sh):
-//   leak_probe module <path>  loads a module that keeps a heap block in a global, as a Vulkan
-//                             driver does, and unloads it, as the loader does in vkDestroyInstance
-//   leak_probe gpu            evaluates a batch on the default device, validation layer on, and
-//                             checks it against the CPU reference
-//   leak_probe gpu-leak       the same, then loses an evaluator that vkinterp allocated
+//   leak_probe module <path>       has module_loader (a shared library, as the Vulkan loader is)
+//                                  load a module that keeps a heap block in a global, as a driver
+//                                  does, and unload it, as the loader does in vkDestroyInstance
+//   leak_probe module-leak <path>  the same with a module that loses a block
+//   leak_probe gpu                 evaluates a batch on the default device, validation layer on,
+//                                  and checks it against the CPU reference
+//   leak_probe gpu-leak            the same, then loses an evaluator that vkinterp allocated
 // Exit status 0 when the run did what it should (LeakSanitizer then decides), 1 when it did not,
 // 77 when the build has no LeakSanitizer or the machine no Vulkan device.
-#include <dlfcn.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -20,25 +20,11 @@
 #include "vkinterp/evaluator.hpp"
 #include "vkinterp/gpu_engine.hpp"
 
+extern "C" int vkinterp_test_load_call_unload(const char* path, const char* function);  // module_loader.cpp
+
 namespace {
 
 constexpr int skipped = 77;
-
-int load_and_unload(const char* path) {
-  void* module = ::dlopen(path, RTLD_NOW | RTLD_LOCAL);
-  if (!module) {
-    std::fprintf(stderr, "leak_probe: cannot load %s: %s\n", path, ::dlerror());
-    return 1;
-  }
-  auto hold = reinterpret_cast<void (*)()>(::dlsym(module, "vkinterp_test_hold_block"));
-  if (!hold) {
-    std::fprintf(stderr, "leak_probe: %s has no vkinterp_test_hold_block\n", path);
-    return 1;
-  }
-  hold();
-  ::dlclose(module);
-  return 0;
-}
 
 int evaluate_on_the_device(bool lose_an_evaluator) {
   vkinterp::context_options options;
@@ -97,9 +83,14 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "leak_probe: built without AddressSanitizer: nothing to show\n");
   return skipped;
 #endif
-  if (argc == 3 && std::strcmp(argv[1], "module") == 0) return load_and_unload(argv[2]);
+  if (argc == 3 && std::strcmp(argv[1], "module") == 0) {
+    return vkinterp_test_load_call_unload(argv[2], "vkinterp_test_hold_block");
+  }
+  if (argc == 3 && std::strcmp(argv[1], "module-leak") == 0) {
+    return vkinterp_test_load_call_unload(argv[2], "vkinterp_test_lose_block");
+  }
   if (argc == 2 && std::strcmp(argv[1], "gpu") == 0) return evaluate_on_the_device(false);
   if (argc == 2 && std::strcmp(argv[1], "gpu-leak") == 0) return evaluate_on_the_device(true);
-  std::fprintf(stderr, "usage: leak_probe module <path> | gpu | gpu-leak\n");
+  std::fprintf(stderr, "usage: leak_probe module <path> | module-leak <path> | gpu | gpu-leak\n");
   return 2;
 }
