@@ -82,8 +82,6 @@ add_library(vkinterp
   src/core/batch.cpp
   src/core/chunking.cpp
   src/core/evaluator.cpp
-  src/core/job_file.cpp
-  src/core/npy.cpp
   src/core/replan.cpp
   ${vkinterp_twin_sources}
   src/cpu/cpu_evaluator.cpp
@@ -97,13 +95,18 @@ add_library(vkinterp
   src/gpu/gpu_image_engine.cpp
   src/gpu/resources.cpp)
 add_library(vkinterp::vkinterp ALIAS vkinterp)
+# What the library's own sources, and the tests and tools that reach into them, compile with:
+# the private headers under src/ and GLM's configuration. An application gets neither: the
+# public headers use GLM's types only as data.
+add_library(vkinterp_internal INTERFACE)
+target_include_directories(vkinterp_internal INTERFACE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(vkinterp_internal INTERFACE GLM_FORCE_CXX17 GLM_FORCE_SIZE_T_LENGTH)
 target_include_directories(vkinterp
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(vkinterp
   PUBLIC Vulkan::Vulkan glm::glm
-  PRIVATE nlohmann_json::nlohmann_json fmt::fmt $<BUILD_INTERFACE:vkinterp_warnings> $<BUILD_INTERFACE:vkinterp_fp>)
-target_compile_definitions(vkinterp PUBLIC GLM_FORCE_CXX17 GLM_FORCE_SIZE_T_LENGTH)
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:vkinterp_internal> $<BUILD_INTERFACE:vkinterp_warnings>
+          $<BUILD_INTERFACE:vkinterp_fp>)
 vkinterp_compile_shaders(vkinterp INCLUDE_DIR "${PROJECT_SOURCE_DIR}/shaders" SOURCES ${vkinterp_shader_sources})
 # The curve kernels again, writing their results through storage buffers instead of storage
 # texel buffers (shaders/common/chunk.glsl); the engine measures which is fastest per device.
@@ -117,14 +120,23 @@ vkinterp_compile_shaders(vkinterp
   SUFFIX _storage64 DEFINES VKINTERP_STORAGE_OUTPUT=1 VKINTERP_STORE_64=1
   SOURCES ${vkinterp_curve_shader_sources})
 
+# The tool layer: job files and .npy arrays (vkinterp/job_file.hpp, vkinterp/npy.hpp), so that
+# the embeddable library needs no JSON library.
+add_library(vkinterp_jobs src/core/job_file.cpp src/core/npy.cpp)
+add_library(vkinterp::jobs ALIAS vkinterp_jobs)
+set_target_properties(vkinterp_jobs PROPERTIES EXPORT_NAME jobs)
+target_link_libraries(vkinterp_jobs
+  PUBLIC vkinterp
+  PRIVATE nlohmann_json::nlohmann_json fmt::fmt $<BUILD_INTERFACE:vkinterp_internal>
+          $<BUILD_INTERFACE:vkinterp_warnings>)
+
 if(VKINTERP_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   find_package(PNG REQUIRED)
   find_package(Freetype REQUIRED)
   # PNG files and text drawing, with the atomic output files they are written through.
   add_library(vkinterp_raster STATIC src/cli/raster.cpp src/cli/output.cpp)
-  target_include_directories(vkinterp_raster PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(vkinterp_raster PUBLIC vkinterp::vkinterp
+  target_link_libraries(vkinterp_raster PUBLIC vkinterp::vkinterp vkinterp::jobs vkinterp_internal
                                         PRIVATE fmt::fmt PNG::PNG Freetype::Freetype vkinterp_warnings)
   add_executable(vkinterp_cli
     src/cli/main.cpp
@@ -136,16 +148,16 @@ if(VKINTERP_BUILD_CLI)
     src/cli/cmd_plot.cpp
     src/cli/cmd_replan.cpp)
   set_target_properties(vkinterp_cli PROPERTIES OUTPUT_NAME vkinterp)
-  target_link_libraries(vkinterp_cli PRIVATE vkinterp::vkinterp CLI11::CLI11 fmt::fmt
-                                             nlohmann_json::nlohmann_json vkinterp_warnings)
+  target_link_libraries(vkinterp_cli PRIVATE vkinterp::vkinterp vkinterp::jobs vkinterp_internal CLI11::CLI11
+                                             fmt::fmt nlohmann_json::nlohmann_json vkinterp_warnings)
   target_link_libraries(vkinterp_cli PRIVATE vkinterp_raster vkinterp_executable)
 endif()
 
 # The package: headers, the library and vkinterpConfig.cmake (find_package(vkinterp)).
 include(CMakePackageConfigHelpers)
-install(DIRECTORY src/vkinterp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp"
+install(DIRECTORY include/vkinterp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp"
         PATTERN "*.def")
-install(TARGETS vkinterp EXPORT vkinterpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+install(TARGETS vkinterp vkinterp_jobs EXPORT vkinterpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 set(VKINTERP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/vkinterp)
 install(EXPORT vkinterpTargets NAMESPACE vkinterp:: DESTINATION ${VKINTERP_CMAKE_DIR})

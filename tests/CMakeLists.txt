@@ -3,8 +3,8 @@ include(GoogleTest)
 
 add_library(vkinterp_test_support INTERFACE)
 target_include_directories(vkinterp_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vkinterp_test_support INTERFACE vkinterp::vkinterp GTest::gtest GTest::gtest_main
-                                                     vkinterp_executable)
+target_link_libraries(vkinterp_test_support INTERFACE vkinterp::vkinterp vkinterp::jobs vkinterp_internal GTest::gtest
+                                                     GTest::gtest_main vkinterp_executable)
 
 # CPU reference, job file, .npy and chunking: no Vulkan device needed.
 add_executable(vkinterp_cpu_tests
@@ -19,8 +19,6 @@ add_executable(vkinterp_cpu_tests
   core/npy_test.cpp
   core/replan_test.cpp)
 target_link_libraries(vkinterp_cpu_tests PRIVATE vkinterp_test_support vkinterp_warnings)
-# The chunking tests reach into the library's internals.
-target_include_directories(vkinterp_cpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 gtest_discover_tests(vkinterp_cpu_tests TEST_PREFIX "cpu." DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # The Vulkan engine on the default device (lavapipe here), validation layer on.
@@ -35,10 +33,10 @@ add_executable(vkinterp_gpu_tests
   gpu/soak_test.cpp
   gpu/embedding_test.cpp
   gpu/pipeline_cache_test.cpp)
-target_link_libraries(vkinterp_gpu_tests PRIVATE vkinterp::vkinterp GTest::gtest GTest::gtest_main vkinterp_warnings
-                                                 vkinterp_executable)
+target_link_libraries(vkinterp_gpu_tests PRIVATE vkinterp::vkinterp vkinterp_internal GTest::gtest GTest::gtest_main
+                                                 vkinterp_warnings vkinterp_executable)
 # The engine tests reach into the context's internals.
-target_include_directories(vkinterp_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(vkinterp_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(vkinterp_gpu_tests TEST_PREFIX "gpu." DISCOVERY_TIMEOUT 60)
 
 # The command-line tool, run as a user runs it.
@@ -46,7 +44,6 @@ if(TARGET vkinterp_cli)
   add_executable(vkinterp_cli_tests cli/cli_test.cpp cli/colour_cli_test.cpp cli/option_errors_test.cpp)
   target_link_libraries(vkinterp_cli_tests PRIVATE vkinterp_test_support vkinterp_raster nlohmann_json::nlohmann_json
                                                    vkinterp_warnings)
-  target_include_directories(vkinterp_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(vkinterp_cli_tests PRIVATE VKINTERP_CLI="$<TARGET_FILE:vkinterp_cli>")
   add_dependencies(vkinterp_cli_tests vkinterp_cli)
   gtest_discover_tests(vkinterp_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
@@ -54,7 +51,6 @@ if(TARGET vkinterp_cli)
   # PNG reading and writing and text drawing, without running the tool.
   add_executable(vkinterp_raster_tests cli/raster_test.cpp)
   target_link_libraries(vkinterp_raster_tests PRIVATE vkinterp_raster vkinterp_test_support vkinterp_warnings)
-  target_include_directories(vkinterp_raster_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
   gtest_discover_tests(vkinterp_raster_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
 endif()
 
@@ -70,8 +66,8 @@ if(VKINTERP_KEEP_LOADED_MODULES)
   target_link_libraries(vkinterp_module_loader PRIVATE ${CMAKE_DL_LIBS})
   foreach(probe leak_probe leak_probe_unkept)
     add_executable(${probe} sanitizer/leak_probe.cpp)
-    target_include_directories(${probe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-    target_link_libraries(${probe} PRIVATE vkinterp::vkinterp vkinterp_module_loader vkinterp_warnings)
+    target_include_directories(${probe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${probe} PRIVATE vkinterp::vkinterp vkinterp_internal vkinterp_module_loader vkinterp_warnings)
     add_dependencies(${probe} vkinterp_driver_like_module)
   endforeach()
   target_link_libraries(leak_probe PRIVATE vkinterp_executable)

@@ -18,8 +18,6 @@
 #include "vkinterp/evaluator.hpp"
 #include "vkinterp/gpu_engine.hpp"
 #include "vkinterp/image.hpp"
-#include "vkinterp/job_file.hpp"
-#include "vkinterp/npy.hpp"
 #include "vkinterp/replan.hpp"
 #include "vkinterp/samples.hpp"
 #include "vkinterp/version.hpp"
