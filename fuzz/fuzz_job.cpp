@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string_view>
 
+#include "vkinterp/job_file.hpp"
 #include "vkinterp/vkinterp.hpp"
 
 namespace {

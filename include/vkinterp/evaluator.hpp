@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,12 @@ class evaluator {
   const eval_stats& last_stats() const noexcept { return stats_; }
 
  protected:
+  // Taken once by each public entry point (evaluate, arc_lengths; a back end's own, such as
+  // submit, take it too) and held while it runs, so that the hooks below, which the entry points
+  // call, never lock: a back end whose state its entry points share returns a lock on its mutex.
+  // None by default.
+  virtual std::unique_lock<std::mutex> entry_lock() { return {}; }
+
   // Evaluates a batch that has been validated, with its natural-spline tangents and arc-length
   // parameters prepared.
   virtual void run(const batch& b, const detail::prepared_inputs& prepared, const eval_options& options,

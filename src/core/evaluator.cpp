@@ -107,6 +107,7 @@ detail::prepared_inputs evaluator::prepare(const batch& b, const eval_options& o
 }
 
 std::vector<arc_length> evaluator::arc_lengths(const batch& b) {
+  const std::unique_lock<std::mutex> lock = entry_lock();
   validate(b);
   std::vector<std::size_t> all(b.curves.size()), natural;
   for (std::size_t i = 0; i < b.curves.size(); ++i) {
@@ -135,6 +136,7 @@ bool evaluator::validate_for_run(const batch& b) {
 }
 
 void evaluator::evaluate(const batch& b, const eval_options& options, sample_sink& sink) {
+  const std::unique_lock<std::mutex> lock = entry_lock();
   check_options(options);
   const bool unchecked = validate_for_run(b);
   run_validated(b, options, sink, unchecked);
@@ -151,6 +153,7 @@ void evaluator::run_validated(const batch& b, const eval_options& options, sampl
 }
 
 samples evaluator::evaluate(const batch& b, const eval_options& options) {
+  const std::unique_lock<std::mutex> lock = entry_lock();
   check_options(options);
   const bool unchecked = validate_for_run(b);
   samples out;

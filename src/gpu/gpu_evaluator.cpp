@@ -248,6 +248,8 @@ class gpu_evaluator final : public gpu_engine {
   }
 
  protected:
+  std::unique_lock<std::mutex> entry_lock() override { return std::unique_lock(mutex_); }
+
   // Packing reads every point, so the structure is checked first and the values (finite, not
   // too large) as the first chunk is packed: validation's own pass over the points, 1 ms for a
   // million segments on this project's machine, goes. Natural and arc-length curves are prepared
@@ -265,7 +267,6 @@ class gpu_evaluator final : public gpu_engine {
 
   void run(const batch& b, const detail::prepared_inputs& prepared, const eval_options& options,
            sample_sink& sink) override {
-    std::lock_guard lock(mutex_);
     if (stats_.device_seconds < 0 && st_.info.limits.timestamps) stats_.device_seconds = 0.0;
     detail::watch_device(st_, [&] {
       try {
@@ -281,7 +282,6 @@ class gpu_evaluator final : public gpu_engine {
   // through slot 0 in groups that fit its buffers.
   std::vector<std::vector<float>> solve_natural(const batch& b, const std::vector<std::size_t>& curves,
                                                 const eval_options& options) override {
-    std::lock_guard lock(mutex_);
     return detail::watch_device(st_, [&] { return solve_natural_groups(b, curves, options); });
   }
 
@@ -1384,8 +1384,10 @@ class gpu_evaluator final : public gpu_engine {
   std::string cache_path_;
   std::uint32_t file_tuning_ = 0;  // what the cache file said, kept when this engine measured nothing
   std::function<void(const std::string&)> warning_;
-  // Held by evaluate() and submit(): the pipelines, slots and job list are shared.
-  std::recursive_mutex mutex_;
+  // Held by each public entry point (entry_lock: evaluate, arc_lengths; submit, prepare_record,
+  // recorded_job::record), never by the hooks they call: the pipelines, slots and job list are
+  // shared.
+  std::mutex mutex_;
   std::vector<std::weak_ptr<detail::gpu_job>> jobs_;
   // Finished jobs' resources for later jobs; goes before the context, and jobs that outlive the
   // engine free their own.
