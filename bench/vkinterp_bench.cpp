@@ -320,7 +320,7 @@ void run_memcpy(benchmark::State& state) {
 }
 
 // A warm 1,000-sample job end to end through the submit API: submit, wait, rows in hand.
-void run_submit_latency(benchmark::State& state, gpu_engine& e) {
+void run_submit_latency(benchmark::State& state, gpu_evaluator& e) {
   const batch b = catmull_rom_3d(125, 8);  // 125 segments x 8 + 1 = 1001 samples
   e.submit(b).get();                       // warm: pipelines
   for (auto _ : state) {
@@ -361,7 +361,7 @@ class device_session {
  public:
   using buffer = detail::mapped_buffer;
 
-  explicit device_session(context& ctx) : st_(ctx.state()) {
+  explicit device_session(context& ctx) : st_(detail::state_of(ctx)) {
     if (!st_.info.limits.timestamps) throw std::runtime_error("the device's compute queue has no timestamps");
     const detail::vk_dispatch& vk = st_.vk;
     VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
@@ -523,7 +523,7 @@ double time_recorded(benchmark::State& state, context& ctx, Job& job, Check chec
 }
 
 // Curves in record mode; the rows are checked against the engine's evaluate(), bit for bit.
-void run_recorded(benchmark::State& state, context& ctx, gpu_engine& e, std::uint32_t S, workload w) {
+void run_recorded(benchmark::State& state, context& ctx, gpu_evaluator& e, std::uint32_t S, workload w) {
   const auto wanted = static_cast<std::uint64_t>(state.range(0));
   const batch b = catmull_rom_3d(std::max<std::uint64_t>(1, wanted / S), S, w.type, w.exponent);
   try {
@@ -789,13 +789,13 @@ void register_all() {
   const workload uniform{}, centripetal{curve_type::cardinal, 0.5f}, natural{curve_type::natural, 0.0f};
   auto cpu = std::shared_ptr<evaluator>(make_cpu_evaluator());
   auto parallel = std::make_shared<cpu_parallel>();
-  std::shared_ptr<gpu_engine> gpu;
+  std::shared_ptr<gpu_evaluator> gpu;
   // The engine measures its output path at creation; the other paths the device can run go too,
   // each as its own back end (gpu_texel_buffer, gpu_storage_buffer, gpu_storage_buffer_64), for
   // the curve workloads.
-  std::vector<std::pair<std::string, std::shared_ptr<gpu_engine>>> others;
+  std::vector<std::pair<std::string, std::shared_ptr<gpu_evaluator>>> others;
   if (auto ctx = gpu_context()) {
-    gpu = std::shared_ptr<gpu_engine>(make_gpu_evaluator(ctx));
+    gpu = std::shared_ptr<gpu_evaluator>(make_gpu_evaluator(ctx));
     benchmark::AddCustomContext("output_binding", fmt::format("{} (measured)", to_string(gpu->output())));
     for (const output_binding path :
          {output_binding::texel_buffer, output_binding::storage_buffer, output_binding::storage_buffer_64}) {

@@ -13,9 +13,14 @@
 
 namespace vkinterp {
 
+class context;
+
 namespace detail {
 struct context_state;
-}
+// The engines' way into a context's Vulkan state (src/gpu/context_state.hpp): not for
+// applications, whose handles are their own (borrow) or the context's to keep.
+context_state& state_of(context& ctx) noexcept;
+}  // namespace detail
 
 struct context_options {
   // Load VK_LAYER_KHRONOS_validation (with synchronization validation) and record every
@@ -96,9 +101,8 @@ class context {
   // a new context.
   bool lost() const noexcept;
 
-  detail::context_state& state() noexcept { return *state_; }
-
  private:
+  friend detail::context_state& detail::state_of(context& ctx) noexcept;
   explicit context(std::unique_ptr<detail::context_state> state);
   std::unique_ptr<detail::context_state> state_;
 };

@@ -51,7 +51,7 @@ struct arc_length {
 
 // Threads: one evaluate() or arc_lengths() at a time per evaluator; different evaluators (CPU or
 // GPU, on one context or several) may run on different threads at once. last_stats() describes
-// the last call, for the thread that made it. gpu_engine adds submit() (gpu_engine.hpp).
+// the last call, for the thread that made it. gpu_evaluator adds submit() (gpu_evaluator.hpp).
 class evaluator {
  public:
   virtual ~evaluator() = default;

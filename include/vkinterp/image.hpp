@@ -131,7 +131,7 @@ class image_engine {
 // The command buffer may be submitted again (every frame, say). The recorded_gradient and its
 // engine must outlive the command buffer's execution, and record() must come before the engine
 // is destroyed (input_error after); the bound pipeline and descriptor sets are not restored. Raw
-// colours are not returned in record mode. Threads: as recorded_job (gpu_engine.hpp): one thread
+// colours are not returned in record mode. Threads: as recorded_job (gpu_evaluator.hpp): one thread
 // at a time, and record() not while another thread uses its engine.
 class recorded_gradient {
  public:

@@ -16,7 +16,7 @@
 #include "vkinterp/devices.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/evaluator.hpp"
-#include "vkinterp/gpu_engine.hpp"
+#include "vkinterp/gpu_evaluator.hpp"
 #include "vkinterp/image.hpp"
 #include "vkinterp/replan.hpp"
 #include "vkinterp/samples.hpp"

@@ -13,7 +13,7 @@
 #include "vkinterp/curve.hpp"
 #include "vkinterp/devices.hpp"
 #include "vkinterp/error.hpp"
-#include "vkinterp/gpu_engine.hpp"
+#include "vkinterp/gpu_evaluator.hpp"
 #include "vkinterp/version.hpp"
 
 namespace vkinterp::cli {

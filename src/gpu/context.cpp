@@ -148,6 +148,10 @@ unique_instance create_instance(vk_dispatch& vk, context_state* messages, std::s
 }  // namespace detail
 
 context::context(std::unique_ptr<detail::context_state> state) : state_(std::move(state)) {}
+
+detail::context_state& detail::state_of(context& ctx) noexcept {
+  return *ctx.state_;
+}
 context::~context() = default;
 
 std::shared_ptr<context> context::create(const context_options& options, std::string* why) {

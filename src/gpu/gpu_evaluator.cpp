@@ -30,7 +30,7 @@
 #include "vkinterp/context.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/evaluator.hpp"
-#include "vkinterp/gpu_engine.hpp"
+#include "vkinterp/gpu_evaluator.hpp"
 
 namespace vkinterp {
 
@@ -139,50 +139,6 @@ struct slot_sizes {
   std::uint64_t elements[binding_count] = {};
 };
 
-detail::cache_identity identity_of(const detail::context_state& st) {
-  VkPhysicalDeviceProperties props{};
-  st.vk.vkGetPhysicalDeviceProperties(st.physical_device, &props);
-  detail::cache_identity id;
-  id.vendor_id = props.vendorID;
-  id.device_id = props.deviceID;
-  id.driver_version = props.driverVersion;
-  std::copy(std::begin(props.pipelineCacheUUID), std::end(props.pipelineCacheUUID), id.uuid.begin());
-  return id;
-}
-
-// The pipeline cache file as read once, before the engine is made: the driver's data and the
-// measured output path when it was made for this device and is intact; otherwise nothing, and
-// the reason (empty where there is no file).
-struct cache_file {
-  std::vector<char> data;
-  std::uint32_t tuning = 0;
-  std::string why;
-};
-
-cache_file read_cache_file(const detail::context_state& st, const std::string& path) {
-  cache_file out;
-  std::error_code ec;
-  const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  if (status.type() == std::filesystem::file_type::not_found) return out;
-  if (status.type() != std::filesystem::file_type::regular) {
-    out.why = "not a regular file";
-    return out;
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::vector<char> file;
-  try {
-    file.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  } catch (const std::exception&) {
-    in.setstate(std::ios::failbit);
-  }
-  if (!in && !in.eof()) {
-    out.why = "cannot be read";
-    return out;
-  }
-  out.data = detail::unwrap_pipeline_cache(file, identity_of(st), out.why, &out.tuning);
-  return out;
-}
-
 output_binding public_binding(detail::output_binding b) {
   switch (b) {
     case detail::output_binding::texel_buffer:
@@ -195,11 +151,11 @@ output_binding public_binding(detail::output_binding b) {
   return output_binding::texel_buffer;
 }
 
-class gpu_evaluator final : public gpu_engine {
+class vulkan_evaluator final : public gpu_evaluator {
  public:
-  gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options, detail::output_binding output,
-                cache_file file = {})
-      : ctx_(std::move(ctx)), st_(ctx_->state()), vk_(st_.vk), device_(st_.device), out_(output) {
+  vulkan_evaluator(std::shared_ptr<context> ctx, const gpu_options& options, detail::output_binding output,
+                   detail::cache_file file = {})
+      : ctx_(std::move(ctx)), st_(detail::state_of(*ctx_)), vk_(st_.vk), device_(st_.device), out_(output) {
     const device_limits& lim = st_.info.limits;
     local_size_ =
         std::min({preferred_local_size, lim.max_compute_work_group_size[0], lim.max_compute_work_group_invocations});
@@ -225,7 +181,7 @@ class gpu_evaluator final : public gpu_engine {
     job_cache_->keep_bytes = default_budget();
   }
 
-  ~gpu_evaluator() override {
+  ~vulkan_evaluator() override {
     abandon_pending();
     // Jobs still running use the pipelines.
     std::lock_guard lock(mutex_);
@@ -446,7 +402,7 @@ class gpu_evaluator final : public gpu_engine {
         import_destination(sink.destination(layout.total_samples()), layout.total_samples(), d, columns);
     if (direct) plans = plan_runs(b, options, true);
     struct drain {
-      gpu_evaluator& e;
+      vulkan_evaluator& e;
       ~drain() { e.release_borrowed(); }
     } guard{*this};
     for (const run_plan& plan : plans) {
@@ -1079,15 +1035,7 @@ class gpu_evaluator final : public gpu_engine {
 
   VkShaderModule get_module(detail::shader_id id) {
     auto& module = modules_[static_cast<std::size_t>(id)];
-    if (!module) {
-      const auto code = detail::shader_code(id, out_);
-      VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-      info.codeSize = code.size_bytes();
-      info.pCode = code.data();
-      VkShaderModule m = VK_NULL_HANDLE;
-      check(vk_.vkCreateShaderModule(device_, &info, nullptr, &m), "vkCreateShaderModule");
-      module = {vk_, device_, m};
-    }
+    if (!module) module = detail::make_shader_module(st_, detail::shader_code(id, out_));
     return module.get();
   }
 
@@ -1111,20 +1059,10 @@ class gpu_evaluator final : public gpu_engine {
     for (std::uint32_t k = 0; k < max_block && k < S; ++k) {
       values[wire::constant_u_bits + k] = std::bit_cast<std::uint32_t>(static_cast<float>(k) / static_cast<float>(S));
     }
-    VkSpecializationMapEntry entries[count];
-    for (std::uint32_t i = 0; i < count; ++i) entries[i] = {i, i * 4u, 4u};
-    VkSpecializationInfo spec{count, entries, sizeof(values), values};
-    VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-    info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    info.stage.module = get_module(shader);
-    info.stage.pName = "main";
-    info.stage.pSpecializationInfo = &spec;
-    info.layout = pipeline_layout_.get();
-    VkPipeline pipeline = VK_NULL_HANDLE;
-    check(vk_.vkCreateComputePipelines(device_, cache_.get(), 1, &info, nullptr, &pipeline),
-          "vkCreateComputePipelines");
-    return pipelines_.emplace(key, detail::unique_pipeline(vk_, device_, pipeline)).first->second.get();
+    return pipelines_
+        .emplace(key,
+                 detail::make_compute_pipeline(st_, get_module(shader), pipeline_layout_.get(), values, cache_.get()))
+        .first->second.get();
   }
 
   // ---- the pipeline cache ----
@@ -1142,7 +1080,7 @@ class gpu_evaluator final : public gpu_engine {
     }
   }
 
-  void open_pipeline_cache(const gpu_options& options, cache_file file) {
+  void open_pipeline_cache(const gpu_options& options, detail::cache_file file) {
     cache_path_ = options.pipeline_cache;
     warning_ = options.warning;
     if (!file.why.empty()) warn(fmt::format("pipeline cache '{}' ignored: {}", cache_path_, file.why));
@@ -1170,7 +1108,7 @@ class gpu_evaluator final : public gpu_engine {
         std::lock_guard lock(st_.tuning_mutex);
         if (st_.measured_output) tuning = st_.measured_output;
       }
-      const std::vector<char> file = detail::wrap_pipeline_cache(identity_of(st_), data, tuning);
+      const std::vector<char> file = detail::wrap_pipeline_cache(detail::identity_of(st_), data, tuning);
       // Only a cache (or nothing, or an empty file) is replaced: never the job, an output or a
       // device that the path names by mistake. A link is followed to the file it names.
       std::string why;
@@ -1412,13 +1350,13 @@ detail::output_binding measure_output(const std::shared_ptr<context>& ctx) {
   }
   std::vector<detail::output_binding> paths = {detail::output_binding::texel_buffer,
                                                detail::output_binding::storage_buffer};
-  if (ctx->state().int64) paths.push_back(detail::output_binding::storage_buffer_64);
+  if (detail::state_of(*ctx).int64) paths.push_back(detail::output_binding::storage_buffer_64);
   std::vector<double> best(paths.size(), 1e300);
   const std::uint64_t rows = batch_layout(b).total_samples();
   samples out;
-  std::vector<std::unique_ptr<gpu_evaluator>> engines;
+  std::vector<std::unique_ptr<vulkan_evaluator>> engines;
   for (const detail::output_binding p : paths)
-    engines.push_back(std::make_unique<gpu_evaluator>(ctx, gpu_options{}, p));
+    engines.push_back(std::make_unique<vulkan_evaluator>(ctx, gpu_options{}, p));
   for (int rep = 0; rep < 4; ++rep) {
     for (std::size_t k = 0; k < paths.size(); ++k) {
       samples_sink sink(out, rows, 0);
@@ -1448,13 +1386,14 @@ const char* to_string(output_binding b) noexcept {
   return "?";
 }
 
-std::unique_ptr<gpu_engine> make_gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options) {
+std::unique_ptr<gpu_evaluator> make_gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options) {
   if (!ctx) throw input_error("make_gpu_evaluator: the context is null");
-  detail::context_state& st = ctx->state();
+  detail::context_state& st = detail::state_of(*ctx);
   detail::throw_if_lost(st);
   return detail::watch_device(st, [&] {
     // Read once: its tuning may decide the path, its data goes to the driver.
-    cache_file file = options.pipeline_cache.empty() ? cache_file{} : read_cache_file(st, options.pipeline_cache);
+    detail::cache_file file =
+        options.pipeline_cache.empty() ? detail::cache_file{} : detail::read_cache_file(st, options.pipeline_cache);
     detail::output_binding path = detail::output_binding::texel_buffer;
     switch (options.output_binding) {
       case output_binding::texel_buffer:
@@ -1484,7 +1423,7 @@ std::unique_ptr<gpu_engine> make_gpu_evaluator(std::shared_ptr<context> ctx, con
         break;
       }
     }
-    return std::make_unique<gpu_evaluator>(ctx, options, path, std::move(file));
+    return std::make_unique<vulkan_evaluator>(ctx, options, path, std::move(file));
   });
 }
 

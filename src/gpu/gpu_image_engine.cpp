@@ -158,7 +158,8 @@ image recorded_gradient::unpack(const void* outputs) const {
 }
 
 std::uint64_t recorded_gradient::clipped() const {
-  detail::watch_device(state_->ctx->state(), [&] { detail::invalidate(state_->ctx->state(), state_->counter); });
+  detail::watch_device(detail::state_of(*state_->ctx),
+                       [&] { detail::invalidate(detail::state_of(*state_->ctx), state_->counter); });
   return *static_cast<const std::uint32_t*>(state_->counter.mapped);
 }
 
@@ -168,7 +169,7 @@ class vulkan_image_engine final : public gpu_image_engine {
  public:
   vulkan_image_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes)
       : ctx_(std::move(ctx)),
-        st_(ctx_->state()),
+        st_(detail::state_of(*ctx_)),
         vk_(st_.vk),
         device_(st_.device),
         chunk_bytes_(chunk_bytes ? chunk_bytes : default_chunk_bytes) {
@@ -522,29 +523,12 @@ class vulkan_image_engine final : public gpu_image_engine {
   VkPipeline get_pipeline(detail::shader_id shader, const constants& values) {
     const auto key = std::make_tuple(shader, std::vector<std::uint32_t>(std::begin(values), std::end(values)));
     if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second.get();
-    if (!modules_[shader]) {
-      const auto code = detail::shader_code(shader);
-      VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-      info.codeSize = code.size_bytes();
-      info.pCode = code.data();
-      VkShaderModule m = VK_NULL_HANDLE;
-      check(vk_.vkCreateShaderModule(device_, &info, nullptr, &m), "vkCreateShaderModule");
-      modules_[shader] = {vk_, device_, m};
-    }
-    VkSpecializationMapEntry entries[detail::wire::image_constants];
-    for (std::uint32_t i = 0; i < detail::wire::image_constants; ++i) entries[i] = {i, i * 4u, 4u};
-    VkSpecializationInfo spec{detail::wire::image_constants, entries, sizeof(values), values.data()};
-    VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-    info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    info.stage.module = modules_[shader].get();
-    info.stage.pName = "main";
-    info.stage.pSpecializationInfo = &spec;
-    info.layout = pipeline_layout_.get();
-    VkPipeline pipeline = VK_NULL_HANDLE;
-    check(vk_.vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline),
-          "vkCreateComputePipelines");
-    return pipelines_.emplace(key, detail::unique_pipeline(vk_, device_, pipeline)).first->second.get();
+    if (!modules_[shader]) modules_[shader] = detail::make_shader_module(st_, detail::shader_code(shader));
+    // Colour pipelines are few and quick to build; only the curve engine keeps a pipeline cache.
+    return pipelines_
+        .emplace(key, detail::make_compute_pipeline(st_, modules_[shader].get(), pipeline_layout_.get(), values,
+                                                    VK_NULL_HANDLE))
+        .first->second.get();
   }
 
   // Grows binding b's buffer to `elements` and points the descriptor at it.
@@ -682,7 +666,7 @@ class vulkan_image_engine final : public gpu_image_engine {
 
 std::unique_ptr<gpu_image_engine> make_gpu_image_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes) {
   if (!ctx) throw input_error("make_gpu_image_engine: the context is null");
-  detail::throw_if_lost(ctx->state());
+  detail::throw_if_lost(detail::state_of(*ctx));
   return std::make_unique<vulkan_image_engine>(std::move(ctx), chunk_bytes);
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Submitted and recorded jobs (gpu_engine::submit, prepare_record): the plan of a job's chunks
+// Submitted and recorded jobs (gpu_evaluator::submit, prepare_record): the plan of a job's chunks
 // within its buffers, the buffers and synchronization a job owns, the engine's cache of them
 // for later jobs, and the job a ticket waits on.
 
@@ -15,7 +15,7 @@
 #include "gpu/handles.hpp"
 #include "gpu/resources.hpp"
 #include "vkinterp/context.hpp"
-#include "vkinterp/gpu_engine.hpp"
+#include "vkinterp/gpu_evaluator.hpp"
 #include "vkinterp/samples.hpp"
 
 namespace vkinterp {

@@ -3,9 +3,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <fmt/format.h>
 
+#include "gpu/context_state.hpp"
 #include "gpu/shaders.hpp"
 
 namespace vkinterp::detail {
@@ -126,6 +128,41 @@ std::string cache_write_target(const std::string& path, std::string& why) {
     return {};
   }
   return target.string();
+}
+
+cache_identity identity_of(const context_state& st) {
+  VkPhysicalDeviceProperties props{};
+  st.vk.vkGetPhysicalDeviceProperties(st.physical_device, &props);
+  cache_identity id;
+  id.vendor_id = props.vendorID;
+  id.device_id = props.deviceID;
+  id.driver_version = props.driverVersion;
+  std::copy(std::begin(props.pipelineCacheUUID), std::end(props.pipelineCacheUUID), id.uuid.begin());
+  return id;
+}
+
+cache_file read_cache_file(const context_state& st, const std::string& path) {
+  cache_file out;
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found) return out;
+  if (status.type() != std::filesystem::file_type::regular) {
+    out.why = "not a regular file";
+    return out;
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> file;
+  try {
+    file.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } catch (const std::exception&) {
+    in.setstate(std::ios::failbit);
+  }
+  if (!in && !in.eof()) {
+    out.why = "cannot be read";
+    return out;
+  }
+  out.data = unwrap_pipeline_cache(file, identity_of(st), out.why, &out.tuning);
+  return out;
 }
 
 }  // namespace vkinterp::detail

@@ -37,4 +37,21 @@ std::vector<char> unwrap_pipeline_cache(const std::vector<char>& file, const cac
 // cache (an empty file may be replaced).
 std::string cache_write_target(const std::string& path, std::string& why);
 
+struct context_state;
+
+// The identity of `st`'s device and driver, as the header records it.
+cache_identity identity_of(const context_state& st);
+
+// The pipeline cache file as read once, before the engine is made: the driver's data and the
+// measured output path when it was made for this device and is intact; otherwise nothing, and
+// the reason (empty where there is no file).
+struct cache_file {
+  std::vector<char> data;
+  std::uint32_t tuning = 0;
+  std::string why;
+};
+
+// Reads the cache file at `path` for `st`'s device (docs/EMBEDDING.md, "Pipeline cache").
+cache_file read_cache_file(const context_state& st, const std::string& path);
+
 }  // namespace vkinterp::detail

@@ -1,5 +1,7 @@
 #include "gpu/resources.hpp"
 
+#include <vector>
+
 #include <fmt/format.h>
 
 #include "vkinterp/error.hpp"
@@ -117,6 +119,33 @@ void check_region(const char* caller, const buffer_region& r, const char* what, 
   if (r.range < need) {
     throw input_error(fmt::format("{}: the {} range holds {} bytes, {} needs {}", caller, what, r.range, job, need));
   }
+}
+
+unique_shader_module make_shader_module(const context_state& st, std::span<const std::uint32_t> code) {
+  VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  info.codeSize = code.size_bytes();
+  info.pCode = code.data();
+  VkShaderModule module = VK_NULL_HANDLE;
+  check(st.vk.vkCreateShaderModule(st.device, &info, nullptr, &module), "vkCreateShaderModule");
+  return {st.vk, st.device, module};
+}
+
+unique_pipeline make_compute_pipeline(const context_state& st, VkShaderModule module, VkPipelineLayout layout,
+                                      std::span<const std::uint32_t> constants, VkPipelineCache cache) {
+  std::vector<VkSpecializationMapEntry> entries(constants.size());
+  for (std::uint32_t i = 0; i < entries.size(); ++i) entries[i] = {i, i * 4u, 4u};
+  const VkSpecializationInfo spec{static_cast<std::uint32_t>(entries.size()), entries.data(), constants.size_bytes(),
+                                  constants.data()};
+  VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  info.stage.module = module;
+  info.stage.pName = "main";
+  info.stage.pSpecializationInfo = &spec;
+  info.layout = layout;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  check(st.vk.vkCreateComputePipelines(st.device, cache, 1, &info, nullptr, &pipeline), "vkCreateComputePipelines");
+  return {st.vk, st.device, pipeline};
 }
 
 }  // namespace vkinterp::detail

@@ -1,7 +1,9 @@
 #pragma once
-// Host-visible buffers and their views, shared by the engines.
+// Host-visible buffers and their views, shader modules and compute pipelines, shared by the
+// engines.
 
 #include <cstdint>
+#include <span>
 
 #include "gpu/context_state.hpp"
 #include "gpu/handles.hpp"
@@ -43,5 +45,13 @@ void invalidate(const context_state& st, const mapped_buffer& b);
 // fewer than `need` bytes, naming `what` ("input", "output") and `job` ("the job").
 void check_region(const char* caller, const buffer_region& r, const char* what, VkDeviceSize need,
                   VkDeviceSize alignment, const char* job);
+
+// A shader module of `code` (SPIR-V words).
+unique_shader_module make_shader_module(const context_state& st, std::span<const std::uint32_t> code);
+
+// A compute pipeline of `module`'s main() with specialization constant i set to constants[i],
+// through `cache` (VK_NULL_HANDLE for none). Throws vulkan_error naming vkCreateComputePipelines.
+unique_pipeline make_compute_pipeline(const context_state& st, VkShaderModule module, VkPipelineLayout layout,
+                                      std::span<const std::uint32_t> constants, VkPipelineCache cache);
 
 }  // namespace vkinterp::detail

@@ -54,7 +54,7 @@ void expect_same(const samples& got, const samples& want, int derivatives) {
 // What a job gives through a submitted ticket, staging or the caller's command buffer: the bits
 // the same engine's evaluate() gives (the same kernels on the same inputs, on any device), and
 // within gpu_ulp_budget of the CPU reference (docs/PRECISION.md; on lavapipe bit-identical).
-void expect_reference(gpu_engine& engine, const batch& b, const eval_options& o, const samples& got) {
+void expect_reference(gpu_evaluator& engine, const batch& b, const eval_options& o, const samples& got) {
   expect_same(got, engine.evaluate(b, o), o.derivatives);
   expect_agrees_with_cpu(b, o, got);
 }
@@ -455,8 +455,8 @@ void borrowed_round(bool timeline) {
     };
     {
       std::shared_ptr<context> ctx = context::borrow(handles);
-      real_queue_submit = ctx->state().vk.vkQueueSubmit;
-      ctx->state().vk.vkQueueSubmit = checked_submit;
+      real_queue_submit = detail::state_of(*ctx).vk.vkQueueSubmit;
+      detail::state_of(*ctx).vk.vkQueueSubmit = checked_submit;
       EXPECT_TRUE(ctx->borrowed());
       EXPECT_FALSE(ctx->validation_enabled());
       auto engine = make_gpu_evaluator(ctx);

@@ -270,14 +270,14 @@ TEST_F(Engine, BothOutputPathsWriteTheSameBitsUnderAnyStorageBufferAlignment) {
   const samples texel = gpu(output_binding::texel_buffer)->evaluate(b, o);
   const samples cpu = make_cpu_evaluator()->evaluate(b, o);
   EXPECT_LE(compare(b, cpu, texel).max_ulps, gpu_ulp_budget);
-  std::uint64_t& align = ctx_->state().info.limits.min_storage_buffer_offset_alignment;
+  std::uint64_t& align = detail::state_of(*ctx_).info.limits.min_storage_buffer_offset_alignment;
   const std::uint64_t device_align = align;
   for (const auto& [path, a] : {std::pair{output_binding::storage_buffer, device_align},
                                 std::pair{output_binding::storage_buffer, std::uint64_t{64}},
                                 std::pair{output_binding::storage_buffer, std::uint64_t{256}},
                                 std::pair{output_binding::storage_buffer_64, std::uint64_t{256}}}) {
     if (a < device_align) continue;
-    if (path == output_binding::storage_buffer_64 && !ctx_->state().int64) continue;
+    if (path == output_binding::storage_buffer_64 && !detail::state_of(*ctx_).int64) continue;
     align = a;
     auto e = gpu(path);
     const samples storage = e->evaluate(b, o);
@@ -377,7 +377,7 @@ TEST(Devices, MessagesDuringDestructionReachTheCallback) {
     o.validation_callback = [messages](const std::string& m) { messages->push_back(m); };
     auto ctx = context::create(o);
     ASSERT_TRUE(ctx);
-    detail::context_state& st = ctx->state();
+    detail::context_state& st = detail::state_of(*ctx);
     VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     info.size = 64;
     info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;

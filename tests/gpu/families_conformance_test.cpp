@@ -22,7 +22,7 @@ class FamilyGpu : public gpu_test, public ::testing::WithParamInterface<std::tup
 
 TEST_P(FamilyGpu, AgreesWithTheCpuReferenceAndTheDoubleReference) {
   const curve_type type = std::get<0>(GetParam());
-  if (std::get<1>(GetParam()) == output_binding::storage_buffer_64 && !ctx_->state().int64) {
+  if (std::get<1>(GetParam()) == output_binding::storage_buffer_64 && !detail::state_of(*ctx_).int64) {
     GTEST_SKIP() << "the device has no shaderInt64";
   }
   auto e = gpu(std::get<1>(GetParam()));

@@ -85,7 +85,7 @@ class FaultInjection : public ::testing::Test {
     std::string why;
     ctx_ = context::create(options, &why);
     ASSERT_TRUE(ctx_) << "no Vulkan device: " << why;
-    detail::vk_dispatch& vk = ctx_->state().vk;
+    detail::vk_dispatch& vk = detail::state_of(*ctx_).vk;
     real_allocate = vk.vkAllocateMemory;
     real_create_pipelines = vk.vkCreateComputePipelines;
     real_submit = vk.vkQueueSubmit;
@@ -298,7 +298,7 @@ TEST_F(FaultInjection, ALostDeviceFailsSubmittedJobsWithoutHanging) {
 }
 
 TEST_F(FaultInjection, ALostDeviceFailsTicketsOnFencesToo) {
-  ctx_->state().timeline = false;  // as on a device without timeline semaphores
+  detail::state_of(*ctx_).timeline = false;  // as on a device without timeline semaphores
   const batch b = small_batch();
   auto gpu = make_gpu_evaluator(ctx_);
   ASSERT_FALSE(gpu->uses_timeline());

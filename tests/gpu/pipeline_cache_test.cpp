@@ -111,13 +111,13 @@ class PipelineCache : public gpu_test {
  protected:
   void SetUp() override {
     gpu_test::SetUp();
-    real_create_cache = ctx_->state().vk.vkCreatePipelineCache;
-    ctx_->state().vk.vkCreatePipelineCache = recording_create_cache;
+    real_create_cache = detail::state_of(*ctx_).vk.vkCreatePipelineCache;
+    detail::state_of(*ctx_).vk.vkCreatePipelineCache = recording_create_cache;
     dir_ = fs::temp_directory_path() / ("vkinterp-cache-" + std::to_string(::getpid()));
     fs::create_directories(dir_);
   }
   void TearDown() override {
-    ctx_->state().vk.vkCreatePipelineCache = real_create_cache;
+    detail::state_of(*ctx_).vk.vkCreatePipelineCache = real_create_cache;
     fs::remove_all(dir_);
     gpu_test::TearDown();
   }
@@ -130,7 +130,7 @@ class PipelineCache : public gpu_test {
   // The identity a file made on this device must carry, from the device's own properties.
   static detail::cache_identity this_device() {
     VkPhysicalDeviceProperties props{};
-    ctx_->state().vk.vkGetPhysicalDeviceProperties(ctx_->state().physical_device, &props);
+    detail::state_of(*ctx_).vk.vkGetPhysicalDeviceProperties(detail::state_of(*ctx_).physical_device, &props);
     detail::cache_identity id;
     id.vendor_id = props.vendorID;
     id.device_id = props.deviceID;
@@ -306,8 +306,8 @@ TEST_F(PipelineCache, KeepsTheMeasuredOutputPathSoThatLaterProcessesDoNotMeasure
     o.validation = true;
     o.validation_callback = [&messages](const std::string& m) { messages.push_back(m); };
     auto ctx = context::create(o);
-    real_create_pipelines = ctx->state().vk.vkCreateComputePipelines;
-    ctx->state().vk.vkCreateComputePipelines = counting_create_pipelines;
+    real_create_pipelines = detail::state_of(*ctx).vk.vkCreateComputePipelines;
+    detail::state_of(*ctx).vk.vkCreateComputePipelines = counting_create_pipelines;
     return ctx;
   };
   const batch b = random_batch(11);

@@ -48,7 +48,7 @@ VKAPI_ATTR void VKAPI_CALL counted_free(VkDevice device, VkDeviceMemory memory,
 // Counts for its lifetime on `ctx`'s table, then puts the real entries back.
 class counting_allocations {
  public:
-  explicit counting_allocations(context& ctx) : vk_(ctx.state().vk) {
+  explicit counting_allocations(context& ctx) : vk_(detail::state_of(ctx).vk) {
     real_allocate = vk_.vkAllocateMemory;
     real_free = vk_.vkFreeMemory;
     vk_.vkAllocateMemory = counted_allocate;

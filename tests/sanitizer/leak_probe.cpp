@@ -18,7 +18,7 @@
 #include "support/sanitizers.hpp"
 #include "vkinterp/context.hpp"
 #include "vkinterp/evaluator.hpp"
-#include "vkinterp/gpu_engine.hpp"
+#include "vkinterp/gpu_evaluator.hpp"
 
 extern "C" int vkinterp_test_load_call_unload(const char* path, const char* function);  // module_loader.cpp
 

@@ -16,7 +16,7 @@
 #include "vkinterp/agreement.hpp"
 #include "vkinterp/context.hpp"
 #include "vkinterp/evaluator.hpp"
-#include "vkinterp/gpu_engine.hpp"
+#include "vkinterp/gpu_evaluator.hpp"
 
 namespace vkinterp::test {
 
@@ -51,7 +51,7 @@ class gpu_test : public ::testing::Test {
   // An engine on the suite's context. The tests name the output path rather than measure it in
   // every test process (measuring is tested on its own, and the family conformance tests run
   // both paths).
-  static std::unique_ptr<gpu_engine> gpu(output_binding path = output_binding::storage_buffer) {
+  static std::unique_ptr<gpu_evaluator> gpu(output_binding path = output_binding::storage_buffer) {
     gpu_options options;
     options.output_binding = path;
     return make_gpu_evaluator(ctx_, options);
@@ -89,7 +89,7 @@ struct device_facts {
 };
 
 inline device_facts facts_of(context& ctx) {
-  const VkPhysicalDevice pd = ctx.state().physical_device;
+  const VkPhysicalDevice pd = detail::state_of(ctx).physical_device;
   device_facts f;
   VkPhysicalDeviceMemoryProperties memory{};
   vkGetPhysicalDeviceMemoryProperties(pd, &memory);

@@ -138,7 +138,7 @@ class recorded_job {
 // Threads: evaluate() and arc_lengths() are for one thread at a time. submit() may be called
 // from several threads at once, also while other jobs of the engine run; each ticket is for one
 // thread at a time. Destroying the engine waits for the jobs still running.
-class gpu_engine : public evaluator {
+class gpu_evaluator : public evaluator {
  public:
   // Validates `b` (input_error, nothing submitted), solves its natural splines and arc-length
   // tables on the device, packs every chunk into buffers of the job's own, submits them all in
@@ -162,6 +162,6 @@ class gpu_engine : public evaluator {
 // "measured", "texel_buffer", "storage_buffer", "storage_buffer_64".
 const char* to_string(output_binding b) noexcept;
 
-std::unique_ptr<gpu_engine> make_gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options = {});
+std::unique_ptr<gpu_evaluator> make_gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options = {});
 
 }  // namespace vkinterp
