@@ -248,9 +248,10 @@ void run_boost(benchmark::State& state, std::uint32_t S, float alpha, int deriva
 // its two times is not moved by the machine's drift between runs seconds apart. Reports the
 // median of the pairs' ratios (other's time over the GPU's) as paired_ratio.
 void run_paired(benchmark::State& state, evaluator& gpu,
-                const std::function<std::function<void()>(const batch&)>& other, std::uint32_t S, workload w) {
+                const std::function<std::function<void()>(const validated_batch&)>& other, std::uint32_t S,
+                workload w) {
   const std::uint64_t samples = static_cast<std::uint64_t>(state.range(0));
-  const batch b = catmull_rom_3d(std::max<std::uint64_t>(1, samples / S), S, w.type, w.exponent);
+  const validated_batch b(catmull_rom_3d(std::max<std::uint64_t>(1, samples / S), S, w.type, w.exponent));
   const std::uint64_t rows = batch_layout(b).total_samples();
   buffer_sink sink(rows, false);
   const std::function<void()> other_pass = other(b);
@@ -332,7 +333,8 @@ void run_submit_latency(benchmark::State& state, gpu_evaluator& e) {
 
 void run(benchmark::State& state, evaluator& e, std::uint32_t S, int derivatives, workload w = {}) {
   const std::uint64_t samples = static_cast<std::uint64_t>(state.range(0));
-  const batch b = catmull_rom_3d(std::max<std::uint64_t>(1, samples / S), S, w.type, w.exponent);
+  // Validated once, as a job file is when it is read: each pass is the evaluation alone.
+  const validated_batch b(catmull_rom_3d(std::max<std::uint64_t>(1, samples / S), S, w.type, w.exponent));
   const std::uint64_t rows = batch_layout(b).total_samples();
   buffer_sink sink(rows, derivatives >= 1);
   eval_options options;
@@ -853,12 +855,12 @@ void register_all() {
   // The targets' ratios again, from pairs of runs taken in turn (paired_ratio; the reporter
   // prints them at the end).
   if (gpu) {
-    const auto reference = [cpu](const batch& b) -> std::function<void()> {
+    const auto reference = [cpu](const validated_batch& b) -> std::function<void()> {
       auto sink = std::make_shared<buffer_sink>(batch_layout(b).total_samples(), false);
       return [cpu, &b, sink] { cpu->evaluate(b, {}, *sink); };
     };
     const auto boost = [](float alpha) {
-      return [alpha](const batch& b) -> std::function<void()> {
+      return [alpha](const validated_batch& b) -> std::function<void()> {
         auto peer = std::make_shared<boost_curves>(b, 8, alpha, 0);
         return [peer] { peer->pass(); };
       };

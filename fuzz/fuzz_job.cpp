@@ -1,10 +1,12 @@
 // libFuzzer target: the job file parser (docs/JOB_FORMAT.md). A job that parses must write back
-// to a job that parses to the same text (job_to_json is a fixed point), and a small one must
+// to a job that parses to the same text (job_to_json is a fixed point), must be what validate()
+// accepts (the evaluators trust parse_job's result), and a small one must
 // evaluate on the CPU reference to finite samples: the input's coordinates are finite, so the
 // output must be.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string_view>
 
 #include "vkinterp/job_file.hpp"
@@ -21,11 +23,19 @@ namespace {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  vkinterp::batch b;
+  std::optional<vkinterp::validated_batch> parsed;
   try {
-    b = vkinterp::parse_job(text, "/nonexistent-vkinterp-fuzz");
+    parsed = vkinterp::parse_job(text, "/nonexistent-vkinterp-fuzz");
   } catch (const vkinterp::input_error&) {
     return 0;  // rejected with a message: fine
+  }
+  const vkinterp::validated_batch& b = *parsed;
+  // The evaluators trust what parse_job returns: it must be what validate() accepts.
+  try {
+    vkinterp::validate(b.get());
+  } catch (const vkinterp::input_error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    fail("parse_job returned a batch that validate() rejects");
   }
   const std::string once = vkinterp::job_to_json(b);
   std::string twice;

@@ -3,6 +3,7 @@
 // results.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "vkinterp/curve.hpp"
@@ -53,5 +54,31 @@ inline float sample_u(std::uint32_t k, std::uint32_t samples_per_segment) noexce
 
 // Throws input_error for the first curve that validate() rejects, or for an empty batch.
 void validate(const batch& b);
+
+class validated_batch;
+namespace detail {
+// For a reader that has validated every curve as it read it (the job file).
+validated_batch adopt_validated(batch b);
+}  // namespace detail
+
+// A batch that validate() has accepted and that nothing can change since: it holds the batch
+// read-only (copies share it). The evaluators' entry points take it without reading it again;
+// given a plain batch, they validate it first. Made from a batch (which it validates, throwing
+// input_error as validate() does) or by load_job and parse_job, which validate as they read.
+// Threads: any number, on one object or its copies (it is read-only).
+class validated_batch {
+ public:
+  explicit validated_batch(batch b);
+
+  const batch& get() const noexcept { return *batch_; }
+  const batch* operator->() const noexcept { return batch_.get(); }
+  operator const batch&() const noexcept { return *batch_; }
+
+ private:
+  struct trusted {};
+  validated_batch(batch b, trusted);
+  friend validated_batch detail::adopt_validated(batch b);
+  std::shared_ptr<const batch> batch_;
+};
 
 }  // namespace vkinterp

@@ -61,14 +61,18 @@ class evaluator {
 
   // Evaluates every curve of `b` and streams the rows to `sink` in job order. Throws
   // input_error for an invalid batch (nothing is delivered then), vulkan_error when a Vulkan
-  // call fails, cancelled_error when cancelled.
+  // call fails, cancelled_error when cancelled. A plain batch is validated first (one pass over
+  // its points); a validated_batch is trusted as it is.
   void evaluate(const batch& b, const eval_options& options, sample_sink& sink);
+  void evaluate(const validated_batch& b, const eval_options& options, sample_sink& sink);
 
   // Same, collecting every row in memory.
   samples evaluate(const batch& b, const eval_options& options = {});
+  samples evaluate(const validated_batch& b, const eval_options& options = {});
 
   // The arc length of every curve of `b` with a bound on its error (docs/FAMILIES.md).
   std::vector<arc_length> arc_lengths(const batch& b);
+  std::vector<arc_length> arc_lengths(const validated_batch& b);
 
   const eval_stats& last_stats() const noexcept { return stats_; }
 
@@ -79,25 +83,23 @@ class evaluator {
   // None by default.
   virtual std::unique_lock<std::mutex> entry_lock() { return {}; }
 
-  // Evaluates a batch that has been validated, with its natural-spline tangents and arc-length
-  // parameters prepared.
+  // The hooks below get a batch that validate() has accepted.
+  //
+  // Evaluates the batch with its natural-spline tangents and arc-length parameters prepared.
   virtual void run(const batch& b, const detail::prepared_inputs& prepared, const eval_options& options,
                    sample_sink& sink) = 0;
   // The tangents of natural curves `curves` of `b`, each point_count() * components floats.
   virtual std::vector<std::vector<float>> solve_natural(const batch& b, const std::vector<std::size_t>& curves,
                                                         const eval_options& options) = 0;
-  // Checks `options` and `b` and prepares them as evaluate() does, for a back end's own entry
-  // points (submit).
+  // Checks `options` and prepares the batch as evaluate() does, for a back end's own entry points
+  // (submit).
   detail::prepared_inputs checked_prepare(const batch& b, const eval_options& options);
-  // Validates `b` for evaluate(): validate(b) here. A back end that reads every point while
-  // packing may check only the structure (detail::validate_structure) and return true; run() then
-  // gets prepared.values_unchecked and must call detail::check_values before it submits or
-  // delivers anything, so that a bad batch still fails with validate(b)'s error and nothing done.
-  virtual bool validate_for_run(const batch& b);
   eval_stats stats_;
 
  private:
-  void run_validated(const batch& b, const eval_options& options, sample_sink& sink, bool values_unchecked);
+  void evaluate_valid(const batch& b, const eval_options& options, sample_sink& sink);
+  samples evaluate_valid(const batch& b, const eval_options& options);
+  std::vector<arc_length> arc_lengths_valid(const batch& b);
   detail::prepared_inputs prepare(const batch& b, const eval_options& options);
   std::vector<detail::arc_table> arc_tables(const batch& b, const std::vector<std::size_t>& which,
                                             const std::vector<std::vector<float>>& natural_tangents,

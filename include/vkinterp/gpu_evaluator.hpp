@@ -140,16 +140,19 @@ class recorded_job {
 // thread at a time. Destroying the engine waits for the jobs still running.
 class gpu_evaluator : public evaluator {
  public:
-  // Validates `b` (input_error, nothing submitted), solves its natural splines and arc-length
-  // tables on the device, packs every chunk into buffers of the job's own, submits them all in
-  // one vkQueueSubmit and returns without waiting. A job holds its inputs and all its rows
-  // until its ticket is done with, so its buffers must fit options.memory_budget (input_error
-  // naming the bytes otherwise); evaluate() streams jobs of any size instead.
-  virtual ticket submit(const batch& b, const eval_options& options = {}) = 0;
+  // Validates `b` (input_error, nothing submitted; a validated_batch is trusted as it is),
+  // solves its natural splines and arc-length tables on the device, packs every chunk into
+  // buffers of the job's own, submits them all in one vkQueueSubmit and returns without waiting.
+  // A job holds its inputs and all its rows until its ticket is done with, so its buffers must
+  // fit options.memory_budget (input_error naming the bytes otherwise); evaluate() streams jobs
+  // of any size instead.
+  ticket submit(const batch& b, const eval_options& options = {});
+  ticket submit(const validated_batch& b, const eval_options& options = {});
 
   // Validates and packs `b` for the caller's command buffer and buffers (record mode, above).
   // Natural splines and arc-length tables are prepared on the device first, as for submit().
-  virtual recorded_job prepare_record(const batch& b, const eval_options& options = {}) = 0;
+  recorded_job prepare_record(const batch& b, const eval_options& options = {});
+  recorded_job prepare_record(const validated_batch& b, const eval_options& options = {});
 
   // Whether submitted jobs wait on timeline semaphores (else on fences), and whether they go
   // through staging buffers.
@@ -157,6 +160,11 @@ class gpu_evaluator : public evaluator {
   virtual bool uses_staging() const noexcept = 0;
   // The output path the kernels use (never measured).
   virtual vkinterp::output_binding output() const noexcept = 0;
+
+ protected:
+  // submit() and prepare_record() of a batch that validate() has accepted, under entry_lock().
+  virtual ticket submit_valid(const batch& b, const eval_options& options) = 0;
+  virtual recorded_job prepare_record_valid(const batch& b, const eval_options& options) = 0;
 };
 
 // "measured", "texel_buffer", "storage_buffer", "storage_buffer_64".

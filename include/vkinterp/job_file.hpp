@@ -9,13 +9,14 @@
 
 namespace vkinterp {
 
-// Parses a job. Paths inside it (points_npy, tangents_npy) are relative to `base_dir`. Throws
-// input_error naming the curve, point and field of the first problem, with line and column for
-// malformed JSON.
-batch parse_job(std::string_view json_text, const std::filesystem::path& base_dir);
+// Parses a job, validating each curve as it reads it: the evaluators take the result without
+// reading it again. Paths inside it (points_npy, tangents_npy) are relative to `base_dir`.
+// Throws input_error naming the curve, point and field of the first problem, with line and
+// column for malformed JSON.
+validated_batch parse_job(std::string_view json_text, const std::filesystem::path& base_dir);
 
 // Reads and parses the job file at `path`; the message is prefixed with the file name.
-batch load_job(const std::filesystem::path& path);
+validated_batch load_job(const std::filesystem::path& path);
 
 // The job file of `b` (points inline; floats in their shortest exact decimal form), which
 // parse_job reads back to the same batch.

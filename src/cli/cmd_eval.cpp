@@ -8,7 +8,7 @@
 namespace vkinterp::cli {
 
 int run_eval(const common_options& common, const eval_args& args) {
-  const batch b = load_job(args.job);
+  const validated_batch b = load_job(args.job);
   const table_format format = format_for(args.out);
   check_writable(b, format);
   atomic_file file(args.out);  // fails here, before any work, when the output is not writable
@@ -33,8 +33,8 @@ int run_eval(const common_options& common, const eval_args& args) {
   file.commit();
   if (!common.quiet) {
     const eval_stats& s = be.eval->last_stats();
-    fmt::print(stderr, "vkinterp: {} samples of {} curve{} on {} in {:.3f} s -> {}\n", total, b.curves.size(),
-               b.curves.size() == 1 ? "" : "s", be.description, s.wall_seconds, args.out);
+    fmt::print(stderr, "vkinterp: {} samples of {} curve{} on {} in {:.3f} s -> {}\n", total, b->curves.size(),
+               b->curves.size() == 1 ? "" : "s", be.description, s.wall_seconds, args.out);
   }
   return exit_ok;
 }

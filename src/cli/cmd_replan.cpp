@@ -35,12 +35,12 @@ int run_replan(const common_options& common, const replan_args& args) {
   check_extension("--out", args.out, ".json", "the new path (a job file)");
   if (!args.plot.empty()) check_extension("--plot", args.plot, ".svg", "the picture");
   if (!std::isfinite(args.at)) throw input_error(fmt::format("--at {} is not a finite number", args.at));
-  const batch b = load_job(args.job);
-  if (args.curve >= b.curves.size()) {
-    throw input_error(fmt::format("--curve {}: the job has {} curve{}", args.curve, b.curves.size(),
-                                  b.curves.size() == 1 ? "" : "s"));
+  const validated_batch b = load_job(args.job);
+  if (args.curve >= b->curves.size()) {
+    throw input_error(fmt::format("--curve {}: the job has {} curve{}", args.curve, b->curves.size(),
+                                  b->curves.size() == 1 ? "" : "s"));
   }
-  const curve& old = b.curves[args.curve];
+  const curve& old = b->curves[args.curve];
   replan_request request;
   request.at = args.at;
   request.duration_ratio = args.duration_ratio;
@@ -92,7 +92,7 @@ int run_replan(const common_options& common, const replan_args& args) {
 }
 
 int run_length(const common_options& common, const std::string& job, bool json) {
-  const batch b = load_job(job);
+  const validated_batch b = load_job(job);
   backend be = open_backend(common);
   const auto lengths = be.eval->arc_lengths(b);
   if (json) {

@@ -31,39 +31,15 @@ void validate(const batch& b) {
   for (std::size_t i = 0; i < b.curves.size(); ++i) validate(b.curves[i], i);
 }
 
-namespace detail {
-
-namespace {
-
-// Runs a step of the two-step validation; whatever it finds, the error raised is validate(b)'s,
-// which may name an earlier curve or another datum than the step met first.
-template <class Step>
-void as_validate(const batch& b, Step&& step) {
-  try {
-    step();
-  } catch (const input_error&) {
-    validate(b);
-    throw;  // not reached: validate(b) finds the same fault
-  }
+validated_batch::validated_batch(batch b) {
+  validate(b);
+  batch_ = std::make_shared<const batch>(std::move(b));
 }
 
-}  // namespace
+validated_batch::validated_batch(batch b, trusted) : batch_(std::make_shared<const batch>(std::move(b))) {}
 
-void validate_structure(const batch& b) {
-  as_validate(b, [&] {
-    if (b.curves.empty()) throw input_error("the batch has no curves");
-    for (std::size_t i = 0; i < b.curves.size(); ++i) validate_curve(b.curves[i], i, false);
-  });
+validated_batch detail::adopt_validated(batch b) {
+  return validated_batch(std::move(b), validated_batch::trusted{});
 }
-
-void check_values(const batch& b, const std::vector<std::uint32_t>& point_bits) {
-  as_validate(b, [&] {
-    for (std::size_t i = 0; i < b.curves.size(); ++i) {
-      check_values(b.curves[i], i, i < point_bits.size() ? point_bits[i] : ~0u);
-    }
-  });
-}
-
-}  // namespace detail
 
 }  // namespace vkinterp

@@ -292,12 +292,10 @@ std::uint32_t largest_lane(__m128i v) {
   return static_cast<std::uint32_t>(std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3])));
 }
 
-// Three-float points into vec4 rows, four points (three loads) at a time, and with `Scan` the
-// largest magnitude of the values loaded. Returns the points done (a multiple of four).
-template <bool Scan>
-std::uint64_t copy_xyz(const float* from, std::uint64_t count, glm::vec4* to, std::uint32_t& largest) {
+// Three-float points into vec4 rows, four points (three loads) at a time. Returns the points
+// done (a multiple of four).
+std::uint64_t copy_xyz(const float* from, std::uint64_t count, glm::vec4* to) {
   const __m128 keep_xyz = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
-  __m128i m0 = _mm_setzero_si128(), m1 = m0, m2 = m0;  // three chains, not one long one
   std::uint64_t i = 0;
   for (; i + 4 <= count; i += 4) {
     const float* f = from + 3 * i;
@@ -310,13 +308,7 @@ std::uint64_t copy_xyz(const float* from, std::uint64_t count, glm::vec4* to, st
     _mm_storeu_ps(t + 4, _mm_and_ps(_mm_shuffle_ps(x1, x1, _MM_SHUFFLE(0, 3, 2, 0)), keep_xyz));
     _mm_storeu_ps(t + 8, _mm_and_ps(_mm_shuffle_ps(b, c, _MM_SHUFFLE(0, 0, 3, 2)), keep_xyz));
     _mm_storeu_ps(t + 12, _mm_and_ps(_mm_shuffle_ps(c, c, _MM_SHUFFLE(0, 3, 2, 1)), keep_xyz));
-    if constexpr (Scan) {
-      m0 = max_epi32(m0, magnitudes(a));
-      m1 = max_epi32(m1, magnitudes(b));
-      m2 = max_epi32(m2, magnitudes(c));
-    }
   }
-  if constexpr (Scan) largest = std::max(largest, largest_lane(max_epi32(max_epi32(m0, m1), m2)));
   return i;
 }
 #endif
@@ -351,8 +343,7 @@ void copy_points(const float* from, std::uint32_t components, std::uint64_t coun
     case 3: {
       std::uint64_t i = 0;
 #if defined(__SSE2__)
-      std::uint32_t unused = 0;
-      i = copy_xyz<false>(from, count, to, unused);
+      i = copy_xyz(from, count, to);
 #endif
       for (; i < count; ++i) to[i] = glm::vec4(from[3 * i], from[3 * i + 1], from[3 * i + 2], 0.0f);
       break;
@@ -362,24 +353,6 @@ void copy_points(const float* from, std::uint32_t components, std::uint64_t coun
       if (count > 0) std::memcpy(to, from, count * sizeof(glm::vec4));
       break;
   }
-}
-
-std::uint32_t copy_points_checked(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to) {
-  std::uint32_t largest = 0;
-  std::uint64_t done = 0;
-#if defined(__SSE2__)
-  // One pass: the scan takes the values the copy loaded.
-  if (components == 3) done = copy_xyz<true>(from, count, to, largest);
-#endif
-  // The rest in blocks small enough that the scan reads what the copy just brought into the
-  // cache.
-  constexpr std::uint64_t block = 1024;
-  for (std::uint64_t at = done; at < count; at += block) {
-    const std::uint64_t n = std::min(block, count - at);
-    copy_points(from + at * components, components, n, to + at);
-    largest = std::max(largest, max_magnitude_bits(from + at * components, n * components));
-  }
-  return largest;
 }
 
 void copy_components(const glm::vec4* from, std::uint32_t components, std::uint64_t count, float* to) {
@@ -411,7 +384,7 @@ void explicit_row_parameters(const batch& b, const prepared_inputs& prepared, co
 }
 
 kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const run& r, const chunk& c,
-                         const packed_chunk& out, std::uint32_t group, std::uint32_t* point_bits) {
+                         const packed_chunk& out, std::uint32_t group) {
   const bool explicit_mode = r.explicit_samples();
   const std::uint64_t S = r.samples_per_segment;
   if (explicit_mode) group = 0;
@@ -501,17 +474,11 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
     const auto n = static_cast<std::int64_t>(cv.point_count());
     const std::int64_t inner_first = cv.closed ? last + 1 : std::max<std::int64_t>(first, 0);
     const std::int64_t inner_last = cv.closed ? last : std::min<std::int64_t>(last, n - 1);
-    if (point_bits) point_bits[lc] = ~0u;
     for (std::int64_t i = first; i <= last; ++i) {
       if (i == inner_first) {
         const float* from = cv.points.data() + inner_first * cv.components;
         const auto inner = static_cast<std::uint64_t>(inner_last - inner_first + 1);
-        if (!point_bits) {
-          copy_points(from, cv.components, inner, out.points + pt);
-        } else {
-          const std::uint32_t bits = copy_points_checked(from, cv.components, inner, out.points + pt);
-          if (inner_first == 0 && inner_last == n - 1) point_bits[lc] = bits;
-        }
+        copy_points(from, cv.components, inner, out.points + pt);
         pt += inner;
         i = inner_last;
         continue;

@@ -155,9 +155,6 @@ class chunk_planner {
 struct prepared_inputs {
   std::vector<std::vector<float>> natural_tangents;
   std::vector<std::vector<sample_parameter>> parameters;
-  // The values of the points, tangents and end tangents are still to be checked
-  // (detail::check_values) before any work is submitted: see evaluator::validate_for_run.
-  bool values_unchecked = false;
 };
 
 // s = segment + u, with segment = min(floor(s), segments - 1) (docs/JOB_FORMAT.md).
@@ -193,16 +190,12 @@ void explicit_row_parameters(const batch& b, const prepared_inputs& prepared, co
 // `count` points of `components` floats into vec4s, zero-padded; and back (the first
 // `components` of each vec4).
 void copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to);
-// copy_points, returning the largest magnitude of the values it copied (max_magnitude_bits).
-std::uint32_t copy_points_checked(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to);
 void copy_components(const glm::vec4* from, std::uint32_t components, std::uint64_t count, float* to);
 
 // Writes chunk `c` of run `r` into the packed arrays, with group records of `group` segments
 // where `group` is not 0 (S samples per segment only; explicit runs never group). The table
-// needs at most c.entries elements either way. With `point_bits`, point_bits[lc] is the largest
-// magnitude of chunk curve lc's points (copy_points_checked) where the chunk copied every one
-// of them, ~0u where it did not (a window of the curve, or a closed curve).
+// needs at most c.entries elements either way.
 kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const run& r, const chunk& c,
-                         const packed_chunk& out, std::uint32_t group = 0, std::uint32_t* point_bits = nullptr);
+                         const packed_chunk& out, std::uint32_t group = 0);
 
 }  // namespace vkinterp::detail

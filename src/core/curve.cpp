@@ -26,8 +26,7 @@ const char* nan_or_inf(float v) {
 // input_error naming the first that is not. One pass of integer maxima over the bits with the
 // sign cleared (detail::max_magnitude_bits): finite floats order like those bits, and NaN and
 // the infinities lie at or above 0x7f800000. validate() reads every point of
-// every job, and this is its one pass over them (the GPU path's evaluate() has the points'
-// magnitudes from packing instead: detail::check_values).
+// every job, and this is its one pass over them (a validated_batch is not read again).
 double checked_max_abs(const std::vector<float>& values, std::uint32_t components, std::uint64_t index,
                        const char* what) {
   const std::uint32_t largest = detail::max_magnitude_bits(values.data(), values.size());

@@ -107,8 +107,16 @@ detail::prepared_inputs evaluator::prepare(const batch& b, const eval_options& o
 }
 
 std::vector<arc_length> evaluator::arc_lengths(const batch& b) {
-  const std::unique_lock<std::mutex> lock = entry_lock();
   validate(b);
+  return arc_lengths_valid(b);
+}
+
+std::vector<arc_length> evaluator::arc_lengths(const validated_batch& b) {
+  return arc_lengths_valid(b.get());
+}
+
+std::vector<arc_length> evaluator::arc_lengths_valid(const batch& b) {
+  const std::unique_lock<std::mutex> lock = entry_lock();
   std::vector<std::size_t> all(b.curves.size()), natural;
   for (std::size_t i = 0; i < b.curves.size(); ++i) {
     all[i] = i;
@@ -126,39 +134,45 @@ std::vector<arc_length> evaluator::arc_lengths(const batch& b) {
 
 detail::prepared_inputs evaluator::checked_prepare(const batch& b, const eval_options& options) {
   check_options(options);
-  validate(b);
   return prepare(b, options);
 }
 
-bool evaluator::validate_for_run(const batch& b) {
-  validate(b);
-  return false;
-}
-
 void evaluator::evaluate(const batch& b, const eval_options& options, sample_sink& sink) {
-  const std::unique_lock<std::mutex> lock = entry_lock();
   check_options(options);
-  const bool unchecked = validate_for_run(b);
-  run_validated(b, options, sink, unchecked);
+  validate(b);
+  evaluate_valid(b, options, sink);
 }
 
-void evaluator::run_validated(const batch& b, const eval_options& options, sample_sink& sink, bool values_unchecked) {
+void evaluator::evaluate(const validated_batch& b, const eval_options& options, sample_sink& sink) {
+  check_options(options);
+  evaluate_valid(b.get(), options, sink);
+}
+
+samples evaluator::evaluate(const batch& b, const eval_options& options) {
+  check_options(options);
+  validate(b);
+  return evaluate_valid(b, options);
+}
+
+samples evaluator::evaluate(const validated_batch& b, const eval_options& options) {
+  check_options(options);
+  return evaluate_valid(b.get(), options);
+}
+
+void evaluator::evaluate_valid(const batch& b, const eval_options& options, sample_sink& sink) {
+  const std::unique_lock<std::mutex> lock = entry_lock();
   const auto start = std::chrono::steady_clock::now();
   stats_ = {};
-  detail::prepared_inputs prepared = prepare(b, options);
-  prepared.values_unchecked = values_unchecked;
+  const detail::prepared_inputs prepared = prepare(b, options);
   run(b, prepared, options, sink);
   stats_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   stats_.samples = batch_layout(b).total_samples();
 }
 
-samples evaluator::evaluate(const batch& b, const eval_options& options) {
-  const std::unique_lock<std::mutex> lock = entry_lock();
-  check_options(options);
-  const bool unchecked = validate_for_run(b);
+samples evaluator::evaluate_valid(const batch& b, const eval_options& options) {
   samples out;
   samples_sink sink(out, batch_layout(b).total_samples(), options.derivatives);
-  run_validated(b, options, sink, unchecked);
+  evaluate_valid(b, options, sink);
   return out;
 }
 

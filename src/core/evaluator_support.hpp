@@ -10,15 +10,11 @@
 
 namespace vkinterp::detail {
 
-// Validation in two steps, for a back end that reads every point while packing anyway:
-// validate_structure(b) is validate(b) without reading the values of points, tangents and end
-// tangents; check_values(b, bits) then checks those (finite, and small enough not to overflow),
-// given the largest magnitude of each curve's points as float bits (~0u where not known: it reads
-// them). Both raise exactly validate(b)'s error, the first bad curve's, whatever they find.
+// validate(c, index) in its two parts: the structure (and, with `values`, the values too), and
+// the values of points, tangents and end tangents (finite, and small enough not to overflow),
+// given the largest magnitude of the points as float bits (~0u: it reads them).
 void validate_curve(const curve& c, std::uint64_t index, bool values);
 void check_values(const curve& c, std::uint64_t index, std::uint32_t point_bits);
-void validate_structure(const batch& b);
-void check_values(const batch& b, const std::vector<std::uint32_t>& point_bits);
 
 // The largest |x| of `count` floats as bits with the sign cleared: finite floats order like those
 // bits, and NaN and the infinities lie at or above 0x7f800000 (core/chunking.cpp).

@@ -309,7 +309,7 @@ curve read_curve(const json& j, std::size_t index, const std::filesystem::path& 
 
 }  // namespace
 
-batch parse_job(std::string_view json_text, const std::filesystem::path& base_dir) {
+validated_batch parse_job(std::string_view json_text, const std::filesystem::path& base_dir) {
   json doc;
   // nlohmann keeps the last of duplicated keys; a job file with two "points" is a mistake.
   std::vector<std::vector<std::string>> keys;
@@ -351,7 +351,7 @@ batch parse_job(std::string_view json_text, const std::filesystem::path& base_di
   batch b;
   b.curves.reserve(it->size());
   for (std::size_t i = 0; i < it->size(); ++i) b.curves.push_back(read_curve((*it)[i], i, base_dir));
-  return b;
+  return detail::adopt_validated(std::move(b));  // read_curve validated each curve
 }
 
 namespace {
@@ -453,7 +453,7 @@ std::vector<float> parse_points(std::string_view text, std::uint32_t components,
   return points;
 }
 
-batch load_job(const std::filesystem::path& path) {
+validated_batch load_job(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
     throw input_error(fmt::format("cannot read job file '{}': it is not a regular file", path.string()));

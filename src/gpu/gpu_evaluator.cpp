@@ -197,29 +197,13 @@ class vulkan_evaluator final : public gpu_evaluator {
   bool uses_staging() const noexcept override { return staging_; }
   output_binding output() const noexcept override { return public_binding(out_); }
 
-  ticket submit(const batch& b, const eval_options& options) override {
-    std::lock_guard lock(mutex_);
+  ticket submit_valid(const batch& b, const eval_options& options) override {
     const detail::prepared_inputs prepared = checked_prepare(b, options);
     return detail::watch_device(st_, [&] { return ticket(make_job(b, prepared, options)); });
   }
 
  protected:
   std::unique_lock<std::mutex> entry_lock() override { return std::unique_lock(mutex_); }
-
-  // Packing reads every point, so the structure is checked first and the values (finite, not
-  // too large) as the first chunk is packed: validation's own pass over the points, 1 ms for a
-  // million segments on this project's machine, goes. Natural and arc-length curves are prepared
-  // from their points before anything is packed, so batches with them are checked whole first.
-  bool validate_for_run(const batch& b) override {
-    for (const curve& c : b.curves) {
-      if (c.type == curve_type::natural || c.arc_length_samples > 0) {
-        validate(b);
-        return false;
-      }
-    }
-    detail::validate_structure(b);
-    return true;
-  }
 
   void run(const batch& b, const detail::prepared_inputs& prepared, const eval_options& options,
            sample_sink& sink) override {
@@ -386,17 +370,7 @@ class vulkan_evaluator final : public gpu_evaluator {
     // imported or submitted). Then write into the caller's arrays when it offers them and the
     // device can import them; the guard, declared after the imports, waits for the device
     // before they are released.
-    std::vector<run_plan> plans;
-    try {
-      plans = plan_runs(b, options);
-    } catch (const input_error&) {
-      if (prepared.values_unchecked) detail::check_values(b, {});  // a bad value is named first
-      throw;
-    }
-    // Each curve's largest point magnitude, where packing copied all its points, until the
-    // values are checked before the first submission (prepared.values_unchecked).
-    bool unchecked = prepared.values_unchecked;
-    std::vector<std::uint32_t> point_bits(unchecked ? b.curves.size() : 0, ~0u);
+    std::vector<run_plan> plans = plan_runs(b, options);
     std::array<host_column, 3> columns;
     const bool direct =
         import_destination(sink.destination(layout.total_samples()), layout.total_samples(), d, columns);
@@ -429,11 +403,7 @@ class vulkan_evaluator final : public gpu_evaluator {
                                 static_cast<glm::vec4*>(s.buffers[b_points].storage.mapped),
                                 static_cast<glm::vec4*>(s.buffers[b_point_data].storage.mapped),
                                 static_cast<glm::vec4*>(s.buffers[b_params].storage.mapped)},
-                               group_size(r, blocks, c), unchecked ? point_bits.data() + c.first_curve : nullptr);
-        if (unchecked) {
-          detail::check_values(b, point_bits);  // the other curves' points are read now
-          unchecked = false;
-        }
+                               group_size(r, blocks, c));
         flush_inputs(s);
         s.work = c;
         s.derivatives = d;
@@ -446,7 +416,6 @@ class vulkan_evaluator final : public gpu_evaluator {
         ++stats_.chunks;
       }
     }
-    if (unchecked) detail::check_values(b, point_bits);  // no chunk was packed
     // Deliver what is still in flight, oldest first.
     std::array<slot*, 2> order{&slots_[0], &slots_[1]};
     std::sort(order.begin(), order.end(), [](slot* x, slot* y) { return x->sequence < y->sequence; });
@@ -601,8 +570,7 @@ class vulkan_evaluator final : public gpu_evaluator {
     return !r.explicit_samples() && blocks == 1 && c.entries >= min_grouped_chunk ? local_size_ : 0;
   }
 
-  recorded_job prepare_record(const batch& b, const eval_options& options) override {
-    std::lock_guard lock(mutex_);
+  recorded_job prepare_record_valid(const batch& b, const eval_options& options) override {
     const detail::prepared_inputs prepared = checked_prepare(b, options);
     auto s = std::make_unique<recorded_job::state>();
     s->plan = plan_job(b, options);
@@ -1384,6 +1352,28 @@ const char* to_string(output_binding b) noexcept {
       return "storage_buffer_64";
   }
   return "?";
+}
+
+ticket gpu_evaluator::submit(const batch& b, const eval_options& options) {
+  validate(b);
+  const std::unique_lock<std::mutex> lock = entry_lock();
+  return submit_valid(b, options);
+}
+
+ticket gpu_evaluator::submit(const validated_batch& b, const eval_options& options) {
+  const std::unique_lock<std::mutex> lock = entry_lock();
+  return submit_valid(b.get(), options);
+}
+
+recorded_job gpu_evaluator::prepare_record(const batch& b, const eval_options& options) {
+  validate(b);
+  const std::unique_lock<std::mutex> lock = entry_lock();
+  return prepare_record_valid(b, options);
+}
+
+recorded_job gpu_evaluator::prepare_record(const validated_batch& b, const eval_options& options) {
+  const std::unique_lock<std::mutex> lock = entry_lock();
+  return prepare_record_valid(b.get(), options);
 }
 
 std::unique_ptr<gpu_evaluator> make_gpu_evaluator(std::shared_ptr<context> ctx, const gpu_options& options) {

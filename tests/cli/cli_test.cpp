@@ -50,7 +50,7 @@ TEST_F(Cli, EvalWritesTheRowsOfEveryCurveAsCsv) {
   const auto rows = parse_csv(read("out.csv"));
   ASSERT_EQ(rows.size(), 1u + 13 + 3);  // header, 3 * 4 + 1 rows, 1 * 2 + 1 rows
   EXPECT_EQ(rows[0], (std::vector<std::string>{"curve", "segment", "u", "x", "y", "z", "dx", "dy", "dz"}));
-  const auto reference = reference_rows(parse_job(two_curves, ".").curves);
+  const auto reference = reference_rows(parse_job(two_curves, ".")->curves);
   ASSERT_EQ(reference.size(), rows.size() - 1);
   for (std::size_t i = 0; i < reference.size(); ++i) {
     const auto& f = rows[i + 1];

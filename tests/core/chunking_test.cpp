@@ -213,21 +213,16 @@ TEST(Chunking, PointCopiesAndScansMatchTheirDefinitionAtEveryLengthAndPosition) 
           std::uint32_t expected = 0;
           for (const float x : v) expected = std::max(expected, bits(x));
           ASSERT_EQ(detail::max_magnitude_bits(v.data(), v.size()), expected) << count << " values, " << at;
-          std::vector<glm::vec4> copied(count + 1, glm::vec4(7.0f)), checked(count + 1, glm::vec4(7.0f));
+          std::vector<glm::vec4> copied(count + 1, glm::vec4(7.0f));
           detail::copy_points(v.data(), components, count, copied.data());
-          ASSERT_EQ(detail::copy_points_checked(v.data(), components, count, checked.data()), expected)
-              << components << " components, " << count << " points, value " << at;
           for (std::uint64_t i = 0; i < count; ++i) {
             for (std::uint32_t k = 0; k < 4; ++k) {
               const float want = k < components ? v[i * components + k] : 0.0f;
               ASSERT_EQ(std::bit_cast<std::uint32_t>(copied[i][k]), std::bit_cast<std::uint32_t>(want))
                   << components << " components, point " << i << " of " << count << ", component " << k;
-              ASSERT_EQ(std::bit_cast<std::uint32_t>(checked[i][k]), std::bit_cast<std::uint32_t>(want))
-                  << components << " components, point " << i << " of " << count << ", component " << k;
             }
           }
           EXPECT_EQ(copied[count], glm::vec4(7.0f)) << "wrote past the end";
-          EXPECT_EQ(checked[count], glm::vec4(7.0f)) << "wrote past the end";
           if (at == v.size()) break;  // no special placed: once is enough
         }
       }

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
+#include <string>
 
 #include "core/arc_length.hpp"
 #include "support/family_checks.hpp"
@@ -189,6 +191,56 @@ TEST(ArcLength, AStraightLineGetsEqualSteps) {
   c.arc_length_samples = 11;
   const samples s = evaluate(*make_cpu_evaluator(), batch{{c}}, 0);
   for (int k = 0; k <= 10; ++k) EXPECT_NEAR(s.position[k].x, k, 2e-5) << k;
+}
+
+// A validated_batch is made only from a batch validate() accepts, with validate()'s message
+// otherwise; copies share the one batch; every entry point gives for it what it gives for the
+// plain batch, bit for bit (the plain batch's rows are checked against the independent reference
+// elsewhere).
+TEST(ValidatedBatch, IsMadeOnlyFromAValidBatchAndEvaluatesAsThePlainOne) {
+  batch_shape shape = every_family(30);
+  shape.at_fraction = 0.2;
+  batch bad = random_batch(41, shape);
+  bad.curves[5].points[0] = std::numeric_limits<float>::quiet_NaN();
+  std::string expected;
+  try {
+    validate(bad);
+  } catch (const input_error& e) {
+    expected = e.what();
+  }
+  ASSERT_EQ(expected, "curve 5, point 0: coordinate x is NaN");
+  try {
+    validated_batch rejected(bad);
+    ADD_FAILURE() << "a NaN point was accepted";
+  } catch (const input_error& e) {
+    EXPECT_EQ(std::string(e.what()), expected);
+  }
+
+  const batch plain = random_batch(42, shape);
+  const validated_batch checked(plain);
+  const validated_batch copy = checked;
+  EXPECT_EQ(&copy.get(), &checked.get());
+  auto same = [](const std::vector<glm::vec4>& a, const std::vector<glm::vec4>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(glm::vec4)) == 0);
+  };
+  auto cpu = make_cpu_evaluator();
+  eval_options o;
+  o.derivatives = 2;
+  const samples want = cpu->evaluate(plain, o);
+  const samples got = cpu->evaluate(copy, o);
+  EXPECT_TRUE(same(got.position, want.position));
+  EXPECT_TRUE(same(got.derivative, want.derivative));
+  EXPECT_TRUE(same(got.second, want.second));
+  recording_sink sink;
+  cpu->evaluate(checked, o, sink);
+  EXPECT_TRUE(same(sink.out.position, want.position));
+  EXPECT_TRUE(same(sink.out.second, want.second));
+  const std::vector<arc_length> lengths = cpu->arc_lengths(checked), plain_lengths = cpu->arc_lengths(plain);
+  ASSERT_EQ(lengths.size(), plain_lengths.size());
+  for (std::size_t i = 0; i < lengths.size(); ++i) {
+    EXPECT_EQ(lengths[i].length, plain_lengths[i].length) << "curve " << i;
+    EXPECT_EQ(lengths[i].error_bound, plain_lengths[i].error_bound) << "curve " << i;
+  }
 }
 
 }  // namespace

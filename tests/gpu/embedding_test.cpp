@@ -200,6 +200,21 @@ TEST_F(Submit, TwoThreadsSubmitToOneEngine) {
   }
 }
 
+// A validated_batch is taken as it is by submit(), evaluate() and arc_lengths(): the rows and
+// lengths of the plain batch, which the reference checks.
+TEST_F(Submit, AValidatedBatchGivesWhatThePlainBatchGives) {
+  auto engine = make_gpu_evaluator(ctx_);
+  eval_options o;
+  o.derivatives = 1;
+  const batch plain = mixed_batch(41);
+  const validated_batch checked(plain);
+  expect_reference(*engine, plain, o, engine->submit(checked, o).get());
+  expect_same(engine->evaluate(checked, o), engine->evaluate(plain, o), o.derivatives);
+  const std::vector<arc_length> lengths = engine->arc_lengths(checked), plain_lengths = engine->arc_lengths(plain);
+  ASSERT_EQ(lengths.size(), plain_lengths.size());
+  for (std::size_t i = 0; i < lengths.size(); ++i) EXPECT_EQ(lengths[i].length, plain_lengths[i].length) << i;
+}
+
 TEST_F(Submit, BadJobsAreRefusedBeforeAnythingIsSubmitted) {
   auto engine = make_gpu_evaluator(ctx_);
   batch b = mixed_batch(5);
@@ -583,7 +598,8 @@ TEST(Borrowed, RecordsIntoTheApplicationsCommandBufferAndBuffers) {
       o.derivatives = d;
       o.max_chunk_segments = 61;  // several chunks, each with its own descriptor set
       const batch b = mixed_batch(400 + d);
-      recorded_job job = engine->prepare_record(b, o);
+      // Derivatives 1 through the validated_batch overload, which takes the batch as it is.
+      recorded_job job = d == 1 ? engine->prepare_record(validated_batch(b), o) : engine->prepare_record(b, o);
       ASSERT_GT(job.input_bytes(), 0u);
       ASSERT_GT(job.output_bytes(), 0u);
       // The application's buffers: an upload buffer, the input and output regions at offsets

@@ -147,11 +147,11 @@ TEST_F(Engine, InvalidInputIsRejectedBeforeAnyWork) {
   EXPECT_THROW(e->evaluate(batch{}, {}, sink), input_error);
 }
 
-// The GPU engine checks the values of points, tangents and end tangents while it packs them
-// (validate_for_run). Every fault must still fail with validate(b)'s message, the first bad
-// curve's, before anything is delivered or written into the caller's arrays: in one chunk, in
-// chunks of five segments, and next to faults of other kinds in earlier or later curves.
-TEST_F(Engine, ValuesCheckedWhilePackingFailAsValidationDoes) {
+// Every fault in the values of points, tangents and end tangents fails with validate(b)'s
+// message, the first bad curve's, before anything is delivered or written into the caller's
+// arrays: in one chunk, in chunks of five segments, and next to faults of other kinds in earlier
+// or later curves.
+TEST_F(Engine, BadValuesFailAsValidationDoesBeforeAnyRowIsWritten) {
   auto e = gpu();
   constexpr float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   auto first_of = [](const batch& b, curve_type t) {
