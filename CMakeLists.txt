@@ -82,6 +82,7 @@ add_library(vkinterp
   src/core/batch.cpp
   src/core/chunking.cpp
   src/core/evaluator.cpp
+  src/core/replace_file.cpp
   src/core/replan.cpp
   ${vkinterp_twin_sources}
   src/cpu/cpu_evaluator.cpp

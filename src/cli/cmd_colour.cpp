@@ -96,8 +96,8 @@ colour_space space_of(const std::string& name) {
 
 // Writes the PNG (and the raw floats) only when both can be written.
 void write_outputs(const std::string& out, const std::string& raw, const image_result& r, bool validation_failed) {
-  atomic_file png(out);
-  std::unique_ptr<atomic_file> floats = raw.empty() ? nullptr : std::make_unique<atomic_file>(raw);
+  replacement_file png(out);
+  std::unique_ptr<replacement_file> floats = raw.empty() ? nullptr : std::make_unique<replacement_file>(raw);
   write_png(png, r.pixels);
   if (floats) {
     floats->write(npy_header({r.pixels.height, r.pixels.width, 4}));
@@ -251,7 +251,7 @@ int compare_upscales(const common_options& common, const compare_args& args) {
                r.clipped ? std::array<std::uint16_t, 3>{150, 0, 0} : std::array<std::uint16_t, 3>{90, 90, 90});
     composite(out, r.pixels, left, top);
   }
-  atomic_file file(args.out);
+  replacement_file file(args.out);
   write_png(file, out);
   if (report(be)) return exit_validation;
   if (interrupted.load()) throw cancelled_error();
@@ -301,7 +301,7 @@ int run_compare(const common_options& common, const compare_args& args) {
                  {150, 0, 0});
     }
   }
-  atomic_file file(args.out);
+  replacement_file file(args.out);
   write_png(file, out);
   if (report(be)) return exit_validation;
   if (interrupted.load()) throw cancelled_error();

@@ -95,7 +95,7 @@ void write_picture(const std::string& path, const batch& b, const samples& s, st
     plot.markers(std::move(dots), "#222", 2.5);
     plots.push_back(std::move(plot));
   }
-  atomic_file file(path);
+  replacement_file file(path);
   file.write(render_grid(plots, 3,
                          fmt::format("vkinterp demo: GPU samples (x-y) of {} of {} curves; dots are control points",
                                      plots.size(), b.curves.size())));

@@ -11,7 +11,7 @@ int run_eval(const common_options& common, const eval_args& args) {
   const validated_batch b = load_job(args.job);
   const table_format format = format_for(args.out);
   check_writable(b, format);
-  atomic_file file(args.out);  // fails here, before any work, when the output is not writable
+  replacement_file file(args.out);  // fails here, before any work, when the output is not writable
   backend be = open_backend(common);
 
   const std::uint64_t total = batch_layout(b).total_samples();

@@ -42,7 +42,7 @@ int run_plot(const common_options& common, const plot_args& args) {
       if (!c.explicit_samples()) c.samples_per_segment = args.samples;
     }
   }
-  atomic_file file(args.out);
+  replacement_file file(args.out);
   backend be = open_backend(common);
   const samples s = be.eval->evaluate(b);
   const batch_layout layout(b);
@@ -121,7 +121,7 @@ int run_plot_basis(const common_options& common, const basis_args& args) {
     }
   }
   validate(c, 0);
-  atomic_file file(args.out);
+  replacement_file file(args.out);
   backend be = open_backend(common);
   eval_options options;
   options.derivatives = 1;

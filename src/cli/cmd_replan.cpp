@@ -49,8 +49,9 @@ int run_replan(const common_options& common, const replan_args& args) {
     throw input_error(fmt::format("--at {} is beyond curve {}, whose parameter runs over [0, {}]", args.at, args.curve,
                                   old.segment_count()));
   }
-  atomic_file file(args.out);
-  std::unique_ptr<atomic_file> picture = args.plot.empty() ? nullptr : std::make_unique<atomic_file>(args.plot);
+  replacement_file file(args.out);
+  std::unique_ptr<replacement_file> picture =
+      args.plot.empty() ? nullptr : std::make_unique<replacement_file>(args.plot);
   backend be = open_backend(common);
   const curve next = replan(*be.eval, old, request);
   file.write(job_to_json(batch{{next}}));

@@ -2,11 +2,6 @@
 
 #include "cli/cli.hpp"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstdlib>
 #include <cstring>
 #include <iterator>
 
@@ -18,85 +13,6 @@
 namespace vkinterp::cli {
 
 namespace fs = std::filesystem;
-
-atomic_file::atomic_file(fs::path target) : name_(target), target_(std::move(target)) {
-  std::error_code ec;
-  if (fs::is_directory(target_, ec)) {
-    throw input_error(fmt::format("cannot write output '{}': it is a directory", name_.string()));
-  }
-  if (fs::symlink_status(target_, ec).type() == fs::file_type::symlink) {
-    target_ = fs::weakly_canonical(target_, ec);
-    if (ec) throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), ec.message()));
-  }
-  struct stat existing {};
-  if (::stat(target_.c_str(), &existing) == 0) {
-    // Renaming onto a device (a link to /dev/null) or a pipe would replace it, not write to it.
-    if (!S_ISREG(existing.st_mode)) {
-      throw input_error(fmt::format("cannot write output '{}': it is not a regular file", name_.string()));
-    }
-    if (::access(target_.c_str(), W_OK) != 0) {
-      throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), std::strerror(errno)));
-    }
-    mode_ = existing.st_mode & 07777;
-  }
-  const fs::path dir = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
-  // A short name of its own, so that a target name near the file-system's limit still works.
-  std::string pattern = (dir / ".vkinterp-XXXXXX.tmp").string();
-  const int fd = ::mkstemps(pattern.data(), 4);
-  if (fd < 0) {
-    throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), std::strerror(errno)));
-  }
-  temp_ = pattern;
-  file_ = ::fdopen(fd, "wb");
-  if (!file_) {
-    ::close(fd);
-    fs::remove(temp_, ec);
-    throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), std::strerror(errno)));
-  }
-  std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
-}
-
-atomic_file::~atomic_file() {
-  if (file_) std::fclose(file_);
-  if (!committed_) {
-    std::error_code ec;
-    fs::remove(temp_, ec);
-  }
-}
-
-void atomic_file::write(const void* data, std::size_t bytes) {
-  if (bytes && std::fwrite(data, 1, bytes, file_) != bytes) {
-    throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), std::strerror(errno)));
-  }
-}
-
-void atomic_file::finish() {
-  if (!file_) return;
-  const bool ok = std::fflush(file_) == 0 && ::fsync(::fileno(file_)) == 0;
-  const int err = errno;
-  const bool closed = std::fclose(file_) == 0;
-  file_ = nullptr;
-  if (!ok || !closed) {
-    throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), std::strerror(err)));
-  }
-}
-
-void atomic_file::commit() {
-  finish();
-  // mkstemp creates 0600; give the file the permissions of the one it replaces, or those a plain
-  // create would.
-  mode_t mode = mode_;
-  if (!mode) {
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    mode = 0666 & ~mask;
-  }
-  ::chmod(temp_.c_str(), mode);
-  std::error_code ec;
-  fs::rename(temp_, target_, ec);
-  if (ec) throw input_error(fmt::format("cannot write output '{}': {}", name_.string(), ec.message()));
-  committed_ = true;
-}
 
 table_format format_for(const fs::path& out) {
   const std::string ext = out.extension().string();
@@ -180,7 +96,7 @@ class row_cursor {
 
 class csv_writer final : public sample_sink {
  public:
-  csv_writer(const batch& b, int derivatives, atomic_file& file) : cursor_(b), file_(file) {
+  csv_writer(const batch& b, int derivatives, replacement_file& file) : cursor_(b), file_(file) {
     for (const curve& c : b.curves) width_ = std::max(width_, c.components);
     std::string header = "curve,segment,u";
     for (const char* prefix : {"", "d", "dd"}) {
@@ -217,14 +133,14 @@ class csv_writer final : public sample_sink {
   }
 
   row_cursor cursor_;
-  atomic_file& file_;
+  replacement_file& file_;
   std::uint32_t width_ = 1;
   std::string buffer_;
 };
 
 class npy_writer final : public sample_sink {
  public:
-  npy_writer(const batch& b, int derivatives, atomic_file& file)
+  npy_writer(const batch& b, int derivatives, replacement_file& file)
       : cursor_(b), components_(b.curves[0].components), file_(file) {
     file_.write(npy_header(batch_layout(b).total_samples(), 3 + components_ * (1 + derivatives)));
   }
@@ -252,14 +168,14 @@ class npy_writer final : public sample_sink {
 
   row_cursor cursor_;
   std::uint32_t components_;
-  atomic_file& file_;
+  replacement_file& file_;
   std::vector<float> buffer_;
 };
 
 }  // namespace
 
 std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format format, int derivatives,
-                                               atomic_file& file) {
+                                               replacement_file& file) {
   if (format == table_format::csv) return std::make_unique<csv_writer>(b, derivatives, file);
   return std::make_unique<npy_writer>(b, derivatives, file);
 }

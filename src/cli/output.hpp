@@ -1,7 +1,5 @@
 #pragma once
-// Output files that appear complete or not at all, and the row writers of `vkinterp eval`.
-
-#include <sys/types.h>
+// Output files, and the row writers of `vkinterp eval`.
 
 #include <chrono>
 #include <cstdint>
@@ -10,40 +8,14 @@
 #include <memory>
 #include <string>
 
+#include "core/replace_file.hpp"
 #include "vkinterp/batch.hpp"
 #include "vkinterp/samples.hpp"
 
 namespace vkinterp::cli {
 
-// Writes to a temporary file beside `target`, renamed onto it by commit(). Destroyed without
-// commit (an error, an interruption), it removes the temporary: no half-written output is left.
-class atomic_file {
- public:
-  // Throws input_error naming the path when the file cannot be created there, or when an existing
-  // file there is not writable (a read-only output is left as it is). A symbolic link is followed:
-  // the file it names is replaced and the link stays.
-  explicit atomic_file(std::filesystem::path target);
-  ~atomic_file();
-  atomic_file(const atomic_file&) = delete;
-  atomic_file& operator=(const atomic_file&) = delete;
-
-  void write(const void* data, std::size_t bytes);
-  void write(const std::string& text) { write(text.data(), text.size()); }
-  // Flushes and closes the temporary; throws input_error on a write error (disk full...).
-  // Files that must appear together are all finished before any is committed.
-  void finish();
-  // Finishes and renames onto the target.
-  void commit();
-  const std::filesystem::path& target() const noexcept { return name_; }
-
- private:
-  std::filesystem::path name_;    // as the user gave it, for messages
-  std::filesystem::path target_;  // the file renamed onto: name_, or what a link there names
-  std::filesystem::path temp_;
-  mode_t mode_ = 0;  // an existing target's permissions, which the new file keeps (0: none)
-  std::FILE* file_ = nullptr;
-  bool committed_ = false;
-};
+// Outputs appear complete or not at all (core/replace_file.hpp).
+using detail::replacement_file;
 
 enum class table_format { csv, npy };
 
@@ -56,7 +28,8 @@ void check_writable(const batch& b, table_format format);
 
 // Streams evaluation rows into `file` as CSV or .npy: columns curve, segment, u, the
 // components, then with derivatives their d/du and d2/du2 (docs/JOB_FORMAT.md).
-std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format format, int derivatives, atomic_file& file);
+std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format format, int derivatives,
+                                               replacement_file& file);
 
 // Reports the fraction of rows done on stderr, at most a few times a second, when enabled.
 class progress_sink final : public sample_sink {

@@ -45,8 +45,8 @@ struct png_reader {
 
 // The writer's state, shared with the callbacks through libpng's error and io pointers.
 struct png_writer {
-  atomic_file* file = nullptr;
-  std::exception_ptr failure;  // what atomic_file::write threw, rethrown by write_png
+  replacement_file* file = nullptr;
+  std::exception_ptr failure;  // what replacement_file::write threw, rethrown by write_png
   char message[256] = {};
 };
 
@@ -85,7 +85,7 @@ void write_bytes(png_structp png, png_bytep data, std::size_t size) {
   if (failed) png_error(png, "the output file failed");
 }
 
-void flush_bytes(png_structp) {}  // atomic_file::commit flushes
+void flush_bytes(png_structp) {}  // replacement_file::commit flushes
 
 class png_read_guard {
  public:
@@ -295,7 +295,7 @@ raster read_png(std::FILE* file, const std::string& name) {
   return image;
 }
 
-void write_png(atomic_file& file, const raster& image, int compression_level) {
+void write_png(replacement_file& file, const raster& image, int compression_level) {
   const std::string name = file.target().string();
   if (const std::string problem = raster_problem(image); !problem.empty()) {
     throw input_error(fmt::format("cannot write PNG '{}': {}", name, problem));

@@ -35,7 +35,7 @@ raster read_png(std::FILE* file, const std::string& name);
 // Writes `image` as an 8- or 16-bit RGBA PNG into `file` (the caller commits it). Throws
 // input_error when the raster is malformed (bits, size, a value above 255 at 8 bits), the
 // compression level is outside 0..9, or libpng or the file fails.
-void write_png(atomic_file& file, const raster& image, int compression_level = 6);
+void write_png(replacement_file& file, const raster& image, int compression_level = 6);
 
 // Draws anti-aliased text in DejaVu Sans (FreeType) into rasters. Each byte of the text is one
 // character: ASCII, with bytes above 0x7f read as Latin-1. Move-only.

@@ -1,6 +1,5 @@
 // The Vulkan back end: chunks of a batch stream through two slots of host-visible buffers,
 // so that packing the next chunk and reading back the previous one overlap the kernel.
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -9,7 +8,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <iterator>
 #include <map>
@@ -21,6 +19,7 @@
 
 #include "core/chunking.hpp"
 #include "core/evaluator_support.hpp"
+#include "core/replace_file.hpp"
 #include "gpu/context_state.hpp"
 #include "gpu/handles.hpp"
 #include "gpu/jobs.hpp"
@@ -1085,23 +1084,11 @@ class vulkan_evaluator final : public gpu_evaluator {
         warn_noexcept("pipeline cache '{}' not written: {}", cache_path_, why);
         return;
       }
-      const std::string temp = fmt::format("{}.tmp{}-{:x}", target, ::getpid(), reinterpret_cast<std::uintptr_t>(this));
-      {
-        std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-        out.write(file.data(), static_cast<std::streamsize>(file.size()));
-        out.close();
-        if (!out) {
-          std::remove(temp.c_str());
-          warn_noexcept("pipeline cache '{}' not written: cannot write '{}'", cache_path_, temp);
-          return;
-        }
-      }
-      std::error_code ec;
-      std::filesystem::rename(temp, target, ec);
-      if (ec) {
-        std::remove(temp.c_str());
-        warn_noexcept("pipeline cache '{}' not written: {}", cache_path_, ec.message());
-      }
+      detail::replacement_file out(target, "pipeline cache");
+      out.write(file.data(), file.size());
+      out.commit();
+    } catch (const detail::replace_error& e) {
+      warn_noexcept("pipeline cache '{}' not written: {}", cache_path_, e.reason());
     } catch (const std::exception& e) {
       warn_noexcept("pipeline cache '{}' not written: {}", cache_path_, e.what());
     } catch (...) {

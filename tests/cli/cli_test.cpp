@@ -2,6 +2,7 @@
 // failure.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -167,6 +168,11 @@ TEST_F(Cli, ReplacingAnOutputKeepsItsPermissionsAndLinks) {
   EXPECT_NE(read("out.csv").find("curve,"), std::string::npos) << read("out.csv");
   EXPECT_EQ(fs::status(dir_ / "out.csv").permissions() & fs::perms::all,
             fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  // A new output gets what a plain create gives: 0666 less the umask.
+  const mode_t mask = ::umask(0);  // the test's one thread reads the umask
+  ::umask(mask);
+  ASSERT_EQ(run("--device cpu eval --job job.json --out new.csv").status, 0);
+  EXPECT_EQ(static_cast<mode_t>(fs::status(dir_ / "new.csv").permissions() & fs::perms::all), 0666 & ~mask);
 
   fs::create_directories(dir_ / "results");
   write("results/rows.csv", "old");

@@ -159,7 +159,7 @@ class Raster : public ::testing::Test {
     return s.str();
   }
   fs::path save(const std::string& name, const raster& image, int level = 6) {
-    cli::atomic_file file(dir_ / name);
+    cli::replacement_file file(dir_ / name);
     cli::write_png(file, image, level);
     file.commit();
     return dir_ / name;
@@ -416,7 +416,7 @@ TEST_F(Raster, RefusesMalformedRastersAndLeavesNothing) {
     const raster& image = c.first;
     const std::string& expected = c.second;
     const std::string message = input_error_of([&] {
-      cli::atomic_file file(dir_ / "out.png");
+      cli::replacement_file file(dir_ / "out.png");
       cli::write_png(file, image);
       file.commit();
     });
@@ -425,7 +425,7 @@ TEST_F(Raster, RefusesMalformedRastersAndLeavesNothing) {
     EXPECT_TRUE(files().empty());
   }
   const std::string message = input_error_of([&] {
-    cli::atomic_file file(dir_ / "out.png");
+    cli::replacement_file file(dir_ / "out.png");
     cli::write_png(file, pattern(2, 2, 8), 10);
   });
   EXPECT_NE(message.find("compression level 10 is outside 0..9"), std::string::npos) << message;

@@ -3,6 +3,8 @@
 // keeps the output path measured on the device, so that later processes do not measure again.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <unistd.h>
 
 #include <atomic>
@@ -267,6 +269,34 @@ TEST_F(PipelineCache, WhatIsNotACacheIsNeverReplaced) {
   EXPECT_TRUE(fs::is_symlink(dir_ / "link.bin"));
   EXPECT_GT(initial_data_bytes, 0u) << "the linked cache's data did not reach the driver";
   EXPECT_FALSE(detail::unwrap_pipeline_cache(file_at(dir_ / "empty.bin"), this_device(), why).empty()) << why;
+}
+
+// The cache is written as the command line's outputs are (core/replace_file.hpp): whole, through
+// a temporary that does not stay behind, a new file with the permissions a plain create gives,
+// and a file it replaces keeping its own.
+TEST_F(PipelineCache, IsReplacedWholeAndKeepsItsPermissions) {
+  std::vector<std::string> warnings;
+  gpu_options o = with_cache(warnings);
+  o.pipeline_cache = (dir_ / "pipelines.bin").string();
+  const batch b = random_batch(12);
+  const samples want = uncached(b);
+  evaluate_with(o, b, want);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  const mode_t mask = ::umask(0);  // the test's one thread reads the umask
+  ::umask(mask);
+  const auto mode_of = [](const fs::path& p) {
+    return static_cast<mode_t>(fs::status(p).permissions() & fs::perms::all);
+  };
+  EXPECT_EQ(mode_of(dir_ / "pipelines.bin"), 0666 & ~mask);
+  fs::permissions(dir_ / "pipelines.bin", fs::perms::owner_read | fs::perms::owner_write);
+  evaluate_with(o, b, want);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_EQ(mode_of(dir_ / "pipelines.bin"), 0600u);
+  std::string why;
+  EXPECT_FALSE(detail::unwrap_pipeline_cache(file_at(dir_ / "pipelines.bin"), this_device(), why).empty()) << why;
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename(), "pipelines.bin") << "left behind: " << entry.path();
+  }
 }
 
 TEST_F(PipelineCache, AnUnwritableFileIsAWarningNotAnError) {
