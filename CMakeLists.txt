@@ -91,6 +91,13 @@ add_library(vkinterp
   src/gpu/devices.cpp
   src/gpu/shaders.cpp
   src/gpu/gpu_evaluator.cpp
+  src/gpu/curve_dispatch.cpp
+  src/gpu/streaming.cpp
+  src/gpu/direct_output.cpp
+  src/gpu/natural_solve.cpp
+  src/gpu/submitted_jobs.cpp
+  src/gpu/record_mode.cpp
+  src/gpu/output_path.cpp
   src/gpu/jobs.cpp
   src/gpu/pipeline_cache.cpp
   src/gpu/gpu_image_engine.cpp

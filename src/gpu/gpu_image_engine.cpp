@@ -458,27 +458,12 @@ class vulkan_image_engine final : public gpu_image_engine {
   }
 
   void create_layouts() {
-    std::array<VkDescriptorSetLayoutBinding, binding_count> bindings{};
-    for (std::uint32_t i = 0; i < binding_count; ++i) {
-      bindings[i] = {i, descriptor_type(i), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
-    }
-    VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    set_info.bindingCount = binding_count;
-    set_info.pBindings = bindings.data();
-    VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
-    check(vk_.vkCreateDescriptorSetLayout(device_, &set_info, nullptr, &set_layout), "vkCreateDescriptorSetLayout");
-    set_layout_ = {vk_, device_, set_layout};
-    VkPushConstantRange push{
-        VK_SHADER_STAGE_COMPUTE_BIT, 0,
-        static_cast<std::uint32_t>(std::max(sizeof(gradient_constants), sizeof(upscale_constants)))};
-    VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    layout_info.setLayoutCount = 1;
-    layout_info.pSetLayouts = &set_layout;
-    layout_info.pushConstantRangeCount = 1;
-    layout_info.pPushConstantRanges = &push;
-    VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
-    check(vk_.vkCreatePipelineLayout(device_, &layout_info, nullptr, &pipeline_layout), "vkCreatePipelineLayout");
-    pipeline_layout_ = {vk_, device_, pipeline_layout};
+    std::array<VkDescriptorType, binding_count> types{};
+    for (std::uint32_t i = 0; i < binding_count; ++i) types[i] = descriptor_type(i);
+    set_layout_ = detail::make_set_layout(st_, types);
+    pipeline_layout_ = detail::make_pipeline_layout(
+        st_, set_layout_.get(),
+        static_cast<std::uint32_t>(std::max(sizeof(gradient_constants), sizeof(upscale_constants))));
 
     const auto sizes = pool_sizes(1);
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -491,15 +476,12 @@ class vulkan_image_engine final : public gpu_image_engine {
     VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     alloc.descriptorPool = pool;
     alloc.descriptorSetCount = 1;
+    const VkDescriptorSetLayout set_layout = set_layout_.get();
     alloc.pSetLayouts = &set_layout;
     check(vk_.vkAllocateDescriptorSets(device_, &alloc, &set_), "vkAllocateDescriptorSets");
 
-    VkCommandPoolCreateInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    cmd_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    cmd_info.queueFamilyIndex = st_.queue_family;
-    VkCommandPool cmd_pool = VK_NULL_HANDLE;
-    check(vk_.vkCreateCommandPool(device_, &cmd_info, nullptr, &cmd_pool), "vkCreateCommandPool");
-    command_pool_ = {vk_, device_, cmd_pool};
+    command_pool_ = detail::make_command_pool(st_, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
+    const VkCommandPool cmd_pool = command_pool_.get();
     VkCommandBufferAllocateInfo cb{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
     cb.commandPool = cmd_pool;
     cb.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;

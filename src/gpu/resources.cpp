@@ -130,6 +130,41 @@ unique_shader_module make_shader_module(const context_state& st, std::span<const
   return {st.vk, st.device, module};
 }
 
+unique_command_pool make_command_pool(const context_state& st, VkCommandPoolCreateFlags flags) {
+  VkCommandPoolCreateInfo info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  info.flags = flags;
+  info.queueFamilyIndex = st.queue_family;
+  VkCommandPool pool = VK_NULL_HANDLE;
+  check(st.vk.vkCreateCommandPool(st.device, &info, nullptr, &pool), "vkCreateCommandPool");
+  return {st.vk, st.device, pool};
+}
+
+unique_descriptor_set_layout make_set_layout(const context_state& st, std::span<const VkDescriptorType> types) {
+  std::vector<VkDescriptorSetLayoutBinding> bindings(types.size());
+  for (std::uint32_t i = 0; i < bindings.size(); ++i) {
+    bindings[i] = {i, types[i], 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+  }
+  VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  info.bindingCount = static_cast<std::uint32_t>(bindings.size());
+  info.pBindings = bindings.data();
+  VkDescriptorSetLayout layout = VK_NULL_HANDLE;
+  check(st.vk.vkCreateDescriptorSetLayout(st.device, &info, nullptr, &layout), "vkCreateDescriptorSetLayout");
+  return {st.vk, st.device, layout};
+}
+
+unique_pipeline_layout make_pipeline_layout(const context_state& st, VkDescriptorSetLayout set_layout,
+                                            std::uint32_t push_bytes) {
+  const VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes};
+  VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  info.setLayoutCount = 1;
+  info.pSetLayouts = &set_layout;
+  info.pushConstantRangeCount = 1;
+  info.pPushConstantRanges = &push;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  check(st.vk.vkCreatePipelineLayout(st.device, &info, nullptr, &layout), "vkCreatePipelineLayout");
+  return {st.vk, st.device, layout};
+}
+
 unique_pipeline make_compute_pipeline(const context_state& st, VkShaderModule module, VkPipelineLayout layout,
                                       std::span<const std::uint32_t> constants, VkPipelineCache cache) {
   std::vector<VkSpecializationMapEntry> entries(constants.size());

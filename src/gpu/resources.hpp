@@ -49,6 +49,17 @@ void check_region(const char* caller, const buffer_region& r, const char* what, 
 // A shader module of `code` (SPIR-V words).
 unique_shader_module make_shader_module(const context_state& st, std::span<const std::uint32_t> code);
 
+// A command pool on the context's queue family.
+unique_command_pool make_command_pool(const context_state& st, VkCommandPoolCreateFlags flags);
+
+// A descriptor set layout whose binding i is one descriptor of types[i], for the compute stage.
+unique_descriptor_set_layout make_set_layout(const context_state& st, std::span<const VkDescriptorType> types);
+
+// A pipeline layout of one descriptor set of `set_layout` and `push_bytes` of push constants for
+// the compute stage.
+unique_pipeline_layout make_pipeline_layout(const context_state& st, VkDescriptorSetLayout set_layout,
+                                            std::uint32_t push_bytes);
+
 // A compute pipeline of `module`'s main() with specialization constant i set to constants[i],
 // through `cache` (VK_NULL_HANDLE for none). Throws vulkan_error naming vkCreateComputePipelines.
 unique_pipeline make_compute_pipeline(const context_state& st, VkShaderModule module, VkPipelineLayout layout,

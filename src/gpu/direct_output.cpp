@@ -1,0 +1,129 @@
+// Results written in place: the caller's result arrays imported as device memory
+// (VK_EXT_external_memory_host) and bound as the slots' outputs.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+
+#include <fmt/format.h>
+
+#include "gpu/vulkan_evaluator.hpp"
+#include "vkinterp/error.hpp"
+
+namespace vkinterp::gpu {
+
+bool vulkan_evaluator::import_destination(const sample_destination& dest, std::uint64_t rows, int derivatives,
+                                          std::array<host_column, 3>& out) {
+  glm::vec4* arrays[3] = {dest.position, dest.derivative, dest.second};
+  if (!st_.host_import || !dest.position || rows == 0) return false;
+  const bool views = out_ == detail::output_binding::texel_buffer;
+  if (views && 16 % st_.info.limits.min_texel_buffer_offset_alignment != 0) return false;
+  for (int k = 0; k <= derivatives; ++k) {
+    if (!arrays[k]) return false;
+  }
+  const VkDeviceSize align = st_.import_alignment;
+  for (int k = 0; k <= derivatives; ++k) {
+    const auto address = reinterpret_cast<std::uintptr_t>(arrays[k]);
+    const std::uintptr_t page = address / align * align;
+    const VkDeviceSize offset = address - page;
+    if (offset % (views ? st_.info.limits.min_texel_buffer_offset_alignment : 16) != 0) return false;
+    const VkDeviceSize size = (offset + rows * sizeof(glm::vec4) + align - 1) / align * align;
+    VkMemoryHostPointerPropertiesEXT props{VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT};
+    if (vk_.vkGetMemoryHostPointerPropertiesEXT(device_, VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT,
+                                                reinterpret_cast<void*>(page), &props) != VK_SUCCESS) {
+      return false;
+    }
+    VkExternalMemoryBufferCreateInfo external{VK_STRUCTURE_TYPE_EXTERNAL_MEMORY_BUFFER_CREATE_INFO};
+    external.handleTypes = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
+    VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    info.pNext = &external;
+    info.size = size;
+    info.usage = output_usage();
+    VkBuffer buffer = VK_NULL_HANDLE;
+    check(vk_.vkCreateBuffer(device_, &info, nullptr, &buffer), "vkCreateBuffer");
+    out[k].buffer = {vk_, device_, buffer};
+    VkMemoryRequirements req{};
+    vk_.vkGetBufferMemoryRequirements(device_, buffer, &req);
+    const std::uint32_t types = props.memoryTypeBits & req.memoryTypeBits;
+    // Only a coherent type: imported memory is not mapped through Vulkan, so it could not be
+    // invalidated (VkMappedMemoryRange needs mapped memory). Without one, rows are copied.
+    int type = -1;
+    for (std::uint32_t i = 0; i < st_.memory.memoryTypeCount && type < 0; ++i) {
+      if ((types & (1u << i)) && (st_.memory.memoryTypes[i].propertyFlags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)) {
+        type = static_cast<int>(i);
+      }
+    }
+    if (type < 0 || req.size > size) {
+      for (auto& c : out) c = {};
+      return false;
+    }
+    VkImportMemoryHostPointerInfoEXT import{VK_STRUCTURE_TYPE_IMPORT_MEMORY_HOST_POINTER_INFO_EXT};
+    import.handleType = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
+    import.pHostPointer = reinterpret_cast<void*>(page);
+    VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    alloc.pNext = &import;
+    alloc.allocationSize = size;
+    alloc.memoryTypeIndex = static_cast<std::uint32_t>(type);
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    if (vk_.vkAllocateMemory(device_, &alloc, nullptr, &memory) != VK_SUCCESS) {
+      for (auto& c : out) c = {};
+      return false;
+    }
+    out[k].memory = {vk_, device_, memory};
+    check(vk_.vkBindBufferMemory(device_, buffer, memory, 0), "vkBindBufferMemory");
+    out[k].offset = offset;
+    out[k].rows = arrays[k];
+  }
+  return true;
+}
+
+void vulkan_evaluator::bind_outputs(slot& s, const std::array<host_column, 3>* columns, const detail::chunk& c,
+                                    int derivatives) {
+  if (!columns && !s.outputs_borrowed) return;
+  std::array<binding_descriptor, 3> descriptors{};
+  s.row_base = {};
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    s.borrowed[k].reset();
+    s.direct[k] = nullptr;
+    const std::uint32_t b = b_position + k;
+    if (columns && static_cast<int>(k) <= derivatives) {
+      const host_column& col = (*columns)[k];
+      const VkDeviceSize offset = col.offset + c.first_row * sizeof(glm::vec4);
+      if (uses_view(b)) {
+        s.borrowed[k] = detail::make_view(st_, col.buffer.get(), VK_FORMAT_R32G32B32A32_SFLOAT, offset,
+                                          c.samples * sizeof(glm::vec4));
+        descriptors[k].view = s.borrowed[k].get();
+      } else {
+        // A storage buffer's offset is rounded down to the device's alignment; the kernels
+        // skip the rows before the chunk's first (the offsets within the pages are multiples
+        // of 16).
+        const VkDeviceSize align = job_alignment();
+        const VkDeviceSize start = offset / align * align;
+        s.row_base[k] = static_cast<std::uint32_t>((offset - start) / sizeof(glm::vec4));
+        descriptors[k].range = {col.buffer.get(), start, offset - start + c.samples * sizeof(glm::vec4)};
+      }
+      s.direct[k] = col.rows + c.first_row;
+    } else {
+      descriptors[k] = own_descriptor(s, b);
+    }
+  }
+  std::array<VkWriteDescriptorSet, 3> writes{};
+  for (std::uint32_t k = 0; k < 3; ++k) writes[k] = descriptor_write(s.set, b_position + k, descriptors[k]);
+  vk_.vkUpdateDescriptorSets(device_, 3, writes.data(), 0, nullptr);
+  s.outputs_borrowed = columns != nullptr;
+}
+
+void vulkan_evaluator::release_borrowed() noexcept {
+  abandon_pending();
+  for (slot& s : slots_) {
+    if (!s.outputs_borrowed) continue;
+    try {
+      bind_outputs(s, nullptr, {}, 0);
+    } catch (...) {
+      s.descriptors_stale = true;  // the views go below; the next use rewrites the bindings
+    }
+    for (auto& v : s.borrowed) v.reset();
+    s.outputs_borrowed = false;
+  }
+}
+
+}  // namespace vkinterp::gpu

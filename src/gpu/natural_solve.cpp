@@ -1,0 +1,103 @@
+// Natural splines: one invocation per curve solves its tridiagonal system
+// (shaders/natural.comp), curves going through slot 0 in groups that fit its buffers.
+#include <algorithm>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/evaluator_support.hpp"
+#include "gpu/vulkan_evaluator.hpp"
+#include "vkinterp/error.hpp"
+
+namespace vkinterp::gpu {
+
+std::vector<std::vector<float>> vulkan_evaluator::solve_natural(const batch& b, const std::vector<std::size_t>& curves,
+                                                                const eval_options& options) {
+  return detail::watch_device(st_, [&] { return solve_natural_groups(b, curves, options); });
+}
+
+std::vector<std::vector<float>> vulkan_evaluator::solve_natural_groups(const batch& b,
+                                                                       const std::vector<std::size_t>& curves,
+                                                                       const eval_options& options) {
+  abandon_pending();
+  if (stats_.device_seconds < 0 && st_.info.limits.timestamps) stats_.device_seconds = 0.0;
+  const std::uint64_t budget = (options.memory_budget ? options.memory_budget : default_budget()) / slots_.size();
+  // Per point: the point, its tangent and the scratch; per curve 2 table texels and 2 tangents.
+  const std::uint64_t max_points =
+      std::max<std::uint64_t>(std::min<std::uint64_t>(budget / (3 * sizeof(glm::vec4)), max_elements_), 2);
+  std::vector<std::vector<float>> out(curves.size());
+  slot& s = slots_[0];
+  std::size_t next = 0;
+  while (next < curves.size()) {
+    detail::throw_if_cancelled(options);
+    std::size_t end = next;
+    std::uint64_t points = 0;
+    while (end < curves.size() && points + b.curves[curves[end]].point_count() <= max_points) {
+      points += b.curves[curves[end]].point_count();
+      ++end;
+    }
+    if (end == next) {
+      throw input_error(
+          fmt::format("curve {}: its {} points exceed what one natural-spline solve can hold "
+                      "({} points); raise the memory budget",
+                      curves[next], b.curves[curves[next]].point_count(), max_points));
+    }
+    slot_sizes sizes;
+    sizes.elements[b_curves] = 2 * (end - next);
+    sizes.elements[b_params] = 2 * (end - next);
+    sizes.elements[b_points] = points;
+    sizes.elements[b_position] = points;
+    sizes.elements[b_first] = points;
+    ensure_capacity(s, sizes);
+    auto* table = static_cast<glm::uvec4*>(s.buffers[b_curves].storage.mapped);
+    auto* pts = static_cast<glm::vec4*>(s.buffers[b_points].storage.mapped);
+    auto* params = static_cast<glm::vec4*>(s.buffers[b_params].storage.mapped);
+    std::uint32_t at = 0;
+    for (std::size_t k = next; k < end; ++k) {
+      const curve& c = b.curves[curves[k]];
+      const auto n = static_cast<std::uint32_t>(c.point_count());
+      const bool clamped = effective_end(c.type, c.end) == end_condition::tangents;
+      const auto lc = static_cast<std::uint32_t>(k - next);
+      table[2 * lc] = glm::uvec4(0, at, 0, 2 * lc);
+      table[2 * lc + 1] = glm::uvec4(0, 0, n,
+                                     (clamped ? detail::flag_start_tangent | detail::flag_end_tangent : 0u) |
+                                         (c.closed ? detail::wire::curve_flag_closed : 0u));
+      detail::copy_points(c.points.data(), c.components, n, pts + at);
+      if (clamped) {
+        params[2 * lc] = load(c.end_tangents, c.components, 0);
+        params[2 * lc + 1] = load(c.end_tangents, c.components, 1);
+      }
+      at += n;
+    }
+    flush_inputs(s);
+    const detail::wire::chunk_constants section{0, static_cast<std::uint32_t>(end - next), {0, 0, 0}};
+    record_and_submit(s, [&](VkCommandBuffer cmd) {
+      vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
+                            get_pipeline(detail::shader_id::natural, 1, 0, detail::wire::mode_per_segment));
+      vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(section), &section);
+      vk_.vkCmdDispatch(cmd, (section.table_count + local_size_ - 1) / local_size_, 1, 1);
+    });
+    wait(s);
+    read_timestamps(s);
+    invalidate_outputs(s, 0);
+    const auto* tangents = static_cast<const glm::vec4*>(s.buffers[b_position].storage.mapped);
+    at = 0;
+    for (std::size_t k = next; k < end; ++k) {
+      const curve& c = b.curves[curves[k]];
+      std::vector<float>& t = out[k];
+      t.resize(c.points.size());
+      detail::copy_components(tangents + at, c.components, c.point_count(), t.data());
+      at += static_cast<std::uint32_t>(c.point_count());
+    }
+    next = end;
+  }
+  return out;
+}
+
+glm::vec4 vulkan_evaluator::load(const std::vector<float>& values, std::uint32_t components, std::uint64_t i) {
+  glm::vec4 v(0.0f);
+  for (std::uint32_t k = 0; k < components; ++k) v[k] = values[i * components + k];
+  return v;
+}
+
+}  // namespace vkinterp::gpu
