@@ -2,7 +2,9 @@
 // Per-component monotone cubic (Steffen 1990, "A simple method for monotonic interpolation in
 // one dimension", unit spacing): at each point, with the chords s- and s+ on either side,
 //   y' = (sign(s-) + sign(s+)) min(|s-|, |s+|, |s- + s+| / 4)
-// so no component leaves the range of its two neighbouring points. CPU twin:
+// so no component leaves the range of its two neighbouring points. The positions are clamped to
+// that range, which the rounding of the basis would leave by an ULP (a plateau would wobble),
+// except on a segment with a given end tangent, which may rightly leave it. CPU twin:
 // src/cpu/monotone.cpp.
 #extension GL_GOOGLE_include_directive : require
 #include "common/chunk.glsl"
@@ -33,5 +35,7 @@ void main() {
   vec4 m0 = steffen_slope(c0, c1);
   vec4 m1 = steffen_slope(c1, c2);
   apply_end_tangents(s, m0, m1);
-  emit_hermite(s, p0, p1, m0, m1);
+  const bool given = END_TANGENTS && (s.flags & (entry_start_tangent | entry_end_tangent)) != 0u;
+  const vec4 unbounded = vec4(uintBitsToFloat(0x7f800000u));
+  emit_hermite_within(s, p0, p1, m0, m1, given ? -unbounded : min(p0, p1), given ? unbounded : max(p0, p1));
 }

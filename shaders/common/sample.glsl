@@ -91,6 +91,27 @@ void emit_hermite(segment_ref s, vec4 p0, vec4 p1, vec4 m0, vec4 m1) {
   if (s.last && s.block == BLOCKS - 1u) store_sample(s.row + S, hermite_weights(1.0), p0, p1, m0, m1);
 }
 
+// emit_hermite with each position clamped to [lo, hi] per component (monotone: the range of the
+// segment's two points, which the rounding of the basis may leave by an ULP).
+void store_sample_within(uint row, weights wt, vec4 p0, vec4 p1, vec4 m0, vec4 m1, vec4 lo, vec4 hi) {
+  STORE_ROW(out_position, 0, row, clamp(combine(wt.w, p0, p1, m0, m1), lo, hi));
+  if (DERIVATIVES >= 1u) STORE_ROW(out_first, 1, row, combine(wt.dw, p0, p1, m0, m1));
+  if (DERIVATIVES >= 2u) STORE_ROW(out_second, 2, row, combine(wt.ddw, p0, p1, m0, m1));
+}
+
+void emit_hermite_within(segment_ref s, vec4 p0, vec4 p1, vec4 m0, vec4 m1, vec4 lo, vec4 hi) {
+  if (MODE == VKI_MODE_EXPLICIT) {
+    store_sample_within(s.row, hermite_weights(s.u), p0, p1, m0, m1, lo, hi);
+    return;
+  }
+  uint k0 = s.block * B;
+  for (uint i = 0u; i < B; ++i) {
+    uint k = k0 + i;
+    if (k < S) store_sample_within(s.row + k, hermite_weights(sample_u(k)), p0, p1, m0, m1, lo, hi);
+  }
+  if (s.last && s.block == BLOCKS - 1u) store_sample_within(s.row + S, hermite_weights(1.0), p0, p1, m0, m1, lo, hi);
+}
+
 // The same for a segment in matrix form: the basis rows m3 (u^3) .. m0 (1), times `scale`,
 // weight v0..v3.
 void emit_matrix(segment_ref s, vec4 m3, vec4 m2, vec4 m1, vec4 m0, float scale, vec4 v0, vec4 v1, vec4 v2, vec4 v3) {

@@ -111,8 +111,8 @@ std::vector<sample_parameter> equal_arc_parameters(const curve& c, const arc_tab
   std::vector<sample_parameter> out(count);
   for (std::uint32_t k = 0; k < count; ++k) {
     if (k % 4096 == 0 && cancel && cancel->load(std::memory_order_relaxed)) throw cancelled_error();
-    if (k + 1 == count) {
-      out[k] = {static_cast<std::uint32_t>(segments - 1), 1.0f};
+    if (k == 0 || k + 1 == count) {  // the ends exactly
+      out[k] = k == 0 ? sample_parameter{0, 0.0f} : sample_parameter{static_cast<std::uint32_t>(segments - 1), 1.0f};
       continue;
     }
     const double target = table.length * k / (count - 1);
@@ -127,6 +127,7 @@ std::vector<sample_parameter> equal_arc_parameters(const curve& c, const arc_tab
     double lo = 0, hi = 1, u = seg > 0 ? std::clamp(want / seg, 0.0, 1.0) : 0.0;
     for (int iter = 0; iter < 100 && hi - lo > 1e-15; ++iter) {
       const double f = integrate(d, table.components, 0, u, tolerance).value - want;
+      if (f == 0) break;  // u is the solution (a bisection step would leave it)
       if (f > 0) {
         hi = u;
       } else {

@@ -1,4 +1,7 @@
-// CPU twin of shaders/monotone.comp: Steffen's monotone cubic, per component.
+// CPU twin of shaders/monotone.comp: Steffen's monotone cubic, per component, its positions
+// clamped to the range of the segment's two points unless an end tangent is given.
+#include <limits>
+
 #include <glm/common.hpp>
 #include <glm/vector_relational.hpp>
 
@@ -28,7 +31,10 @@ void monotone(const chunk_view& in, const chunk_output& out) {
     glm::vec4 m0 = steffen_slope(c0, c1);
     glm::vec4 m1 = steffen_slope(c1, c2);
     apply_end_tangents(in, s, m0, m1);
-    emit_hermite(in, out, s, p0, p1, m0, m1);
+    const bool given = (s.flags & (entry_start_tangent | entry_end_tangent)) != 0u;
+    const glm::vec4 unbounded(std::numeric_limits<float>::infinity());
+    emit_hermite_within(in, out, s, p0, p1, m0, m1, given ? -unbounded : glm::min(p0, p1),
+                        given ? unbounded : glm::max(p0, p1));
   }
 }
 

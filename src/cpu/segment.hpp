@@ -6,6 +6,7 @@
 #include <bit>
 #include <cstdint>
 
+#include <glm/common.hpp>
 #include <glm/ext/vector_uint4.hpp>
 #include <glm/vec4.hpp>
 
@@ -145,6 +146,28 @@ VKINTERP_HOT void emit_hermite(const chunk_view& in, const chunk_output& out, co
   for (std::uint32_t k = 0; k < S; ++k)
     store_sample(in, out, s.row + k, hermite_weights(sample_u(in, k), d), p0, p1, m0, m1);
   if (s.last) store_sample(in, out, s.row + S, hermite_weights(1.0f, d), p0, p1, m0, m1);
+}
+
+// emit_hermite with each position clamped to [lo, hi] per component (shaders/common/sample.glsl).
+VKINTERP_HOT void store_sample_within(const chunk_view& in, const chunk_output& out, std::uint32_t row,
+                                      const weights& wt, glm::vec4 p0, glm::vec4 p1, glm::vec4 m0, glm::vec4 m1,
+                                      glm::vec4 lo, glm::vec4 hi) {
+  out.position[row] = glm::clamp(combine(wt.w, p0, p1, m0, m1), lo, hi);
+  if (in.derivatives >= 1) out.first[row] = combine(wt.dw, p0, p1, m0, m1);
+  if (in.derivatives >= 2) out.second[row] = combine(wt.ddw, p0, p1, m0, m1);
+}
+
+VKINTERP_HOT void emit_hermite_within(const chunk_view& in, const chunk_output& out, const segment_ref& s, glm::vec4 p0,
+                                      glm::vec4 p1, glm::vec4 m0, glm::vec4 m1, glm::vec4 lo, glm::vec4 hi) {
+  const int d = in.derivatives;
+  if (in.explicit_mode()) {
+    store_sample_within(in, out, s.row, hermite_weights(s.u, d), p0, p1, m0, m1, lo, hi);
+    return;
+  }
+  const std::uint32_t S = in.samples_per_segment;
+  for (std::uint32_t k = 0; k < S; ++k)
+    store_sample_within(in, out, s.row + k, hermite_weights(sample_u(in, k), d), p0, p1, m0, m1, lo, hi);
+  if (s.last) store_sample_within(in, out, s.row + S, hermite_weights(1.0f, d), p0, p1, m0, m1, lo, hi);
 }
 
 VKINTERP_HOT void emit_matrix(const chunk_view& in, const chunk_output& out, const segment_ref& s, glm::vec4 m3,

@@ -222,31 +222,34 @@ TEST(KochanekBartels, ContinuityBreaksTheTangentByTheFormula) {
   EXPECT_GT(std::fabs(expected), 1e-2);
 }
 
+// Not by an ULP: every sample, S per segment or explicit, lies in the closed range of its
+// segment's two points.
 TEST(Monotone, NeverLeavesTheRangeOfTheNeighbouringPoints) {
   for (std::uint32_t seed = 1; seed <= 10; ++seed) {
     batch_shape shape = every_family(20);
     shape.types = {curve_type::monotone};
     shape.end_tangent_fraction = 0;
-    shape.at_fraction = 0;
+    shape.at_fraction = 0.3;
     const batch b = random_batch(seed, shape);
-    const samples s = evaluate(*make_cpu_evaluator(), b, 0);
-    std::uint64_t row = 0;
-    for (const curve& c : b.curves) {
-      const std::uint32_t S = c.samples_per_segment;
-      for (std::uint64_t j = 0; j < c.segment_count(); ++j) {
-        for (std::uint32_t k = 0; k < c.components; ++k) {
-          const float a = c.points[j * c.components + k], z = c.points[((j + 1) % c.point_count()) * c.components + k];
-          const float lo = std::min(a, z), hi = std::max(a, z);
-          for (std::uint32_t q = 0; q <= S; ++q) {
-            const float v = s.position[row + j * S + q][k];
-            ASSERT_GE(v, lo - spacing(lo)) << "seed " << seed << " segment " << j;
-            ASSERT_LE(v, hi + spacing(hi)) << "seed " << seed << " segment " << j;
-          }
-        }
-      }
-      row += c.sample_count();
-    }
+    expect_within_segment_ranges(b, evaluate(*make_cpu_evaluator(), b, 0), "seed " + std::to_string(seed));
   }
+}
+
+// A hold in an animation: a segment between two equal points gives that value exactly, at every
+// sample, and the curve around it never decreases.
+TEST(Monotone, APlateauIsExactAndTheCurveAroundItNeverDecreases) {
+  curve c;
+  c.type = curve_type::monotone;
+  c.components = 1;
+  c.points = {13002.2724609375f, 13102.2724609375f, 13102.2724609375f, 13202.2724609375f};
+  c.samples_per_segment = 7;
+  const samples s = evaluate(*make_cpu_evaluator(), batch{{c}}, 1);
+  ASSERT_EQ(s.position.size(), 22u);
+  for (std::size_t q = 7; q <= 14; ++q) {
+    EXPECT_EQ(s.position[q].x, 13102.2724609375f) << "sample " << q;
+    EXPECT_EQ(s.derivative[q].x, 0.0f) << "sample " << q;
+  }
+  for (std::size_t q = 1; q < s.position.size(); ++q) EXPECT_GE(s.position[q].x, s.position[q - 1].x) << q;
 }
 
 TEST(Monotone, CatmullRomOvershootsWhereMonotoneDoesNot) {

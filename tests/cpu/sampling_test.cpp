@@ -182,6 +182,23 @@ TEST(ArcLength, PlacingTheSamplesStopsWhenCancelled) {
   EXPECT_TRUE(sink.parameters.empty());
 }
 
+// The first row of an arc-length curve is its start, (segment 0, u = 0) exactly, and the last
+// its end, (last segment, u = 1); an interior target that falls on a segment's start stays there.
+TEST(ArcLength, TheFirstAndLastRowsAreTheCurvesEnds) {
+  curve c;
+  c.components = 2;
+  c.points = {0, 0, 1, 0, 2, 0, 3, 0, 4, 0};  // equal chords on a line: row k of 9 at s = k / 2
+  c.arc_length_samples = 9;
+  recording_sink sink;
+  make_cpu_evaluator()->evaluate(batch{{c}}, {}, sink);
+  ASSERT_EQ(sink.parameters.size(), 9u);
+  EXPECT_EQ(sink.parameters.front().segment, 0u);
+  EXPECT_EQ(sink.parameters.front().u, 0.0f);
+  EXPECT_EQ(sink.parameters.back().segment, 3u);
+  EXPECT_EQ(sink.parameters.back().u, 1.0f);
+  for (std::uint32_t k = 0; k < 9; ++k) EXPECT_NEAR(sink.out.position[k].x, 0.5 * k, 1e-6) << k;
+}
+
 TEST(ArcLength, AStraightLineGetsEqualSteps) {
   // Unequal control-point spacing on a line: uniform Catmull-Rom speeds up and slows down, the
   // arc-length samples do not.

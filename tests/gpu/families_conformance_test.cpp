@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <string>
 #include <tuple>
 
 #include "gpu/context_state.hpp"
@@ -166,6 +167,34 @@ TEST_F(MixedGpu, GroupRecordsGiveTheBitsOfOneEntryPerSegment) {
       ASSERT_EQ(grouped0.position.size(), grouped.position.size());
       EXPECT_EQ(std::memcmp(grouped0.position.data(), single.position.data(), grouped0.position.size() * 16), 0);
     }
+  }
+}
+
+// The monotone bound holds on the device with no tolerance, whatever its rounding: in entries,
+// in group records (curves long enough for them), for explicit samples, and on a plateau, which
+// gives its value exactly.
+TEST_F(MixedGpu, MonotoneCurvesNeverLeaveTheirSegmentsRange) {
+  auto e = gpu();
+  batch_shape shape = every_family(80);
+  shape.types = {curve_type::monotone};
+  shape.end_tangent_fraction = 0;
+  shape.at_fraction = 0.3;
+  shape.min_points = 2;
+  shape.max_points = 800;  // about 32,000 segments: chunks large enough for group records
+  batch b = random_batch(731, shape);
+  curve hold;
+  hold.type = curve_type::monotone;
+  hold.components = 1;
+  hold.points = {13002.2724609375f, 13102.2724609375f, 13102.2724609375f, 13202.2724609375f};
+  hold.samples_per_segment = 7;
+  b.curves.push_back(hold);
+  for (const int d : {0, 1}) {
+    eval_options o;
+    o.derivatives = d;
+    const samples s = e->evaluate(b, o);
+    expect_within_segment_ranges(b, s, "derivatives " + std::to_string(d));
+    const std::uint64_t first = s.position.size() - hold.sample_count();
+    for (std::uint64_t q = 7; q <= 14; ++q) EXPECT_EQ(s.position[first + q].x, 13102.2724609375f) << q;
   }
 }
 

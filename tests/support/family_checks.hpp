@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 #include "support/check.hpp"
 #include "support/random_batch.hpp"
 #include "vkinterp/evaluator.hpp"
@@ -26,6 +30,32 @@ inline void expect_matches_reference(evaluator& e, curve_type type, std::uint32_
   EXPECT_LE(d.position_ulps, position_budget) << to_string(type) << " seed " << seed;
   EXPECT_LE(d.derivative_ulps, derivative_budget) << to_string(type) << " seed " << seed;
   EXPECT_LE(d.second_ulps, second_budget) << to_string(type) << " seed " << seed;
+}
+
+// Every sample of every curve of `b` (S per segment or explicit) lies in the closed range of its
+// segment's two points, compared as floats with no tolerance: the monotone family's bound.
+inline void expect_within_segment_ranges(const batch& b, const samples& s, const std::string& what) {
+  std::uint64_t row = 0;
+  for (std::size_t i = 0; i < b.curves.size(); ++i) {
+    const curve& c = b.curves[i];
+    const std::uint64_t segments = c.segment_count();
+    for (std::uint64_t q = 0; q < c.sample_count(); ++q) {
+      // The segment of sample q: q / S, the last sample closing the last segment; or
+      // min(floor(at), segments - 1) (docs/JOB_FORMAT.md).
+      const std::uint64_t j =
+          c.explicit_samples()
+              ? std::min<std::uint64_t>(static_cast<std::uint64_t>(std::floor(std::max(c.at[q], 0.0))), segments - 1)
+              : std::min<std::uint64_t>(q / c.samples_per_segment, segments - 1);
+      for (std::uint32_t k = 0; k < c.components; ++k) {
+        const float a = c.points[j * c.components + k], z = c.points[((j + 1) % c.point_count()) * c.components + k];
+        const float v = s.position[row + q][k];
+        ASSERT_TRUE(v >= std::min(a, z) && v <= std::max(a, z))
+            << what << ": curve " << i << " segment " << j << " sample " << q << " component " << k << ": " << v
+            << " outside [" << std::min(a, z) << ", " << std::max(a, z) << "]";
+      }
+    }
+    row += c.sample_count();
+  }
 }
 
 // A curve sampled at the joints from both sides: at s = j - h and s = j, j = 1..segments-1 (and
