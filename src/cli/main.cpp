@@ -30,8 +30,11 @@ void install_signal_handlers() {
   struct sigaction action {};
   action.sa_handler = &on_signal;
   sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  // Every signal whose default action ends the process and that a user or the system sends to
+  // stop a job: a closed terminal (HUP), a reader gone (PIPE), a timer (ALRM), USR1/USR2. The
+  // job stops between chunks, its temporaries removed, as for Ctrl-C.
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGALRM, SIGUSR1, SIGUSR2})
+    sigaction(signal, &action, nullptr);
   // Past a file-size limit (ulimit -f) a write then fails with EFBIG, which the output writers
   // report and clean up after, instead of the signal ending the process with a half-written
   // temporary left behind.

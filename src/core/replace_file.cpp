@@ -17,11 +17,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Creates a new file ".vkinterp-XXXXXX.tmp" in `dir` (a short name of its own, so that a target
-// name near the file system's limit still works) with mode 0666 less the umask, as a plain
-// create: mkstemp's 0600 would need the umask, and reading it means setting it, which races with
-// the host's other threads. Returns the descriptor, or -1 with errno.
-int create_temporary(const fs::path& dir, std::string& path) {
+// Creates a new file ".{name}.vkinterp-XXXXXX.tmp" beside `target`, so that one left behind
+// (the process killed by SIGKILL) says what it was for; the name is cut to fit the file system's
+// 255 bytes. Its mode is 0666 less the umask, as a plain create gives: mkstemp's 0600 would need
+// the umask, and reading it means setting it, which races with the host's other threads.
+// Returns the descriptor, or -1 with errno.
+int create_temporary(const fs::path& target, std::string& path) {
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  constexpr std::size_t name_max = 255, suffix = sizeof(".vkinterp-XXXXXX.tmp") - 1;
+  const std::string base = "." + target.filename().string().substr(0, name_max - suffix - 1);
   static std::atomic<std::uint64_t> calls{0};
   std::seed_seq seed{std::random_device{}(), static_cast<unsigned>(::getpid()),
                      static_cast<unsigned>(calls.fetch_add(1))};
@@ -29,7 +33,7 @@ int create_temporary(const fs::path& dir, std::string& path) {
   static constexpr char letters[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
   std::uniform_int_distribution<int> pick(0, sizeof(letters) - 2);
   for (int attempt = 0; attempt < 100; ++attempt) {
-    std::string name = ".vkinterp-";
+    std::string name = base + ".vkinterp-";
     for (int k = 0; k < 6; ++k) name += letters[pick(rng)];
     path = (dir / (name + ".tmp")).string();
     const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
@@ -62,9 +66,8 @@ replacement_file::replacement_file(fs::path target, std::string what)
     if (::access(target_.c_str(), W_OK) != 0) fail(std::strerror(errno));
     mode_ = existing.st_mode & 07777;
   }
-  const fs::path dir = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   std::string temp;
-  const int fd = create_temporary(dir, temp);
+  const int fd = create_temporary(target_, temp);
   if (fd < 0) fail(std::strerror(errno));
   temp_ = temp;
   file_ = ::fdopen(fd, "wb");

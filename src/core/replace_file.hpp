@@ -23,8 +23,9 @@ class replace_error : public input_error {
   std::string reason_;
 };
 
-// Writes to a temporary file beside `target`, renamed onto it by commit(). Destroyed without
-// commit (an error, an interruption), it removes the temporary: no half-written file is left.
+// Writes to a temporary file beside `target` (".{name}.vkinterp-XXXXXX.tmp"), renamed onto it by
+// commit(). Destroyed without commit (an error, an interruption), it removes the temporary: no
+// half-written file is left, unless the process is killed outright (SIGKILL).
 // A symbolic link is followed: the file it names is replaced and the link stays. The new file
 // keeps the permissions of the one it replaces, or gets those a plain create would.
 class replacement_file {

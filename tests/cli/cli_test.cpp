@@ -244,11 +244,19 @@ TEST_F(Cli, AJobKilledWhileItWritesLeavesTheOldOutputAndNoTemporary) {
   std::string points = "[0, 0]";
   for (int i = 1; i <= 640; ++i) points += ", [" + std::to_string(i) + ", " + std::to_string(i % 3) + "]";
   write("job.json", R"({"curves": [{"samples_per_segment": 65536, "points": [)" + points + "]}]}");
-  for (int signal : {SIGINT, SIGTERM}) {
+  for (int signal : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGALRM, SIGUSR1, SIGUSR2}) {
     write("out.csv", "precious");
+    std::string temporary;
     const int status = run_and_signal(
-        "eval --job job.json --out out.csv", signal, [&] { return writing(); }, 20);
+        "eval --job job.json --out out.csv", signal,
+        [&] {
+          temporary = this->temporary();
+          return !temporary.empty();
+        },
+        20);
     EXPECT_EQ(status, 130) << "signal " << signal;
+    // Named after its target, so that one left by SIGKILL says what it was.
+    EXPECT_TRUE(temporary.starts_with(".out.csv.vkinterp-")) << temporary;
     EXPECT_EQ(read("out.csv"), "precious") << "signal " << signal;
     expect_only({"job.json", "out.csv"});
   }
@@ -256,9 +264,11 @@ TEST_F(Cli, AJobKilledWhileItWritesLeavesTheOldOutputAndNoTemporary) {
 
 TEST_F(Cli, AnOutputNameNearTheFileSystemLimitWorks) {
   write("job.json", R"({"curves": [{"points": [[0, 0], [1, 1]]}]})");
-  const std::string name = std::string(250, 'o') + ".csv";
-  EXPECT_EQ(run("eval --job job.json -q --out " + name).status, 0);
-  EXPECT_FALSE(read(name).empty());
+  for (const std::size_t length : {234u, 235u, 251u}) {  // the temporary's name is cut from 235 on
+    const std::string name = std::string(length, 'o') + ".csv";
+    EXPECT_EQ(run("eval --job job.json -q --out " + name).status, 0) << length;
+    EXPECT_FALSE(read(name).empty()) << length;
+  }
 }
 
 TEST_F(Cli, DevicesListsTheDefaultDevice) {

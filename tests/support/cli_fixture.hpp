@@ -80,12 +80,14 @@ class Cli : public ::testing::Test {
     if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
-  // Whether a temporary output file (.vkinterp-*.tmp) exists: the tool is writing.
-  bool writing() const {
+  // Whether a temporary output file (.{name}.vkinterp-XXXXXX.tmp) exists: the tool is writing.
+  bool writing() const { return !temporary().empty(); }
+  std::string temporary() const {
     for (const auto& e : fs::directory_iterator(dir_)) {
-      if (e.path().filename().string().starts_with(".vkinterp-")) return true;
+      const std::string name = e.path().filename().string();
+      if (name.find(".vkinterp-") != std::string::npos && name.ends_with(".tmp")) return name;
     }
-    return false;
+    return {};
   }
 
   // Nothing but the inputs the test wrote: no output, no temporary.
