@@ -49,8 +49,10 @@ struct arc_length {
   double error_bound = 0;  // |length - the true arc length| is below this
 };
 
-// Threads: one evaluate() or arc_lengths() at a time per evaluator; different evaluators (CPU or
-// GPU, on one context or several) may run on different threads at once. last_stats() describes
+// Threads: one evaluate() or arc_lengths() at a time per evaluator (a second call while one runs,
+// from another thread or from a sink, throws input_error and leaves the first running);
+// different evaluators (CPU or GPU, on one context or several) may run on different threads at
+// once. last_stats() describes
 // the last call, for the thread that made it. gpu_evaluator adds submit() (gpu_evaluator.hpp).
 class evaluator {
  public:
@@ -97,6 +99,8 @@ class evaluator {
   eval_stats stats_;
 
  private:
+  // Set while evaluate() or arc_lengths() runs.
+  std::atomic<bool> busy_{false};
   void evaluate_valid(const batch& b, const eval_options& options, sample_sink& sink);
   samples evaluate_valid(const batch& b, const eval_options& options);
   std::vector<arc_length> arc_lengths_valid(const batch& b);

@@ -19,6 +19,26 @@ void check_options(const eval_options& options) {
   }
 }
 
+// Marks an evaluator busy for one call, refusing a second call while one runs: the evaluators are
+// for one thread at a time, and their statistics (and the CPU back end's buffers) would race.
+class one_call {
+ public:
+  one_call(std::atomic<bool>& busy, const char* call) : busy_(busy) {
+    if (busy_.exchange(true, std::memory_order_acquire)) {
+      throw input_error(
+          fmt::format("{}: the evaluator is already running a call (on another thread, or from a "
+                      "sink); use one evaluator per thread (docs/EMBEDDING.md, \"Threads\")",
+                      call));
+    }
+  }
+  ~one_call() { busy_.store(false, std::memory_order_release); }
+  one_call(const one_call&) = delete;
+  one_call& operator=(const one_call&) = delete;
+
+ private:
+  std::atomic<bool>& busy_;
+};
+
 // Keeps only the derivatives, in row order.
 class derivative_sink final : public sample_sink {
  public:
@@ -116,6 +136,7 @@ std::vector<arc_length> evaluator::arc_lengths(const validated_batch& b) {
 }
 
 std::vector<arc_length> evaluator::arc_lengths_valid(const batch& b) {
+  const one_call once(busy_, "arc_lengths");  // before the lock: a second call fails, not waits
   const std::unique_lock<std::mutex> lock = entry_lock();
   std::vector<std::size_t> all(b.curves.size()), natural;
   for (std::size_t i = 0; i < b.curves.size(); ++i) {
@@ -160,6 +181,7 @@ samples evaluator::evaluate(const validated_batch& b, const eval_options& option
 }
 
 void evaluator::evaluate_valid(const batch& b, const eval_options& options, sample_sink& sink) {
+  const one_call once(busy_, "evaluate");  // before the lock: a second call fails, not waits
   const std::unique_lock<std::mutex> lock = entry_lock();
   const auto start = std::chrono::steady_clock::now();
   stats_ = {};

@@ -314,15 +314,34 @@ validated_batch parse_job(std::string_view json_text, const std::filesystem::pat
   // nlohmann keeps the last of duplicated keys; a job file with two "points" is a mistake.
   std::vector<std::vector<std::string>> keys;
   std::string duplicated;
+  // A \u0000 escape puts a NUL inside a string, which a path or a message would be cut at
+  // ("real.npy\u0000../x" read as "real.npy"): the first one is refused, echoed as \x00.
+  std::string with_nul;
+  const auto escaped = [](const std::string& text) {
+    std::string out;
+    for (const char c : text) out += c == '\0' ? std::string("\\x00") : std::string(1, c);
+    return out;
+  };
   const json::parser_callback_t check_keys = [&](int, json::parse_event_t event, json& parsed) {
     if (event == json::parse_event_t::object_start) keys.emplace_back();
     if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
     if (event == json::parse_event_t::key && !keys.empty()) {
       const std::string& key = parsed.get_ref<const std::string&>();
+      if (key.find('\0') != std::string::npos && with_nul.empty()) {
+        with_nul = fmt::format("a field name holds a NUL character (\\u0000): \"{}\"", escaped(key));
+      }
       if (std::find(keys.back().begin(), keys.back().end(), key) != keys.back().end() && duplicated.empty()) {
         duplicated = key;
       }
       keys.back().push_back(key);
+    }
+    if (event == json::parse_event_t::value && parsed.is_string() && with_nul.empty()) {
+      const std::string& text = parsed.get_ref<const std::string&>();
+      if (text.find('\0') != std::string::npos) {
+        const std::string field = keys.empty() || keys.back().empty() ? std::string() : keys.back().back();
+        with_nul = fmt::format("{}a string holds a NUL character (\\u0000): \"{}\"",
+                               field.empty() ? "" : fmt::format("field \"{}\": ", escaped(field)), escaped(text));
+      }
     }
     return true;
   };
@@ -339,6 +358,7 @@ validated_batch parse_job(std::string_view json_text, const std::filesystem::pat
     if (const auto at = what.find("] "); at != std::string::npos) what = what.substr(at + 2);
     throw input_error(fmt::format("malformed JSON: {}", what));
   }
+  if (!with_nul.empty()) throw input_error(with_nul);
   if (!duplicated.empty()) throw input_error(fmt::format("field \"{}\" appears twice in one object", duplicated));
   if (!doc.is_object()) throw input_error(fmt::format("the job must be a JSON object, got {}", kind(doc)));
   for (const auto& [key, value] : doc.items()) {

@@ -127,6 +127,11 @@ INSTANTIATE_TEST_SUITE_P(
                 "malformed JSON: parse error at line 1, column 41: syntax error while parsing object key - "
                 "unexpected '}'; expected string literal"},
         bad_job{"[1, 2]", "the job must be a JSON object, got an array"},
+        // A \u0000 escape would cut the string: a path would name another file.
+        bad_job{R"({"curves": [{"points_npy": "real.npy\u0000../x", "components": 2}]})",
+                R"(field "points_npy": a string holds a NUL character (\u0000): "real.npy\x00../x")"},
+        bad_job{R"({"curves": [{"ty\u0000pe": "linear", "points": [[0], [1]]}]})",
+                R"(a field name holds a NUL character (\u0000): "ty\x00pe")"},
         bad_job{R"({"curve": []})", "unknown top-level field \"curve\""}, bad_job{R"({})", "\"curves\" is missing"},
         bad_job{R"({"curves": []})", "\"curves\" is empty"},
         bad_job{R"({"curves": {"points": []}})", "\"curves\" must be an array, got an object"},

@@ -199,6 +199,12 @@ TEST(ArcLength, TheFirstAndLastRowsAreTheCurvesEnds) {
   for (std::uint32_t k = 0; k < 9; ++k) EXPECT_NEAR(sink.out.position[k].x, 0.5 * k, 1e-6) << k;
 }
 
+// A second call while one runs (here from another thread, while the first waits in its sink) is
+// refused with input_error; the first finishes, and the evaluator is usable afterwards.
+TEST(Threads, ASecondCallWhileOneRunsIsRefused) {
+  expect_one_call_at_a_time(*make_cpu_evaluator());
+}
+
 TEST(ArcLength, AStraightLineGetsEqualSteps) {
   // Unequal control-point spacing on a line: uniform Catmull-Rom speeds up and slows down, the
   // arc-length samples do not.

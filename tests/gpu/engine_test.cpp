@@ -16,6 +16,7 @@
 #include <string>
 
 #include "gpu/context_state.hpp"
+#include "support/family_checks.hpp"
 #include "support/gpu_fixture.hpp"
 #include "support/random_batch.hpp"
 #include "support/recording_sink.hpp"
@@ -242,6 +243,12 @@ TEST_F(Engine, BadValuesFailAsValidationDoesBeforeAnyRowIsWritten) {
           << f.what << ": the caller's rows were written";
     }
   }
+}
+
+// As on the CPU reference: a second evaluate() or arc_lengths() while one runs is refused at
+// once (it does not wait for the engine's lock, which the first holds).
+TEST_F(Engine, ASecondCallWhileOneRunsIsRefused) {
+  expect_one_call_at_a_time(*gpu());
 }
 
 TEST_F(Engine, CancellationStopsBetweenChunksAndLeavesTheEvaluatorUsable) {

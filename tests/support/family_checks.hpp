@@ -6,10 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <string>
+#include <thread>
 
 #include "support/check.hpp"
 #include "support/random_batch.hpp"
+#include "vkinterp/error.hpp"
 #include "vkinterp/evaluator.hpp"
 
 namespace vkinterp::test {
@@ -56,6 +59,47 @@ inline void expect_within_segment_ranges(const batch& b, const samples& s, const
     }
     row += c.sample_count();
   }
+}
+
+// Starts an evaluation on another thread that waits in its sink, then calls evaluate() and
+// arc_lengths() on this one: both must throw input_error naming the rule, the first call must
+// finish with every row, and the evaluator must work afterwards.
+inline void expect_one_call_at_a_time(evaluator& e) {
+  const batch b = random_batch(77, every_family(10));
+  struct waiting_sink final : sample_sink {
+    std::promise<void> entered;
+    std::shared_future<void> release;
+    std::uint64_t rows = 0;
+    void consume(std::uint64_t, std::uint64_t count, const sample_columns&) override {
+      if (rows == 0) {
+        entered.set_value();
+        release.wait();
+      }
+      rows += count;
+    }
+  } sink;
+  std::promise<void> release;
+  sink.release = release.get_future().share();
+  std::future<void> entered = sink.entered.get_future();
+  std::thread first([&] { e.evaluate(b, {}, sink); });
+  entered.wait();
+  for (const bool lengths : {false, true}) {
+    try {
+      if (lengths) {
+        e.arc_lengths(b);
+      } else {
+        e.evaluate(b);
+      }
+      ADD_FAILURE() << "a second call while one runs was accepted";
+    } catch (const input_error& err) {
+      EXPECT_NE(std::string(err.what()).find("the evaluator is already running a call"), std::string::npos)
+          << err.what();
+    }
+  }
+  release.set_value();
+  first.join();
+  EXPECT_EQ(sink.rows, batch_layout(b).total_samples());
+  EXPECT_EQ(e.evaluate(b).position.size(), batch_layout(b).total_samples());
 }
 
 // A curve sampled at the joints from both sides: at s = j - h and s = j, j = 1..segments-1 (and
