@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli.hpp"
+#include "core/echo.hpp"
 #include "core/numbers.hpp"
 #include "vkinterp/curve.hpp"
 #include "vkinterp/devices.hpp"
@@ -379,7 +380,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "vkinterp: interrupted; no output written\n");
     return exit_interrupted;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "vkinterp: error: {}\n", one_line(e.what()));
+    fmt::print(stderr, "vkinterp: error: {}\n", one_line(vkinterp::detail::echo(e.what(), 4096)));
     return exit_error;
   }
   return exit_usage;

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/echo.hpp"
 #include "core/numbers.hpp"
 #include "cpu/ieee_math.hpp"
 #include "vkinterp/error.hpp"
@@ -70,11 +71,11 @@ float parse_float(std::string_view text, std::size_t stop, const char* what) {
     case detail::number_text::rounds_to_zero:  // its nearest float
       return v;
     case detail::number_text::beyond_float:
-      fail(stop, fmt::format("{} '{}' is beyond float32's range", what, text));
+      fail(stop, fmt::format("{} '{}' is beyond float32's range", what, detail::echo(text)));
     case detail::number_text::malformed:
       break;
   }
-  fail(stop, fmt::format("{} '{}' is not a finite number", what, text));
+  fail(stop, fmt::format("{} '{}' is not a finite number", what, detail::echo(text)));
 }
 
 std::string_view trim(std::string_view s) {
@@ -90,14 +91,15 @@ glm::vec4 parse_colour(std::string_view text, std::size_t stop) {
     // #rgb and #rgba are the CSS shorthands: each digit doubled (#f80 is #ff8800).
     const std::size_t digits = hex.size() == 3 || hex.size() == 4 ? 1 : 2;
     if (hex.size() != 3 && hex.size() != 4 && hex.size() != 6 && hex.size() != 8) {
-      fail(stop, fmt::format("colour '{}' is not #rrggbb, #rrggbbaa, #rgb or #rgba", text));
+      fail(stop, fmt::format("colour '{}' is not #rrggbb, #rrggbbaa, #rgb or #rgba", detail::echo(text)));
     }
     glm::vec4 c(0, 0, 0, 1);
     for (std::size_t i = 0; i < hex.size() / digits; ++i) {
       unsigned v = 0;
       const char* first = hex.data() + digits * i;
       const auto [end, ec] = std::from_chars(first, first + digits, v, 16);
-      if (ec != std::errc() || end != first + digits) fail(stop, fmt::format("colour '{}' has a bad hex digit", text));
+      if (ec != std::errc() || end != first + digits)
+        fail(stop, fmt::format("colour '{}' has a bad hex digit", detail::echo(text)));
       if (digits == 1) v *= 17;
       c[static_cast<int>(i)] = static_cast<float>(v) / 255.0f;
     }
@@ -109,16 +111,16 @@ glm::vec4 parse_colour(std::string_view text, std::size_t stop) {
     int n = 0;
     while (true) {
       const std::size_t comma = inner.find(',');
-      if (n == 4) fail(stop, fmt::format("colour '{}' has more than 4 channels", text));
+      if (n == 4) fail(stop, fmt::format("colour '{}' has more than 4 channels", detail::echo(text)));
       c[n++] = parse_float(trim(inner.substr(0, comma)), stop, "channel");
       if (comma == std::string_view::npos) break;
       inner.remove_prefix(comma + 1);
     }
-    if (n < 3) fail(stop, fmt::format("colour '{}' needs 3 or 4 channels", text));
+    if (n < 3) fail(stop, fmt::format("colour '{}' needs 3 or 4 channels", detail::echo(text)));
     if (c.a < 0.0f || c.a > 1.0f) fail(stop, fmt::format("alpha {} is outside [0, 1]", c.a));
     return c;
   }
-  fail(stop, fmt::format("colour '{}' is not #rrggbb, #rrggbbaa, #rgb, #rgba or (r,g,b[,a])", text));
+  fail(stop, fmt::format("colour '{}' is not #rrggbb, #rrggbbaa, #rgb, #rgba or (r,g,b[,a])", detail::echo(text)));
 }
 
 }  // namespace
@@ -149,7 +151,7 @@ std::vector<colour_stop> parse_stops(std::string_view spec) {
     const std::string_view item = trim(spec.substr(at, end - at));
     const std::size_t i = stops.size();
     const std::size_t colon = item.find(':');
-    if (colon == std::string_view::npos) fail(i, fmt::format("'{}' is not position:colour", item));
+    if (colon == std::string_view::npos) fail(i, fmt::format("'{}' is not position:colour", detail::echo(item)));
     colour_stop s;
     s.position = parse_float(trim(item.substr(0, colon)), i, "position");
     s.colour = parse_colour(item.substr(colon + 1), i);

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/echo.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/npy.hpp"
 
@@ -183,15 +184,15 @@ curve read_curve(const json& j, std::size_t index, const std::filesystem::path& 
   if (auto it = j.find("type"); it != j.end()) {
     if (!it->is_string()) fail(index, fmt::format("\"type\" must be a string, got {}", kind(*it)));
     if (!parse_curve_type(it->get_ref<const std::string&>(), c.type)) {
-      fail(index,
-           fmt::format("unknown type \"{}\" (expected {})", it->get_ref<const std::string&>(), curve_type_names()));
+      fail(index, fmt::format("unknown type \"{}\" (expected {})", detail::echo(it->get_ref<const std::string&>()),
+                              curve_type_names()));
     }
   }
   for (const auto& item : j.items()) {
     const std::string& key = item.key();  // a plain reference: lambdas cannot capture bindings in clang 14
     const auto& rules = field_rules();
     const auto rule = std::find_if(rules.begin(), rules.end(), [&](const field_rule& r) { return key == r.name; });
-    if (rule == rules.end()) fail(index, fmt::format("unknown field \"{}\"", key));
+    if (rule == rules.end()) fail(index, fmt::format("unknown field \"{}\"", detail::echo(key)));
     if (!rule->types.empty() && std::find(rule->types.begin(), rule->types.end(), c.type) == rule->types.end()) {
       fail(index, fmt::format("\"{}\" applies only to {} curves", key, family_list(rule->types)));
     }
@@ -247,7 +248,8 @@ curve read_curve(const json& j, std::size_t index, const std::filesystem::path& 
     } else if (p == "chordal") {
       c.exponent = 1.0f;
     } else {
-      fail(index, fmt::format("\"parameterization\" {} is not uniform, centripetal or chordal", it->dump()));
+      fail(index,
+           fmt::format("\"parameterization\" {} is not uniform, centripetal or chordal", detail::echo(it->dump())));
     }
   }
   if (auto it = j.find("exponent"); it != j.end()) {
@@ -273,7 +275,8 @@ curve read_curve(const json& j, std::size_t index, const std::filesystem::path& 
     if (!it->is_string()) fail(index, fmt::format("\"end\" must be a string, got {}", kind(*it)));
     const auto& e = it->get_ref<const std::string&>();
     if (!parse_end_condition(e, c.end) || c.end == end_condition::automatic) {
-      fail(index, fmt::format("unknown end \"{}\" (expected reflect, duplicate, tangents or natural)", e));
+      fail(index,
+           fmt::format("unknown end \"{}\" (expected reflect, duplicate, tangents or natural)", detail::echo(e)));
     }
   }
   if (auto it = j.find("end_tangents"); it != j.end()) {
@@ -328,7 +331,7 @@ validated_batch parse_job(std::string_view json_text, const std::filesystem::pat
     if (event == json::parse_event_t::key && !keys.empty()) {
       const std::string& key = parsed.get_ref<const std::string&>();
       if (key.find('\0') != std::string::npos && with_nul.empty()) {
-        with_nul = fmt::format("a field name holds a NUL character (\\u0000): \"{}\"", escaped(key));
+        with_nul = fmt::format("a field name holds a NUL character (\\u0000): \"{}\"", detail::echo(escaped(key)));
       }
       if (std::find(keys.back().begin(), keys.back().end(), key) != keys.back().end() && duplicated.empty()) {
         duplicated = key;
@@ -340,7 +343,8 @@ validated_batch parse_job(std::string_view json_text, const std::filesystem::pat
       if (text.find('\0') != std::string::npos) {
         const std::string field = keys.empty() || keys.back().empty() ? std::string() : keys.back().back();
         with_nul = fmt::format("{}a string holds a NUL character (\\u0000): \"{}\"",
-                               field.empty() ? "" : fmt::format("field \"{}\": ", escaped(field)), escaped(text));
+                               field.empty() ? "" : fmt::format("field \"{}\": ", detail::echo(escaped(field))),
+                               detail::echo(escaped(text)));
       }
     }
     return true;
@@ -359,10 +363,11 @@ validated_batch parse_job(std::string_view json_text, const std::filesystem::pat
     throw input_error(fmt::format("malformed JSON: {}", what));
   }
   if (!with_nul.empty()) throw input_error(with_nul);
-  if (!duplicated.empty()) throw input_error(fmt::format("field \"{}\" appears twice in one object", duplicated));
+  if (!duplicated.empty())
+    throw input_error(fmt::format("field \"{}\" appears twice in one object", detail::echo(duplicated)));
   if (!doc.is_object()) throw input_error(fmt::format("the job must be a JSON object, got {}", kind(doc)));
   for (const auto& [key, value] : doc.items()) {
-    if (key != "curves") throw input_error(fmt::format("unknown top-level field \"{}\"", key));
+    if (key != "curves") throw input_error(fmt::format("unknown top-level field \"{}\"", detail::echo(key)));
   }
   const auto it = doc.find("curves");
   if (it == doc.end()) throw input_error("\"curves\" is missing");

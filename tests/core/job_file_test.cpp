@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "vkinterp/batch.hpp"
 #include "vkinterp/error.hpp"
@@ -106,6 +107,25 @@ TEST(JobFile, ANulByteIsRefusedRatherThanTakenForTheEnd) {
     FAIL() << "accepted a job with a NUL byte";
   } catch (const input_error& e) {
     EXPECT_EQ(std::string(e.what()), "malformed JSON: a NUL byte at offset 42");
+  }
+}
+
+// User text quoted in a message is cut after 80 bytes, saying how long it was: a type name of a
+// million bytes gives a message of a line.
+TEST(JobFile, LongUserTextIsCutInMessages) {
+  const std::string name(1000000, 'q');
+  for (const std::string& job :
+       {R"({"curves": [{"type": ")" + name + R"(", "points": [[0], [1]]}]})",
+        R"({"curves": [{")" + name + R"(": 1, "points": [[0], [1]]}]})", R"({")" + name + R"(": []})"}) {
+    try {
+      parse_job(job, ".");
+      ADD_FAILURE() << "accepted";
+    } catch (const input_error& e) {
+      const std::string message = e.what();
+      EXPECT_LT(message.size(), 400u) << message.substr(0, 200);
+      EXPECT_NE(message.find(std::string(80, 'q') + "... (1000000 bytes)"), std::string::npos)
+          << message.substr(0, 200);
+    }
   }
 }
 

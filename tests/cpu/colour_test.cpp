@@ -144,6 +144,19 @@ const stop_set stop_sets[] = {
 // ---------------------------------------------------------------------------------------------
 // The reference itself, against published values.
 
+// A colour of a million characters is quoted back cut after 80 bytes, with its length.
+TEST(ColourStops, LongColourTextIsCutInTheMessage) {
+  const std::string colour = "#" + std::string(1000000, 'f');
+  try {
+    parse_stops("0:" + colour + ",1:#000000");
+    ADD_FAILURE() << "accepted";
+  } catch (const input_error& e) {
+    const std::string message = e.what();
+    EXPECT_LT(message.size(), 300u) << message.substr(0, 200);
+    EXPECT_NE(message.find("... (1000001 bytes)"), std::string::npos) << message.substr(0, 200);
+  }
+}
+
 TEST(ColourReference, MatchesPublishedValues) {
   // IEC 61966-2-1: 0.5 encoded is 0.21404 linear.
   EXPECT_NEAR(decode_srgb(0.5), 0.214041140, 1e-9);
