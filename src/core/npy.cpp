@@ -6,33 +6,150 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
+#include "core/echo.hpp"
 #include "vkinterp/error.hpp"
 
 namespace vkinterp {
 
 namespace {
 
-// The value of `key` in a .npy header dictionary, up to the next ',' or ')' at depth 0.
-std::string header_value(const std::string& header, const std::string& key) {
-  const std::string quoted = "'" + key + "':";
-  std::size_t at = header.find(quoted);
-  if (at == std::string::npos) return {};
-  at += quoted.size();
-  while (at < header.size() && header[at] == ' ') ++at;
-  if (at < header.size() && header[at] == '(') {
-    const std::size_t close = header.find(')', at);
-    return close == std::string::npos ? std::string{} : header.substr(at, close - at + 1);
+// The header dictionary, a Python literal such as
+//   {'descr': '<f4', 'fortran_order': False, 'shape': (3, 2), }
+// read as numpy reads it: every key once at most, a later one replacing an earlier (a Python
+// dict), the three keys and no other, 'fortran_order' a bool, 'shape' a tuple of integers.
+// Each value keeps its text for messages.
+struct header_dict {
+  std::string descr, descr_text, fortran_text, shape_text;
+  bool fortran = false;
+  std::vector<std::uint64_t> shape;
+  bool has_descr = false, has_fortran = false, has_shape = false;
+};
+
+class header_parser {
+ public:
+  header_parser(const std::string& text, const std::function<input_error(const std::string&)>& fail)
+      : text_(text), fail_(fail) {}
+
+  header_dict parse() {
+    header_dict d;
+    skip_space();
+    expect('{', "the header is not a dictionary");
+    for (;;) {
+      skip_space();
+      if (peek() == '}') break;
+      const std::string key = string_literal("a header key");
+      skip_space();
+      expect(':', fmt::format("header key '{}' has no value", key));
+      skip_space();
+      const std::size_t from = at_;
+      if (key == "descr") {
+        d.descr = string_literal("'descr'");
+        d.descr_text = text_.substr(from, at_ - from);
+        d.has_descr = true;
+      } else if (key == "fortran_order") {
+        const std::string word = value_text();
+        if (word != "True" && word != "False")
+          throw fail_(fmt::format("'fortran_order' must be True or False, got {}", word));
+        d.fortran = word == "True";
+        d.fortran_text = word;
+        d.has_fortran = true;
+      } else if (key == "shape") {
+        d.shape = tuple(d.shape_text);
+        d.has_shape = true;
+      } else {
+        throw fail_(fmt::format("unknown header key '{}' (a .npy header has 'descr', 'fortran_order' and 'shape')",
+                                detail::echo(key)));
+      }
+      skip_space();
+      if (peek() == ',') {
+        ++at_;
+        continue;
+      }
+      skip_space();
+      if (peek() != '}') throw fail_("the header dictionary is malformed: expected ',' or '}'");
+    }
+    ++at_;
+    while (at_ < text_.size() && (text_[at_] == ' ' || text_[at_] == '\n')) ++at_;
+    if (at_ != text_.size()) throw fail_("the header has text after its dictionary");
+    return d;
   }
-  std::size_t end = header.find_first_of(",}", at);
-  if (end == std::string::npos) end = header.size();
-  std::string v = header.substr(at, end - at);
-  while (!v.empty() && v.back() == ' ') v.pop_back();
-  return v;
-}
+
+ private:
+  char peek() const { return at_ < text_.size() ? text_[at_] : '\0'; }
+  void skip_space() {
+    while (at_ < text_.size() && (text_[at_] == ' ' || text_[at_] == '\n' || text_[at_] == '\t')) ++at_;
+  }
+  void expect(char c, const std::string& why) {
+    if (peek() != c) throw fail_(why);
+    ++at_;
+  }
+  // A Python string literal in ' or " quotes, without escapes (numpy writes none).
+  std::string string_literal(const std::string& what) {
+    const char quote = peek();
+    if (quote != '\'' && quote != '"')
+      throw fail_(fmt::format("{} must be a quoted string, got {}", what, value_text()));
+    const std::size_t close = text_.find(quote, at_ + 1);
+    if (close == std::string::npos) throw fail_(fmt::format("{} has no closing quote", what));
+    std::string out = text_.substr(at_ + 1, close - at_ - 1);
+    at_ = close + 1;
+    return out;
+  }
+  // The text of a value up to the next ',' or '}' (for messages and bare words).
+  std::string value_text() {
+    const std::size_t from = at_;
+    if (peek() == '\'' || peek() == '"') {  // a quoted string, commas and all
+      const std::size_t close = text_.find(text_[at_], at_ + 1);
+      at_ = close == std::string::npos ? text_.size() : close + 1;
+      return text_.substr(from, at_ - from);
+    }
+    while (at_ < text_.size() && text_[at_] != ',' && text_[at_] != '}') ++at_;
+    std::string v = text_.substr(from, at_ - from);
+    while (!v.empty() && v.back() == ' ') v.pop_back();
+    return v;
+  }
+  // "(a, b)", "(a,)" or "()": integers of 1 to 15 digits.
+  std::vector<std::uint64_t> tuple(std::string& text) {
+    const std::size_t from = at_;
+    if (peek() != '(') throw fail_(fmt::format("'shape' must be a tuple of integers, got {}", value_text()));
+    const std::size_t close = text_.find(')', at_);
+    if (close == std::string::npos) throw fail_("'shape' has no closing parenthesis");
+    text = text_.substr(from, close - from + 1);
+    std::vector<std::uint64_t> dims;
+    std::size_t pos = at_ + 1;
+    bool need_comma = false;
+    while (pos < close) {
+      if (text_[pos] == ' ') {
+        ++pos;
+      } else if (text_[pos] == ',') {
+        if (!need_comma) throw fail_(fmt::format("cannot read shape {}", text));
+        need_comma = false;
+        ++pos;
+      } else {
+        std::size_t used = 0;
+        while (pos + used < close && std::isdigit(static_cast<unsigned char>(text_[pos + used]))) ++used;
+        if (used == 0 || used > 15 || need_comma) throw fail_(fmt::format("cannot read shape {}", text));
+        dims.push_back(std::stoull(text_.substr(pos, used)));
+        pos += used;
+        need_comma = true;
+      }
+    }
+    if (dims.size() == 1 && need_comma)
+      throw fail_(fmt::format("cannot read shape {}: a 1-tuple is written (n,)", text));
+    at_ = close + 1;
+    return dims;
+  }
+
+  const std::string& text_;
+  const std::function<input_error(const std::string&)>& fail_;
+  std::size_t at_ = 0;
+};
 
 }  // namespace
 
@@ -65,33 +182,22 @@ npy_matrix read_npy(const std::filesystem::path& path) {
   std::string header(header_len, '\0');
   if (!in.read(header.data(), header_len)) throw fail("truncated header");
 
-  const std::string descr = header_value(header, "descr");
+  const std::function<input_error(const std::string&)> failure = fail;
+  const header_dict d = header_parser(header, failure).parse();
   std::size_t item = 0;
-  if (descr == "'<f4'" || descr == "'=f4'") {
+  if (d.has_descr && (d.descr == "<f4" || d.descr == "=f4")) {
     item = 4;
-  } else if (descr == "'<f8'" || descr == "'=f8'") {
+  } else if (d.has_descr && (d.descr == "<f8" || d.descr == "=f8")) {
     item = 8;
   } else {
     throw fail(fmt::format("dtype {} is not supported; use little-endian float32 or float64",
-                           descr.empty() ? "(missing)" : descr));
+                           d.has_descr ? d.descr_text : "(missing)"));
   }
-  const std::string order = header_value(header, "fortran_order");
-  if (order.empty()) throw fail("the header has no fortran_order");
-  if (order != "False") throw fail("Fortran-order arrays are not supported");
-
-  const std::string shape = header_value(header, "shape");
-  if (shape.size() < 2 || shape.front() != '(') throw fail("shape is missing");
-  std::vector<std::uint64_t> dims;
-  std::size_t pos = 1;
-  while (pos < shape.size()) {
-    while (pos < shape.size() && (shape[pos] == ' ' || shape[pos] == ',')) ++pos;
-    if (pos >= shape.size() || shape[pos] == ')') break;
-    std::size_t used = 0;
-    while (pos + used < shape.size() && std::isdigit(static_cast<unsigned char>(shape[pos + used]))) ++used;
-    if (used == 0 || used > 15) throw fail(fmt::format("cannot read shape {}", shape));
-    dims.push_back(std::stoull(shape.substr(pos, used)));
-    pos += used;
-  }
+  if (!d.has_fortran) throw fail("the header has no fortran_order");
+  if (d.fortran) throw fail("Fortran-order arrays are not supported");
+  if (!d.has_shape) throw fail("shape is missing");
+  const std::string& shape = d.shape_text;
+  const std::vector<std::uint64_t>& dims = d.shape;
   npy_matrix m;
   if (dims.size() == 1) {
     m.rows = dims[0];
@@ -112,6 +218,10 @@ npy_matrix read_npy(const std::filesystem::path& path) {
   if (available < count * item) {
     throw fail(
         fmt::format("truncated: shape {} needs {} bytes of data, the file has {}", shape, count * item, available));
+  }
+  if (available > count * item) {
+    throw fail(fmt::format("shape {} needs {} bytes of data, the file has {} more after them", shape, count * item,
+                           available - count * item));
   }
   m.values.resize(count);
   if (item == 4) {

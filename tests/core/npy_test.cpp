@@ -106,5 +106,36 @@ TEST_F(Npy, RejectsWhatItCannotRead) {
       std::string::npos);
 }
 
+// As strict as numpy's own reader, with the cause named: the three keys and no other, the last of
+// a repeated key (a Python dict), a bool and a tuple of integers; and no data past the shape.
+TEST_F(Npy, ReadsTheHeaderAsNumPyDoes) {
+  const std::string two = bytes(std::vector<float>{1, 2});
+  const auto m =
+      read_npy(write(numpy_file("{'descr': '<i4', 'fortran_order': True, 'shape': (2,), 'descr': '<f4', "
+                                "'fortran_order': False}",
+                                two)));
+  EXPECT_EQ(m.values, (std::vector<float>{1, 2})) << "a repeated key: the last one counts";
+  const auto d = read_npy(write(numpy_file("{\"descr\": \"<f4\", \"fortran_order\": False, \"shape\": (2,)}", two)));
+  EXPECT_EQ(d.rows, 2u) << "double quotes";
+  const auto error = [&](const std::string& dict, const std::string& data) {
+    const std::string e = error_of(numpy_file(dict, data));
+    return e.substr(e.find(".npy: ") + 6);
+  };
+  EXPECT_EQ(error("{'descr': '<f4', 'fortran_order': False, 'shape': (2,), 'extra': 1, }", two),
+            "unknown header key 'extra' (a .npy header has 'descr', 'fortran_order' and 'shape')");
+  EXPECT_EQ(error("{'descr': '<f4', 'fortran_order': 'False', 'shape': (2,), }", two),
+            "'fortran_order' must be True or False, got 'False'");
+  EXPECT_EQ(error("{'descr': '<f4', 'fortran_order': False, 'shape': '4,2', }", two),
+            "'shape' must be a tuple of integers, got '4,2'");
+  EXPECT_EQ(error("{'descr': '<f4', 'fortran_order': False, 'shape': (2), }", two),
+            "cannot read shape (2): a 1-tuple is written (n,)");
+  EXPECT_EQ(error("{'descr': '<f4', 'fortran_order': False, 'shape': (2,,), }", two), "cannot read shape (2,,)");
+  EXPECT_EQ(error("{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }", two + bytes(std::vector<float>{3})),
+            "shape (2,) needs 8 bytes of data, the file has 4 more after them");
+  EXPECT_EQ(error("['<f4', False, (2,)]", two), "the header is not a dictionary");
+  EXPECT_EQ(error("{'descr': '<f4', 'fortran_order': False, 'shape': (2,)} x", two),
+            "the header has text after its dictionary");
+}
+
 }  // namespace
 }  // namespace vkinterp::test
