@@ -338,9 +338,24 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "vkinterp: error: {}\nRun with --help for more information.\n", one_line(e.what()));
     return exit_usage;
   }
-  if (app.get_option("--device")->count() > 0 && common.device.empty()) {
-    fmt::print(stderr, "vkinterp: error: --device '' is not one of auto, cpu, gpu, gpu:N\n");
-    return exit_error;
+  // A --device that names no device at all is a usage error, as a bad --derivatives is; one that
+  // names a device the machine lacks (gpu:7) is found when the context is made (status 1).
+  if (app.get_option("--device")->count() > 0) {
+    bool valid = !common.device.empty();
+    if (valid && common.device != "cpu") {
+      try {
+        vkinterp::parse_device_choice(common.device, "--device");
+      } catch (const vkinterp::input_error&) {
+        valid = false;
+      }
+    }
+    if (!valid) {
+      fmt::print(stderr,
+                 "vkinterp: error: --device '{}' is not one of auto, cpu, gpu, gpu:N\nRun with --help for more "
+                 "information.\n",
+                 one_line(vkinterp::detail::echo(common.device)));
+      return exit_usage;
+    }
   }
   // An empty value ("--raw ''", "--scale ''") is a mistake, not a default: a number or an optional
   // output says so rather than reading it as 0 or as "not given" (the other text options refuse

@@ -184,15 +184,24 @@ curve read_curve(const json& j, std::size_t index, const std::filesystem::path& 
   if (auto it = j.find("type"); it != j.end()) {
     if (!it->is_string()) fail(index, fmt::format("\"type\" must be a string, got {}", kind(*it)));
     if (!parse_curve_type(it->get_ref<const std::string&>(), c.type)) {
-      fail(index, fmt::format("unknown type \"{}\" (expected {})", detail::echo(it->get_ref<const std::string&>()),
-                              curve_type_names()));
+      std::vector<std::string_view> names;
+      for (const family_traits& f : families) names.push_back(f.name);
+      const std::string near = detail::did_you_mean(it->get_ref<const std::string&>(), names);
+      fail(index, fmt::format("unknown type \"{}\" ({}expected {})", detail::echo(it->get_ref<const std::string&>()),
+                              near.empty() ? "" : fmt::format("did you mean \"{}\"? ", near), curve_type_names()));
     }
   }
   for (const auto& item : j.items()) {
     const std::string& key = item.key();  // a plain reference: lambdas cannot capture bindings in clang 14
     const auto& rules = field_rules();
     const auto rule = std::find_if(rules.begin(), rules.end(), [&](const field_rule& r) { return key == r.name; });
-    if (rule == rules.end()) fail(index, fmt::format("unknown field \"{}\"", detail::echo(key)));
+    if (rule == rules.end()) {
+      std::vector<std::string_view> names;
+      for (const field_rule& r : rules) names.push_back(r.name);
+      const std::string near = detail::did_you_mean(key, names);
+      fail(index, fmt::format("unknown field \"{}\"{}", detail::echo(key),
+                              near.empty() ? "" : fmt::format("; did you mean \"{}\"?", near)));
+    }
     if (!rule->types.empty() && std::find(rule->types.begin(), rule->types.end(), c.type) == rule->types.end()) {
       fail(index, fmt::format("\"{}\" applies only to {} curves", key, family_list(rule->types)));
     }
@@ -367,7 +376,15 @@ validated_batch parse_job(std::string_view json_text, const std::filesystem::pat
     throw input_error(fmt::format("field \"{}\" appears twice in one object", detail::echo(duplicated)));
   if (!doc.is_object()) throw input_error(fmt::format("the job must be a JSON object, got {}", kind(doc)));
   for (const auto& [key, value] : doc.items()) {
-    if (key != "curves") throw input_error(fmt::format("unknown top-level field \"{}\"", detail::echo(key)));
+    if (key == "curves") continue;
+    std::string hint;
+    if (std::find_if(field_rules().begin(), field_rules().end(), [&](const field_rule& r) { return key == r.name; }) !=
+        field_rules().end()) {
+      hint = fmt::format(": \"{}\" belongs to a curve, inside \"curves\": {{\"curves\": [{{\"{}\": ...}}]}}", key, key);
+    } else if (detail::did_you_mean(key, std::vector<std::string_view>{"curves"}) == "curves") {
+      hint = "; did you mean \"curves\"?";
+    }
+    throw input_error(fmt::format("unknown top-level field \"{}\"{}", detail::echo(key), hint));
   }
   const auto it = doc.find("curves");
   if (it == doc.end()) throw input_error("\"curves\" is missing");

@@ -133,7 +133,7 @@ INSTANTIATE_TEST_SUITE_P(
         bad_run{good, "eval --job job.json --out out.csv --derivatives 3", 2, "--derivatives"},
         bad_run{good, "eval --job job.json", 2, "--out is required"},
         bad_run{good, "eval --job job.json --out out.csv --device gpu:99", 1, "device 99 does not exist"},
-        bad_run{good, "eval --job job.json --out out.csv --device tpu", 1,
+        bad_run{good, "eval --job job.json --out out.csv --device tpu", 2,
                 "--device 'tpu' is not one of auto, cpu, gpu, gpu:N"},
         bad_run{good, "eval --job job.json --out out.csv --memory-budget -1", 2, "--memory-budget"},
         bad_run{good, "eval --job job.json --out out.csv --max-chunk-segments 99999999999999999999", 2,

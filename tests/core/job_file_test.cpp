@@ -152,14 +152,23 @@ INSTANTIATE_TEST_SUITE_P(
                 R"(field "points_npy": a string holds a NUL character (\u0000): "real.npy\x00../x")"},
         bad_job{R"({"curves": [{"ty\u0000pe": "linear", "points": [[0], [1]]}]})",
                 R"(a field name holds a NUL character (\u0000): "ty\x00pe")"},
-        bad_job{R"({"curve": []})", "unknown top-level field \"curve\""}, bad_job{R"({})", "\"curves\" is missing"},
+        bad_job{R"({"curve": []})", "unknown top-level field \"curve\"; did you mean \"curves\"?"},
+        bad_job{R"({"job": []})", "unknown top-level field \"job\""}, bad_job{R"({})", "\"curves\" is missing"},
         bad_job{R"({"curves": []})", "\"curves\" is empty"},
         bad_job{R"({"curves": {"points": []}})", "\"curves\" must be an array, got an object"},
         bad_job{R"({"curves": [7]})", "curve 0: expected an object, got a number"},
         bad_job{R"({"curves": [{"points": [[0], [1]], "colour": 1}]})", "curve 0: unknown field \"colour\""},
         bad_job{R"({"curves": [{"type": "spline", "points": [[0], [1]]}]})",
-                "curve 0: unknown type \"spline\" (expected linear, cardinal, hermite, bspline, natural, "
+                "curve 0: unknown type \"spline\" (did you mean \"bspline\"? expected linear, cardinal, hermite, "
+                "bspline, natural, kochanek-bartels, monotone or matrix)"},
+        bad_job{R"({"curves": [{"type": "catmull", "points": [[0], [1]]}]})",
+                "curve 0: unknown type \"catmull\" (expected linear, cardinal, hermite, bspline, natural, "
                 "kochanek-bartels, monotone or matrix)"},
+        bad_job{R"({"curves": [{"parametrization": "centripetal", "points": [[0], [1]]}]})",
+                "curve 0: unknown field \"parametrization\"; did you mean \"parameterization\"?"},
+        bad_job{R"({"points": [[0], [1]]})",
+                "unknown top-level field \"points\": \"points\" belongs to a curve, inside "
+                "\"curves\": {\"curves\": [{\"points\": ...}]}"},
         bad_job{R"({"curves": [{"type": 3, "points": [[0], [1]]}]})",
                 "curve 0: \"type\" must be a string, got a number"},
         bad_job{R"({"curves": [{"points": [[0], [1]]}, {"points": [[0, 1]]}]})",
