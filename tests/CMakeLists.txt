@@ -48,8 +48,8 @@ if(TARGET vkinterp_cli)
   add_dependencies(vkinterp_cli_tests vkinterp_cli)
   gtest_discover_tests(vkinterp_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
-  # PNG reading and writing and text drawing, without running the tool.
-  add_executable(vkinterp_raster_tests cli/raster_test.cpp)
+  # PNG reading and writing, text drawing and the progress line, without running the tool.
+  add_executable(vkinterp_raster_tests cli/raster_test.cpp cli/progress_test.cpp)
   target_link_libraries(vkinterp_raster_tests PRIVATE vkinterp_raster vkinterp_test_support vkinterp_warnings)
   gtest_discover_tests(vkinterp_raster_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
 endif()

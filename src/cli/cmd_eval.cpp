@@ -1,4 +1,6 @@
 // vkinterp eval: a job file in, a CSV or .npy table out.
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include "cli/cli.hpp"
@@ -16,7 +18,7 @@ int run_eval(const common_options& common, const eval_args& args) {
 
   const std::uint64_t total = batch_layout(b).total_samples();
   auto writer = make_table_writer(b, format, args.derivatives, file);
-  progress_sink progress(*writer, total, "eval", !common.quiet);
+  progress_sink progress(*writer, total, "eval", !common.quiet && ::isatty(STDERR_FILENO) ? stderr : nullptr);
   eval_options options;
   options.derivatives = args.derivatives;
   options.max_chunk_segments = args.max_chunk_segments;
@@ -31,6 +33,7 @@ int run_eval(const common_options& common, const eval_args& args) {
   }
   if (report_validation(be)) return exit_validation;
   file.commit();
+  progress.finish();  // the summary goes on a line of its own
   if (!common.quiet) {
     const eval_stats& s = be.eval->last_stats();
     fmt::print(stderr, "vkinterp: {} samples of {} curve{} on {} in {:.3f} s -> {}\n", total, b->curves.size(),

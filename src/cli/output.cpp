@@ -2,6 +2,8 @@
 
 #include "cli/cli.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <iterator>
 
@@ -180,28 +182,43 @@ std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format form
   return std::make_unique<npy_writer>(b, derivatives, file);
 }
 
-progress_sink::progress_sink(sample_sink& inner, std::uint64_t total, const char* label, bool enabled)
-    : inner_(inner),
-      total_(total),
-      label_(label),
-      enabled_(enabled && ::isatty(STDERR_FILENO)),
-      last_(std::chrono::steady_clock::now()) {}
+progress_sink::progress_sink(sample_sink& inner, std::uint64_t total, const char* label, std::FILE* out)
+    : inner_(inner), total_(total), label_(label), out_(out), start_(std::chrono::steady_clock::now()), last_(start_) {}
 
 progress_sink::~progress_sink() {
-  if (shown_) std::fputs("\r\033[K", stderr);
+  if (shown_) std::fputs("\r\033[K", out_);
 }
 
 void progress_sink::consume(std::uint64_t first_row, std::uint64_t count, const sample_columns& columns) {
   inner_.consume(first_row, count, columns);
-  if (!enabled_) return;
+  done_ = first_row + count;
+  if (!out_) return;
   const auto now = std::chrono::steady_clock::now();
   if (now - last_ < std::chrono::milliseconds(200)) return;
   last_ = now;
+  show(done_, false);
+}
+
+void progress_sink::finish() {
+  if (shown_) show(done_, true);  // a job done before the first line needs no last one
+  shown_ = false;
+}
+
+void progress_sink::show(std::uint64_t done, bool final) {
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0;
+  std::string tail;
+  if (final) {
+    tail = fmt::format(", {:.3g} M samples/s, {:.1f} s", rate / 1e6, seconds);
+  } else if (rate > 0) {
+    tail = fmt::format(", {:.3g} M samples/s, {:.0f} s left", rate / 1e6,
+                       std::ceil(static_cast<double>(total_ - std::min(done, total_)) / rate));
+  }
+  fmt::print(out_, "\r\033[K{}: {:5.1f}% ({} of {} samples{}){}", label_,
+             total_ ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 100.0, done, total_, tail,
+             final ? "\n" : "");
+  std::fflush(out_);
   shown_ = true;
-  const std::uint64_t done = first_row + count;
-  fmt::print(stderr, "\r{}: {:5.1f}% ({} of {} samples)", label_,
-             100.0 * static_cast<double>(done) / static_cast<double>(total_), done, total_);
-  std::fflush(stderr);
 }
 
 }  // namespace vkinterp::cli

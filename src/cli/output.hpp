@@ -31,20 +31,27 @@ void check_writable(const batch& b, table_format format);
 std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format format, int derivatives,
                                                replacement_file& file);
 
-// Reports the fraction of rows done on stderr, at most a few times a second, when enabled.
+// Reports the rows done on one line of `out` (a terminal; null: nothing), at most five times a
+// second: the fraction, the count, the rate and the time left. finish() replaces it with the
+// final line (100%, the rate over the whole job) and a newline, so that what is printed next
+// starts a line of its own; destroyed without finish() (an error), it clears the line.
 class progress_sink final : public sample_sink {
  public:
-  progress_sink(sample_sink& inner, std::uint64_t total, const char* label, bool enabled);
+  progress_sink(sample_sink& inner, std::uint64_t total, const char* label, std::FILE* out);
   ~progress_sink() override;
   void consume(std::uint64_t first_row, std::uint64_t count, const sample_columns& columns) override;
+  void finish();
 
  private:
+  void show(std::uint64_t done, bool final);
+
   sample_sink& inner_;
   std::uint64_t total_;
   const char* label_;
-  bool enabled_;
+  std::FILE* out_;
   bool shown_ = false;
-  std::chrono::steady_clock::time_point last_;
+  std::uint64_t done_ = 0;
+  std::chrono::steady_clock::time_point start_, last_;
 };
 
 }  // namespace vkinterp::cli
