@@ -9,14 +9,23 @@
 
 namespace vkinterp {
 
+struct job_read_options {
+  // Refuse a points_npy or tangents_npy that resolves outside the job's folder (`base_dir`), with
+  // links followed, as `../x.npy`, `/etc/x.npy` or a link out of it do: for jobs from someone
+  // else. Off (the default), a job may name any file the process can read.
+  bool confine_inputs = false;
+};
+
 // Parses a job, validating each curve as it reads it: the evaluators take the result without
 // reading it again. Paths inside it (points_npy, tangents_npy) are relative to `base_dir`.
 // Throws input_error naming the curve, point and field of the first problem, with line and
 // column for malformed JSON.
-validated_batch parse_job(std::string_view json_text, const std::filesystem::path& base_dir);
+validated_batch parse_job(std::string_view json_text, const std::filesystem::path& base_dir,
+                          const job_read_options& options = {});
 
-// Reads and parses the job file at `path`; the message is prefixed with the file name.
-validated_batch load_job(const std::filesystem::path& path);
+// Reads and parses the job file at `path`, its folder the base of the paths inside it; the
+// message is prefixed with the file name.
+validated_batch load_job(const std::filesystem::path& path, const job_read_options& options = {});
 
 // The job file of `b` (points inline; floats in their shortest exact decimal form), which
 // parse_job reads back to the same batch.

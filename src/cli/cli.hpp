@@ -24,8 +24,9 @@ enum exit_status : int {
 struct common_options {
   bool quiet = false;
   bool validation = false;
-  std::string device;          // auto | cpu | gpu | gpu:N; empty = VKINTERP_DEVICE or auto
-  std::string pipeline_cache;  // file of compiled pipelines kept between runs; empty = none
+  std::string device;           // auto | cpu | gpu | gpu:N; empty = VKINTERP_DEVICE or auto
+  std::string pipeline_cache;   // file of compiled pipelines kept between runs; empty = none
+  bool confine_inputs = false;  // a job's .npy inputs must lie in its folder
 };
 
 // Set by SIGINT / SIGTERM; evaluations stop between chunks when it is.

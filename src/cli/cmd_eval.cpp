@@ -10,7 +10,7 @@
 namespace vkinterp::cli {
 
 int run_eval(const common_options& common, const eval_args& args) {
-  const validated_batch b = load_job(args.job);
+  const validated_batch b = load_job(args.job, {.confine_inputs = common.confine_inputs});
   const table_format format = format_for(args.out);
   check_writable(b, format);
   replacement_file file(args.out);  // fails here, before any work, when the output is not writable

@@ -172,6 +172,8 @@ int main(int argc, char** argv) {
 
   common_options common;
   app.add_flag("-q,--quiet", common.quiet, "Print nothing but errors");
+  app.add_flag("--confine-inputs", common.confine_inputs,
+               "Refuse a job's points_npy or tangents_npy outside the job's folder (links followed)");
   app.add_flag("--validation", common.validation,
                "Run under the Vulkan validation layer; any message makes the exit status 3");
   app.add_option("--device", common.device, "auto | cpu | gpu | gpu:N (default: $VKINTERP_DEVICE or auto)");

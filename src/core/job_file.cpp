@@ -91,10 +91,32 @@ std::vector<float> read_point_array(const json& v, std::size_t curve, const char
   return out;
 }
 
-std::vector<float> read_point_npy(const json& v, std::size_t curve, const char* field,
-                                  const std::filesystem::path& base_dir, std::uint32_t& components) {
+// Where a job's input files are: its folder, and whether they must stay inside it.
+struct input_folder {
+  std::filesystem::path base;
+  bool confine = false;
+};
+
+// Whether `path` lies inside `folder`, both resolved as they are on disk (links followed).
+bool inside(const std::filesystem::path& folder, const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path base = fs::weakly_canonical(folder.empty() ? fs::path(".") : folder, ec);
+  if (ec) return false;
+  const fs::path resolved = fs::weakly_canonical(path, ec);
+  if (ec) return false;
+  return std::mismatch(base.begin(), base.end(), resolved.begin(), resolved.end()).first == base.end();
+}
+
+std::vector<float> read_point_npy(const json& v, std::size_t curve, const char* field, const input_folder& folder,
+                                  std::uint32_t& components) {
   if (!v.is_string()) fail(curve, fmt::format("\"{}\" must be a file name, got {}", field, kind(v)));
-  const std::filesystem::path path = base_dir / v.get<std::string>();
+  const std::string name = v.get<std::string>();
+  const std::filesystem::path path = folder.base / name;
+  if (folder.confine && !inside(folder.base, path)) {
+    fail(curve, fmt::format("\"{}\": '{}' is outside the job's folder '{}' (inputs are confined to it)", field,
+                            detail::echo(name), folder.base.empty() ? "." : folder.base.string()));
+  }
   npy_matrix m;
   try {
     m = read_npy(path);
@@ -178,7 +200,7 @@ std::vector<float> read_per_point(const json& v, std::size_t curve, const char* 
   return std::vector<float>(points, to_float(v, curve, fmt::format("\"{}\"", field)));
 }
 
-curve read_curve(const json& j, std::size_t index, const std::filesystem::path& base_dir) {
+curve read_curve(const json& j, std::size_t index, const input_folder& base_dir) {
   if (!j.is_object()) fail(index, fmt::format("expected an object, got {}", kind(j)));
   curve c;
   if (auto it = j.find("type"); it != j.end()) {
@@ -321,7 +343,8 @@ curve read_curve(const json& j, std::size_t index, const std::filesystem::path& 
 
 }  // namespace
 
-validated_batch parse_job(std::string_view json_text, const std::filesystem::path& base_dir) {
+validated_batch parse_job(std::string_view json_text, const std::filesystem::path& base_dir,
+                          const job_read_options& options) {
   json doc;
   // nlohmann keeps the last of duplicated keys; a job file with two "points" is a mistake.
   std::vector<std::vector<std::string>> keys;
@@ -392,7 +415,8 @@ validated_batch parse_job(std::string_view json_text, const std::filesystem::pat
   if (it->empty()) throw input_error("\"curves\" is empty");
   batch b;
   b.curves.reserve(it->size());
-  for (std::size_t i = 0; i < it->size(); ++i) b.curves.push_back(read_curve((*it)[i], i, base_dir));
+  const input_folder folder{base_dir, options.confine_inputs};
+  for (std::size_t i = 0; i < it->size(); ++i) b.curves.push_back(read_curve((*it)[i], i, folder));
   return detail::adopt_validated(std::move(b));  // read_curve validated each curve
 }
 
@@ -495,7 +519,7 @@ std::vector<float> parse_points(std::string_view text, std::uint32_t components,
   return points;
 }
 
-validated_batch load_job(const std::filesystem::path& path) {
+validated_batch load_job(const std::filesystem::path& path, const job_read_options& options) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
     throw input_error(fmt::format("cannot read job file '{}': it is not a regular file", path.string()));
@@ -505,7 +529,7 @@ validated_batch load_job(const std::filesystem::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   try {
-    return parse_job(text.str(), path.parent_path());
+    return parse_job(text.str(), path.parent_path(), options);
   } catch (const input_error& e) {
     throw input_error(fmt::format("{}: {}", path.string(), e.what()));
   }

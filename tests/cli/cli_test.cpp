@@ -262,6 +262,17 @@ TEST_F(Cli, AJobKilledWhileItWritesLeavesTheOldOutputAndNoTemporary) {
   }
 }
 
+// --confine-inputs keeps a job from reading files outside its folder.
+TEST_F(Cli, ConfinedInputsRefuseAFileOutsideTheJobsFolder) {
+  write("job.json", R"({"curves": [{"points_npy": "/dev/null"}]})");
+  const result r = run("--device cpu --confine-inputs eval --job job.json --out out.csv");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("job.json: curve 0: \"points_npy\": '/dev/null' is outside the job's folder"),
+            std::string::npos)
+      << r.output;
+  expect_only({"job.json"});
+}
+
 TEST_F(Cli, AnOutputNameNearTheFileSystemLimitWorks) {
   write("job.json", R"({"curves": [{"points": [[0, 0], [1, 1]]}]})");
   for (const std::size_t length : {234u, 235u, 251u}) {  // the temporary's name is cut from 235 on

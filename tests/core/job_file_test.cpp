@@ -294,6 +294,37 @@ TEST_F(JobFileWithFiles, ReadsPointsAndTangentsFromNpyFilesBesideTheJob) {
   EXPECT_EQ(b.curves[0].tangents.size(), 6u);
 }
 
+// With confine_inputs, an input outside the job's folder is refused however it is named (a
+// parent folder, an absolute path, a link out of the folder); a path that leaves and comes back
+// in, and a file inside, are read. Without it, every one of them is read.
+TEST_F(JobFileWithFiles, ConfinedInputsMustLieInTheJobsFolder) {
+  fs::create_directories(dir_ / "job");
+  write("outside.npy", float32_npy(2, 1, {0, 1}));
+  write("job/inside.npy", float32_npy(2, 1, {2, 3}));
+  fs::create_symlink(dir_ / "outside.npy", dir_ / "job" / "link.npy");
+  const auto job_with = [&](const std::string& name) {
+    write("job/job.json", R"({"curves": [{"points_npy": ")" + name + R"("}]})");
+    return dir_ / "job" / "job.json";
+  };
+  const job_read_options confined{.confine_inputs = true};
+  const std::string folder = (dir_ / "job").string();
+  for (const std::string& name :
+       {std::string("../outside.npy"), (dir_ / "outside.npy").string(), std::string("link.npy")}) {
+    EXPECT_EQ(load_job(job_with(name))->curves[0].points, (std::vector<float>{0, 1})) << name;
+    try {
+      load_job(job_with(name), confined);
+      ADD_FAILURE() << name << " was read";
+    } catch (const input_error& e) {
+      EXPECT_EQ(std::string(e.what()), (dir_ / "job" / "job.json").string() + ": curve 0: \"points_npy\": '" + name +
+                                           "' is outside the job's folder '" + folder +
+                                           "' (inputs are confined to it)");
+    }
+  }
+  for (const std::string name : {"inside.npy", "../job/inside.npy"}) {
+    EXPECT_EQ(load_job(job_with(name), confined)->curves[0].points, (std::vector<float>{2, 3})) << name;
+  }
+}
+
 TEST_F(JobFileWithFiles, NaNInAnNpyFileNamesThePoint) {
   write("p.npy", float32_npy(3, 2, {0, 0, 1, std::numeric_limits<float>::quiet_NaN(), 3, 4}));
   write("job.json", R"({"curves": [{"points_npy": "p.npy"}]})");
