@@ -59,6 +59,10 @@ device_choice parse_device_choice(const std::string& text, const char* what = "d
 // Throws vulkan_error only when a Vulkan call fails in an unexpected way.
 std::vector<device_info> list_devices(std::string* why = nullptr);
 
+// The instance-level Vulkan version the loader supports (VK_MAKE_API_VERSION), 0 where it has no
+// vkEnumerateInstanceVersion (Vulkan 1.0).
+std::uint32_t vulkan_loader_version();
+
 // "discrete-gpu", "integrated-gpu", "virtual-gpu", "cpu", "other".
 const char* to_string(VkPhysicalDeviceType type) noexcept;
 

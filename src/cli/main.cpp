@@ -4,6 +4,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -166,7 +169,28 @@ bool report_validation(const backend& b) {
 int main(int argc, char** argv) {
   using namespace vkinterp::cli;
   CLI::App app{"vkinterp: batch spline evaluation in Vulkan compute shaders, checked against a CPU reference"};
-  app.set_version_flag("--version", vkinterp::version_string);
+  // The version, the Vulkan loader's and the default device's driver: what a bug report needs.
+  app.set_version_flag("--version", [] {
+    const auto api = [](std::uint32_t v) {
+      return fmt::format("{}.{}.{}", VK_API_VERSION_MAJOR(v), VK_API_VERSION_MINOR(v), VK_API_VERSION_PATCH(v));
+    };
+    std::string text = fmt::format("vkinterp {}", vkinterp::version_string);
+    const std::uint32_t loader = vkinterp::vulkan_loader_version();
+    text += loader ? fmt::format("\nVulkan loader: {}", api(loader)) : "\nVulkan loader: 1.0 or none";
+    std::string why;
+    try {
+      for (const vkinterp::device_info& d : vkinterp::list_devices(&why)) {
+        if (d.is_default) {
+          text += fmt::format("\ndefault device: {} (Vulkan {}{}{})", d.name, api(d.api_version),
+                              d.driver_info.empty() ? "" : ", ", d.driver_info);
+        }
+      }
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+    if (!why.empty()) text += fmt::format("\ndefault device: none ({})", why);
+    return text;
+  });
   app.require_subcommand(1);
   app.fallthrough();
 
@@ -312,6 +336,20 @@ int main(int argc, char** argv) {
   analyze_cmd->add_option("--samples", analyze.samples, "Gradient samples (default 4096)")
       ->check(CLI::Range(16u, 1u << 20));
   analyze_cmd->add_flag("--json", analyze.json, "Print JSON");
+
+  // "vkinterp help CMD" is "vkinterp CMD --help"; "vkinterp help", "vkinterp --help".
+  std::vector<std::string> rewritten;
+  if (argc >= 2 && std::string_view(argv[1]) == "help") {
+    rewritten.push_back(argv[0]);
+    for (int i = 2; i < argc; ++i) rewritten.push_back(argv[i]);
+    rewritten.push_back("--help");
+  }
+  std::vector<char*> rewritten_argv;
+  for (std::string& a : rewritten) rewritten_argv.push_back(a.data());
+  if (!rewritten.empty()) {
+    argc = static_cast<int>(rewritten_argv.size());
+    argv = rewritten_argv.data();
+  }
 
   // CLI11 would only say that a subcommand is required.
   for (int i = 1; i < argc; ++i) {

@@ -172,4 +172,11 @@ const char* to_string(VkPhysicalDeviceType type) noexcept {
   }
 }
 
+std::uint32_t vulkan_loader_version() {
+  detail::vk_dispatch vk;
+  if (!vk.load_global(&::vkGetInstanceProcAddr) || !vk.vkEnumerateInstanceVersion) return 0;
+  std::uint32_t version = 0;
+  return vk.vkEnumerateInstanceVersion(&version) == VK_SUCCESS ? version : 0;
+}
+
 }  // namespace vkinterp

@@ -18,6 +18,7 @@
 #include "vkinterp/batch.hpp"
 #include "vkinterp/job_file.hpp"
 #include "vkinterp/npy.hpp"
+#include "vkinterp/version.hpp"
 
 namespace vkinterp::test {
 namespace {
@@ -280,6 +281,24 @@ TEST_F(Cli, AnOutputNameNearTheFileSystemLimitWorks) {
     EXPECT_EQ(run("eval --job job.json -q --out " + name).status, 0) << length;
     EXPECT_FALSE(read(name).empty()) << length;
   }
+}
+
+// "help CMD" is "CMD --help"; --version names what a bug report needs: the version, the Vulkan
+// loader's, and the default device with its driver.
+TEST_F(Cli, HelpForACommandAndAVersionForABugReport) {
+  const result help = run("help eval");
+  EXPECT_EQ(help.status, 0) << help.output;
+  EXPECT_NE(help.output.find("eval [OPTIONS]"), std::string::npos) << help.output;
+  EXPECT_NE(help.output.find("--job"), std::string::npos) << help.output;
+  EXPECT_EQ(run("help").status, 0);
+  const result unknown = run("help nope");
+  EXPECT_EQ(unknown.status, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("unknown command 'nope'"), std::string::npos) << unknown.output;
+  const result version = run("--version");
+  EXPECT_EQ(version.status, 0) << version.output;
+  EXPECT_EQ(version.output.rfind(std::string("vkinterp ") + vkinterp::version_string + "\n", 0), 0u) << version.output;
+  EXPECT_NE(version.output.find("\nVulkan loader: 1."), std::string::npos) << version.output;
+  EXPECT_NE(version.output.find("\ndefault device: "), std::string::npos) << version.output;
 }
 
 TEST_F(Cli, DevicesListsTheDefaultDevice) {
