@@ -44,7 +44,8 @@ if(TARGET vkinterp_cli)
   add_executable(vkinterp_cli_tests cli/cli_test.cpp cli/colour_cli_test.cpp cli/option_errors_test.cpp)
   target_link_libraries(vkinterp_cli_tests PRIVATE vkinterp_test_support vkinterp_raster nlohmann_json::nlohmann_json
                                                    vkinterp_warnings)
-  target_compile_definitions(vkinterp_cli_tests PRIVATE VKINTERP_CLI="$<TARGET_FILE:vkinterp_cli>")
+  target_compile_definitions(vkinterp_cli_tests PRIVATE VKINTERP_CLI="$<TARGET_FILE:vkinterp_cli>"
+                                                     VKINTERP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(vkinterp_cli_tests vkinterp_cli)
   gtest_discover_tests(vkinterp_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 

@@ -337,6 +337,39 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(16u, 1u << 20));
   analyze_cmd->add_flag("--json", analyze.json, "Print JSON");
 
+  // --help: a short example under each command, and plain labels for the values (N, X, TEXT)
+  // instead of CLI11's validator text ("UINT:(NONNEGATIVE) AND (UINT in [0 - 1073741824])"); the
+  // limits are checked all the same, and refused in their own words.
+  const std::pair<CLI::App*, const char*> examples[] = {
+      {devices, "vkinterp devices --json"},
+      {eval_cmd, "vkinterp eval --job examples/jobs/parameterization.json --out rows.npy --derivatives 1"},
+      {demo_cmd, "vkinterp demo --segments 200000 --out demo.svg"},
+      {plot_cmd, "vkinterp plot --job examples/jobs/parameterization.json --out curves.svg"},
+      {basis_cmd, "vkinterp plot-basis --type cardinal --tension 0.5 --out basis.svg"},
+      {replan_cmd,
+       "vkinterp replan --job examples/jobs/obstacle.json --curve 0 --at 1.3 --points \"[[4.2, 2.6], "
+       "[6, 0.5], [8, 0]]\" --out new.json --plot obstacle.svg"},
+      {length_cmd, "vkinterp length --job examples/jobs/parameterization.json --json"},
+      {gradient_cmd,
+       "vkinterp gradient --stops \"0:#1a2a6c,0.5:#fdbb2d,1:#22c1c3\" --method artifact-free --size "
+       "1024x64 --out gradient.png"},
+      {upscale_cmd, "vkinterp upscale --in examples/images/small.png --scale 4 --method artifact-free --out big.png"},
+      {compare_cmd, "vkinterp compare --stops \"0:#1a2a6c,0.5:#fdbb2d,1:#22c1c3\" --out compare.png"},
+      {analyze_cmd, "vkinterp analyze --stops \"0:#1a2a6c,0.5:#fdbb2d,1:#22c1c3\" --method all"},
+  };
+  for (const auto& [cmd, example] : examples) cmd->footer(fmt::format("Example:\n  {}", example));
+  std::vector<CLI::App*> every = {&app};
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) every.push_back(sub);
+  for (CLI::App* a : every) {
+    for (CLI::Option* opt : a->get_options()) {
+      if (opt->get_type_size() == 0) continue;  // a flag
+      const std::string type = opt->get_type_name();
+      const std::string base = type.substr(0, type.find(':'));
+      const std::string label = base == "UINT" || base == "INT" ? "N" : base == "FLOAT" ? "X" : base;
+      opt->option_text(opt->get_required() ? label + " REQUIRED" : label);
+    }
+  }
+
   // "vkinterp help CMD" is "vkinterp CMD --help"; "vkinterp help", "vkinterp --help".
   std::vector<std::string> rewritten;
   if (argc >= 2 && std::string_view(argv[1]) == "help") {

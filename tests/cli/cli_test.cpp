@@ -301,6 +301,28 @@ TEST_F(Cli, HelpForACommandAndAVersionForABugReport) {
   EXPECT_NE(version.output.find("\ndefault device: "), std::string::npos) << version.output;
 }
 
+// Every command's --help ends with an example, and each example runs as printed (from the
+// source tree's examples) and succeeds.
+TEST_F(Cli, EveryCommandsHelpHasAnExampleThatWorks) {
+  for (const char* command : {"devices", "eval", "demo", "plot", "plot-basis", "replan", "length", "gradient",
+                              "upscale", "compare", "analyze"}) {
+    const result help = run(std::string(command) + " --help");
+    ASSERT_EQ(help.status, 0) << command;
+    const std::size_t at = help.output.find("Example:\n  vkinterp ");
+    ASSERT_NE(at, std::string::npos) << command << ": " << help.output;
+    std::string example = help.output.substr(at + 20);
+    example = example.substr(0, example.find('\n'));
+    for (std::size_t p = example.find("examples/"); p != std::string::npos; p = example.find("examples/", p + 1)) {
+      example.insert(p, std::string(VKINTERP_SOURCE_DIR) + "/");
+      p += std::string(VKINTERP_SOURCE_DIR).size() + 1;
+    }
+    EXPECT_EQ(help.output.find("UINT:"), std::string::npos) << command;  // no validator text
+    EXPECT_EQ(help.output.find("NONNEGATIVE"), std::string::npos) << command;
+    const result r = run("-q " + example);
+    EXPECT_EQ(r.status, 0) << command << ": vkinterp " << example << "\n" << r.output;
+  }
+}
+
 TEST_F(Cli, DevicesListsTheDefaultDevice) {
   const result r = run("devices");
   ASSERT_EQ(r.status, 0) << r.output;
