@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vkinterp/batch.hpp"
 #include "vkinterp/context.hpp"
 #include "vkinterp/evaluator.hpp"
 
@@ -28,6 +29,10 @@ struct common_options {
   std::string pipeline_cache;   // file of compiled pipelines kept between runs; empty = none
   bool confine_inputs = false;  // a job's .npy inputs must lie in its folder
 };
+
+// The job file at `path` ("-": standard input, its inputs relative to the current folder), as
+// load_job reads it, with --confine-inputs.
+validated_batch read_job(const std::string& path, const common_options& common);
 
 // Set by SIGINT / SIGTERM; evaluations stop between chunks when it is.
 extern std::atomic<bool> interrupted;
@@ -51,6 +56,7 @@ std::string describe(const device_info& d);
 
 struct eval_args {
   std::string job, out;
+  std::string format;  // csv | npy; empty: from the extension of --out
   int derivatives = 0;
   std::uint64_t max_chunk_segments = 0;
   std::uint64_t memory_budget = 0;

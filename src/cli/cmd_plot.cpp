@@ -36,7 +36,7 @@ glm::dvec2 plane(const glm::vec4& p, std::uint32_t components, double s) {
 
 int run_plot(const common_options& common, const plot_args& args) {
   check_extension("--out", args.out, ".svg", "the picture");
-  batch b = load_job(args.job, {.confine_inputs = common.confine_inputs}).get();  // a copy: --samples may change it
+  batch b = read_job(args.job, common).get();  // a copy: --samples may change it
   if (args.samples) {
     for (curve& c : b.curves) {
       if (!c.explicit_samples()) c.samples_per_segment = args.samples;

@@ -35,7 +35,7 @@ int run_replan(const common_options& common, const replan_args& args) {
   check_extension("--out", args.out, ".json", "the new path (a job file)");
   if (!args.plot.empty()) check_extension("--plot", args.plot, ".svg", "the picture");
   if (!std::isfinite(args.at)) throw input_error(fmt::format("--at {} is not a finite number", args.at));
-  const validated_batch b = load_job(args.job, {.confine_inputs = common.confine_inputs});
+  const validated_batch b = read_job(args.job, common);
   if (args.curve >= b->curves.size()) {
     throw input_error(fmt::format("--curve {}: the job has {} curve{}", args.curve, b->curves.size(),
                                   b->curves.size() == 1 ? "" : "s"));
@@ -93,7 +93,7 @@ int run_replan(const common_options& common, const replan_args& args) {
 }
 
 int run_length(const common_options& common, const std::string& job, bool json) {
-  const validated_batch b = load_job(job, {.confine_inputs = common.confine_inputs});
+  const validated_batch b = read_job(job, common);
   backend be = open_backend(common);
   const auto lengths = be.eval->arc_lengths(b);
   if (json) {

@@ -4,6 +4,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +21,7 @@
 #include "vkinterp/devices.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/gpu_evaluator.hpp"
+#include "vkinterp/job_file.hpp"
 #include "vkinterp/version.hpp"
 
 namespace vkinterp::cli {
@@ -102,6 +106,20 @@ std::string describe(const device_info& d) {
   if (!d.driver_name.empty()) extra += ", " + d.driver_name;
   if (!d.driver_info.empty()) extra += ", " + d.driver_info;
   return fmt::format("{} [{}]", d.name, extra);
+}
+
+validated_batch read_job(const std::string& path, const common_options& common) {
+  const job_read_options options{.confine_inputs = common.confine_inputs};
+  if (path != "-") return load_job(path, options);
+  std::ostringstream text;
+  text << std::cin.rdbuf();
+  if (std::cin.bad())
+    throw input_error(fmt::format("cannot read the job from standard input: {}", std::strerror(errno)));
+  try {
+    return parse_job(text.str(), ".", options);
+  } catch (const input_error& e) {
+    throw input_error(fmt::format("standard input: {}", e.what()));
+  }
 }
 
 backend open_backend(const common_options& common, bool allow_cpu) {
@@ -210,8 +228,13 @@ int main(int argc, char** argv) {
 
   eval_args eval;
   CLI::App* eval_cmd = app.add_subcommand("eval", "Evaluate a job file into a CSV or .npy table");
-  eval_cmd->add_option("--job", eval.job, "Job file (JSON, see docs/JOB_FORMAT.md)")->required();
-  eval_cmd->add_option("--out", eval.out, "Output table: FILE.csv or FILE.npy")->required();
+  eval_cmd->add_option("--job", eval.job, "Job file (JSON, see docs/JOB_FORMAT.md), or - for standard input")
+      ->required();
+  eval_cmd
+      ->add_option("--out", eval.out, "Output table: FILE.csv or FILE.npy, or - for standard output (with --format)")
+      ->required();
+  eval_cmd->add_option("--format", eval.format, "csv or npy: the table's format (default: from --out's extension)")
+      ->check(CLI::IsMember({"csv", "npy"}));
   eval_cmd->add_option("--derivatives", eval.derivatives, "0: positions; 1: also d/du; 2: also d2/du2")
       ->check(CLI::Range(0, 2));
   eval_cmd
@@ -247,7 +270,7 @@ int main(int argc, char** argv) {
 
   plot_args plot;
   CLI::App* plot_cmd = app.add_subcommand("plot", "Draw the curves of a job with their control points (SVG)");
-  plot_cmd->add_option("--job", plot.job, "Job file")->required();
+  plot_cmd->add_option("--job", plot.job, "Job file, or - for standard input")->required();
   plot_cmd->add_option("--out", plot.out, "Picture: FILE.svg")->required();
   plot_cmd->add_option("--samples", plot.samples, "Samples per segment for every curve (default: the job's)")
       ->check(CLI::Range(1u, vkinterp::max_samples_per_segment));
@@ -267,7 +290,7 @@ int main(int argc, char** argv) {
   replan_args replan;
   CLI::App* replan_cmd = app.add_subcommand(
       "replan", "Change an ongoing interpolation: new points from where the motion is, keeping it C1");
-  replan_cmd->add_option("--job", replan.job, "Job file with the current path")->required();
+  replan_cmd->add_option("--job", replan.job, "Job file with the current path, or - for standard input")->required();
   replan_cmd->add_option("--curve", replan.curve, "Which curve of the job (from 0)")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
   replan_cmd->add_option("--at", replan.at, "Global parameter s = segment + u of the motion")->required();
@@ -280,7 +303,7 @@ int main(int argc, char** argv) {
   std::string length_job;
   bool length_json = false;
   CLI::App* length_cmd = app.add_subcommand("length", "Each curve's arc length with its error bound");
-  length_cmd->add_option("--job", length_job, "Job file")->required();
+  length_cmd->add_option("--job", length_job, "Job file, or - for standard input")->required();
   length_cmd->add_flag("--json", length_json, "Print JSON");
 
   gradient_args gradient;
@@ -427,6 +450,19 @@ int main(int argc, char** argv) {
                  "vkinterp: error: --device '{}' is not one of auto, cpu, gpu, gpu:N\nRun with --help for more "
                  "information.\n",
                  one_line(vkinterp::detail::echo(common.device)));
+      return exit_usage;
+    }
+  }
+  // Standard output has no extension to tell the format by; a file's extension and --format agree.
+  if (eval_cmd->parsed()) {
+    std::string problem;
+    if (eval.out == "-" && eval.format.empty()) problem = "--out -: give --format csv or npy for standard output";
+    const std::string ext = std::filesystem::path(eval.out).extension().string();
+    if (eval.out != "-" && !eval.format.empty() && (ext == ".csv" || ext == ".npy") && ext != "." + eval.format) {
+      problem = fmt::format("--format {} does not match --out '{}'", eval.format, vkinterp::detail::echo(eval.out));
+    }
+    if (!problem.empty()) {
+      fmt::print(stderr, "vkinterp: error: {}\nRun with --help for more information.\n", one_line(problem));
       return exit_usage;
     }
   }

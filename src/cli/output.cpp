@@ -98,7 +98,7 @@ class row_cursor {
 
 class csv_writer final : public sample_sink {
  public:
-  csv_writer(const batch& b, int derivatives, replacement_file& file) : cursor_(b), file_(file) {
+  csv_writer(const batch& b, int derivatives, byte_writer out) : cursor_(b), write_(std::move(out)) {
     for (const curve& c : b.curves) width_ = std::max(width_, c.components);
     std::string header = "curve,segment,u";
     for (const char* prefix : {"", "d", "dd"}) {
@@ -106,7 +106,7 @@ class csv_writer final : public sample_sink {
       for (std::uint32_t k = 0; k < width_; ++k) header += fmt::format(",{}{}", prefix, component_name[k]);
     }
     header += '\n';
-    file_.write(header);
+    write_(header.data(), header.size());
   }
 
   void consume(std::uint64_t, std::uint64_t count, const sample_columns& c) override {
@@ -130,21 +130,22 @@ class csv_writer final : public sample_sink {
     for (std::uint32_t k = n; k < width_; ++k) buffer_.push_back(',');
   }
   void flush() {
-    file_.write(buffer_.data(), buffer_.size());
+    write_(buffer_.data(), buffer_.size());
     buffer_.clear();
   }
 
   row_cursor cursor_;
-  replacement_file& file_;
+  byte_writer write_;
   std::uint32_t width_ = 1;
   std::string buffer_;
 };
 
 class npy_writer final : public sample_sink {
  public:
-  npy_writer(const batch& b, int derivatives, replacement_file& file)
-      : cursor_(b), components_(b.curves[0].components), file_(file) {
-    file_.write(npy_header(batch_layout(b).total_samples(), 3 + components_ * (1 + derivatives)));
+  npy_writer(const batch& b, int derivatives, byte_writer out)
+      : cursor_(b), components_(b.curves[0].components), write_(std::move(out)) {
+    const std::string header = npy_header(batch_layout(b).total_samples(), 3 + components_ * (1 + derivatives));
+    write_(header.data(), header.size());
   }
 
   void consume(std::uint64_t, std::uint64_t count, const sample_columns& c) override {
@@ -164,22 +165,21 @@ class npy_writer final : public sample_sink {
 
  private:
   void flush() {
-    file_.write(buffer_.data(), buffer_.size() * sizeof(float));
+    write_(buffer_.data(), buffer_.size() * sizeof(float));
     buffer_.clear();
   }
 
   row_cursor cursor_;
   std::uint32_t components_;
-  replacement_file& file_;
+  byte_writer write_;
   std::vector<float> buffer_;
 };
 
 }  // namespace
 
-std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format format, int derivatives,
-                                               replacement_file& file) {
-  if (format == table_format::csv) return std::make_unique<csv_writer>(b, derivatives, file);
-  return std::make_unique<npy_writer>(b, derivatives, file);
+std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format format, int derivatives, byte_writer out) {
+  if (format == table_format::csv) return std::make_unique<csv_writer>(b, derivatives, std::move(out));
+  return std::make_unique<npy_writer>(b, derivatives, std::move(out));
 }
 
 progress_sink::progress_sink(sample_sink& inner, std::uint64_t total, const char* label, std::FILE* out)

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -26,10 +27,13 @@ table_format format_for(const std::filesystem::path& out);
 // and curve and segment indices exactly representable in float32).
 void check_writable(const batch& b, table_format format);
 
-// Streams evaluation rows into `file` as CSV or .npy: columns curve, segment, u, the
-// components, then with derivatives their d/du and d2/du2 (docs/JOB_FORMAT.md).
-std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format format, int derivatives,
-                                               replacement_file& file);
+// Where a table's bytes go: a replacement file, or standard output. Throws input_error when a
+// write fails.
+using byte_writer = std::function<void(const void* data, std::size_t bytes)>;
+
+// Streams evaluation rows to `out` as CSV or .npy: columns curve, segment, u, the components,
+// then with derivatives their d/du and d2/du2 (docs/JOB_FORMAT.md).
+std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format format, int derivatives, byte_writer out);
 
 // Reports the rows done on one line of `out` (a terminal; null: nothing), at most five times a
 // second: the fraction, the count, the rate and the time left. finish() replaces it with the

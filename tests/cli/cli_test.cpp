@@ -323,6 +323,30 @@ TEST_F(Cli, EveryCommandsHelpHasAnExampleThatWorks) {
   }
 }
 
+// "--job -" reads the job from standard input and "--out -" writes the table to standard output,
+// in the format --format names: the bytes a file output gets. Without --format, or with one the
+// file's extension contradicts, it is a usage error.
+TEST_F(Cli, StandardInputAndOutputLikeAUnixTool) {
+  write("job.json", R"({"curves": [{"points": [[0, 0], [1, 1], [2, 0]], "samples_per_segment": 4}]})");
+  for (const std::string format : {"csv", "npy"}) {
+    ASSERT_EQ(run("-q --device cpu eval --job job.json --derivatives 1 --out file." + format).status, 0);
+    const result piped = run("-q --device cpu eval --job - --derivatives 1 --out - --format " + format +
+                             " < job.json > piped." + format);
+    ASSERT_EQ(piped.status, 0) << piped.output;
+    EXPECT_EQ(read("piped." + format), read("file." + format)) << format;
+  }
+  const result no_format = run("eval --job job.json --out -");
+  EXPECT_EQ(no_format.status, 2) << no_format.output;
+  EXPECT_NE(no_format.output.find("--out -: give --format csv or npy for standard output"), std::string::npos)
+      << no_format.output;
+  const result mismatch = run("eval --job job.json --out x.csv --format npy");
+  EXPECT_EQ(mismatch.status, 2) << mismatch.output;
+  EXPECT_NE(mismatch.output.find("--format npy does not match --out 'x.csv'"), std::string::npos) << mismatch.output;
+  const result bad = run("eval --job - --out y.csv < /dev/null");
+  EXPECT_EQ(bad.status, 1) << bad.output;
+  EXPECT_NE(bad.output.find("vkinterp: error: standard input: malformed JSON"), std::string::npos) << bad.output;
+}
+
 TEST_F(Cli, DevicesListsTheDefaultDevice) {
   const result r = run("devices");
   ASSERT_EQ(r.status, 0) << r.output;
