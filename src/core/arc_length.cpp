@@ -68,6 +68,38 @@ std::vector<sample_parameter> arc_length_nodes(const curve& c) {
   return out;
 }
 
+curve moved_to_origin(curve c) {
+  if (c.type == curve_type::matrix) {
+    // F(u) = [u^3 u^2 u 1] M P: a translation of P moves F alike when M 1 = (0, 0, 0, 1).
+    for (int r = 0; r < 4; ++r) {
+      double sum = 0;
+      for (int k = 0; k < 4; ++k) sum += c.matrix[4 * r + k];
+      if (sum != (r == 3 ? 1.0 : 0.0)) return c;
+    }
+  }
+  const std::vector<float> origin(c.points.begin(), c.points.begin() + c.components);
+  for (std::size_t i = 0; i < c.points.size(); ++i) c.points[i] -= origin[i % c.components];
+  return c;
+}
+
+namespace {
+
+// The largest |coordinate| among the points segment j reads (P[j-1] to P[j+2], wrapped on a
+// closed curve, clamped on an open one: ghost points are combinations of these).
+double window_magnitude(const curve& c, std::uint64_t j) {
+  const auto n = static_cast<std::int64_t>(c.point_count());
+  double m = 0;
+  for (std::int64_t i = static_cast<std::int64_t>(j) - 1; i <= static_cast<std::int64_t>(j) + 2; ++i) {
+    const std::int64_t at = c.closed ? ((i % n) + n) % n : std::clamp<std::int64_t>(i, 0, n - 1);
+    for (std::uint32_t k = 0; k < c.components; ++k) {
+      m = std::max(m, static_cast<double>(std::fabs(c.points[static_cast<std::size_t>(at) * c.components + k])));
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
 arc_table build_arc_table(const curve& c, const glm::vec4* derivatives) {
   const std::uint64_t segments = c.segment_count();
   arc_table t;
@@ -75,10 +107,23 @@ arc_table build_arc_table(const curve& c, const glm::vec4* derivatives) {
   t.derivative.resize(segments);
   t.cumulative.reserve(segments + 1);
   t.cumulative.push_back(0.0);
-  double max_speed = 0, scale = 0;
+  double max_speed = 0, scale = 0, rounding = 0;
+  // ULPs of a segment's largest input the float32 derivative may be off by, per component: the
+  // derivative weights sum to at most 3 for the point terms and 1 for each tangent term, the
+  // tangents themselves are combinations of points with factors up to 4 (Kochanek-Bartels), and
+  // each product and sum rounds. A user matrix adds its own weights.
+  double weight = 16;
+  if (c.type == curve_type::matrix) {
+    for (const float m : c.matrix) weight += 4 * std::fabs(m);
+  }
   for (std::uint64_t j = 0; j < segments; ++j) {
     const glm::vec4* d = derivatives + j * arc_nodes_per_segment;
     auto& q = t.derivative[j];
+    double input = window_magnitude(c, j);
+    for (int node = 0; node < arc_nodes_per_segment; ++node) {
+      for (std::uint32_t k = 0; k < c.components; ++k) input = std::max(input, std::fabs(double(d[node][k])));
+    }
+    rounding += weight * input;
     for (std::uint32_t k = 0; k < 4; ++k) {
       // The quadratic through (0, d0), (1/2, dm), (1, d1).
       const double d0 = d[0][k], dm = d[1][k], d1 = d[2][k];
@@ -99,9 +144,10 @@ arc_table build_arc_table(const curve& c, const glm::vec4* derivatives) {
   }
   t.length = t.cumulative.back();
   // The quadrature's own estimate, the float32 rounding of the derivatives the kernels return
-  // (relative eps on each, so about 2 eps of the length), and of the sample parameters u.
+  // (relative eps on each, so about 2 eps of the length, and the ULPs of each segment's inputs,
+  // over a segment's unit parameter interval), and of the sample parameters u.
   const double eps = std::numeric_limits<float>::epsilon();
-  t.error_bound = quadrature + 2 * eps * t.length + eps * max_speed;
+  t.error_bound = quadrature + 2 * eps * t.length + eps * max_speed + eps * std::sqrt(double(c.components)) * rounding;
   return t;
 }
 

@@ -30,7 +30,15 @@ struct arc_table {
   double error_bound = 0;
 };
 
-// The table of curve c from the derivatives at its nodes (in arc_length_nodes order).
+// Curve c moved so that its first point is the origin, where that leaves its derivative as it is
+// (every family but a matrix whose weights do not sum to 1): the kernels' float32 derivatives
+// then carry rounding errors of the curve's own size, not of its distance from the origin.
+curve moved_to_origin(curve c);
+
+// The table of curve c (as moved_to_origin gives it) from the derivatives at its nodes (in
+// arc_length_nodes order). Its error bound adds to the quadrature's estimate the rounding of
+// the float32 derivatives: relative to each value, and per segment a few ULPs of the largest
+// coordinate the segment reads.
 arc_table build_arc_table(const curve& c, const glm::vec4* derivatives);
 
 // The parameters of `count` samples equally spaced in arc length, first and last at the ends.

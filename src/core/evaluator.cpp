@@ -80,7 +80,7 @@ std::vector<detail::arc_table> evaluator::arc_tables(const batch& b, const std::
   batch nodes;
   detail::prepared_inputs inputs;
   for (std::size_t i : which) {
-    curve c = b.curves[i];
+    curve c = detail::moved_to_origin(b.curves[i]);  // derivative errors of the curve's size
     c.at.clear();
     inputs.parameters.push_back(detail::arc_length_nodes(c));
     c.arc_length_samples = static_cast<std::uint32_t>(inputs.parameters.back().size());
