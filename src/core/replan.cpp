@@ -1,5 +1,6 @@
 #include "vkinterp/replan.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -33,33 +34,70 @@ curve replan(evaluator& e, const curve& old, const replan_request& request) {
   options.derivatives = 1;
   const samples now = e.evaluate(batch{{probe}}, options);
 
+  // The new path's sampling: S per segment as the old curve had it; equal arc length at the old
+  // density (samples per segment); 16 a segment in place of explicit parameters, which name
+  // places on the old curve.
+  const auto new_segments = static_cast<double>(request.points.size() / n);
+  const auto sample = [&](curve& c) {
+    c.at.clear();
+    c.arc_length_samples = 0;
+    c.samples_per_segment = old.explicit_samples() ? 16 : old.samples_per_segment;
+    if (old.arc_length_samples > 0) {
+      c.arc_length_samples =
+          static_cast<std::uint32_t>(std::clamp<double>(std::round(old.arc_length_samples * new_segments / segments),
+                                                        2.0, double(1u << 30)));  // the job file's range
+    }
+  };
+  std::vector<float> through;
+  for (std::uint32_t k = 0; k < n; ++k) through.push_back(now.position[0][k]);
+  through.insert(through.end(), request.points.begin(), request.points.end());
+  std::vector<float> start(n);
+  for (std::uint32_t k = 0; k < n; ++k) start[k] = static_cast<float>(now.derivative[0][k] * request.duration_ratio);
+
   curve next;
-  next.type = curve_type::hermite;
-  next.components = n;
-  next.samples_per_segment = old.explicit_samples() ? 16 : old.samples_per_segment;
-  for (std::uint32_t k = 0; k < n; ++k) next.points.push_back(now.position[0][k]);
-  next.points.insert(next.points.end(), request.points.begin(), request.points.end());
-  const std::uint64_t count = next.point_count();
-  const float a = old.type == curve_type::cardinal ? old.tension : 0.5f;
-  auto P = [&](std::uint64_t i, std::uint32_t k) { return next.points[i * n + k]; };
-  next.tangents.resize(next.points.size());
-  for (std::uint32_t k = 0; k < n; ++k) {
-    next.tangents[k] = static_cast<float>(now.derivative[0][k] * request.duration_ratio);
-  }
-  for (std::uint64_t i = 1; i < count; ++i) {
-    for (std::uint32_t k = 0; k < n; ++k) {
-      // The neighbour after the last point is its reflection: 2 P[n-1] - P[n-2].
-      const float after = i + 1 < count ? P(i + 1, k) : 2.0f * P(i, k) - P(i - 1, k);
-      next.tangents[i * n + k] = a * (after - P(i - 1, k));
+  const bool keeps_family = old.type == curve_type::cardinal || old.type == curve_type::kochanek_bartels ||
+                            old.type == curve_type::monotone || old.type == curve_type::natural;
+  if (keeps_family) {
+    // The old family through F(s) and the new points, open, its first tangent R F'(s) and its last
+    // the one the family's own end gives there (evaluated on the same curve without given ends).
+    next.type = old.type;
+    next.components = n;
+    next.tension = old.tension;
+    next.exponent = old.exponent;
+    next.points = through;
+    if (old.type == curve_type::kochanek_bartels) next.tcb.assign(3 * next.point_count(), 0.0f);
+    curve free_end = next;
+    free_end.samples_per_segment = 1;
+    free_end.at = {static_cast<double>(free_end.segment_count())};
+    const samples end = e.evaluate(batch{{free_end}}, options);
+    next.end = end_condition::tangents;
+    next.end_tangents = start;
+    for (std::uint32_t k = 0; k < n; ++k) next.end_tangents.push_back(end.derivative[0][k]);
+  } else {
+    next.type = curve_type::hermite;
+    next.components = n;
+    next.points = through;
+    const std::uint64_t count = next.point_count();
+    const float a = 0.5f;
+    auto P = [&](std::uint64_t i, std::uint32_t k) { return next.points[i * n + k]; };
+    next.tangents.resize(next.points.size());
+    for (std::uint32_t k = 0; k < n; ++k) next.tangents[k] = start[k];
+    for (std::uint64_t i = 1; i < count; ++i) {
+      for (std::uint32_t k = 0; k < n; ++k) {
+        // The neighbour after the last point is its reflection: 2 P[n-1] - P[n-2].
+        const float after = i + 1 < count ? P(i + 1, k) : 2.0f * P(i, k) - P(i - 1, k);
+        next.tangents[i * n + k] = a * (after - P(i - 1, k));
+      }
     }
   }
+  sample(next);
   try {
     validate(next, 0);
   } catch (const input_error& cause) {
     // The velocity at the switch is the only value the ratio scales: name it when it is the cause.
     if (request.duration_ratio == 1.0) throw;
     std::string velocity;
-    for (std::uint32_t k = 0; k < n; ++k) velocity += fmt::format("{}{:.6g}", k ? ", " : "", next.tangents[k]);
+    for (std::uint32_t k = 0; k < n; ++k) velocity += fmt::format("{}{:.6g}", k ? ", " : "", start[k]);
     throw input_error(
         fmt::format("replan: duration ratio {} makes the velocity at the switch ({}) too large for the "
                     "new path: {}",

@@ -380,15 +380,20 @@ TEST_F(Cli, PlotsJobsAndBases) {
       run("plot-basis --type matrix --matrix [[0,0,0,0],[0,0,0,0],[0,-1,1,0],[0,1,0,0]] --out basis.svg -q").status, 0);
 }
 
-TEST_F(Cli, ReplanWritesAJobWithOneHermiteCurveAndAPicture) {
-  write("job.json", R"({"curves": [{"points": [[0, 0], [2, 1.5], [4, 1.5], [6, 0]], "samples_per_segment": 8}]})");
+// A centripetal curve sampled by arc length stays centripetal and sampled by arc length.
+TEST_F(Cli, ReplanWritesAJobOfTheSameFamilyAndSamplingAndAPicture) {
+  write("job.json", R"({"curves": [{"points": [[0, 0], [2, 1.5], [4, 1.5], [6, 0]], "arc_length_samples": 31,
+                                     "parameterization": "centripetal", "tension": 0.4}]})");
   const result r =
       run("replan --job job.json --at 1.4 --points [[4.2,2.6],[6,0]] --duration-ratio 2 --out "
           "new.json --plot replan.svg");
   ASSERT_EQ(r.status, 0) << r.output;
   const batch next = load_job(dir_ / "new.json");
   ASSERT_EQ(next.curves.size(), 1u);
-  EXPECT_EQ(next.curves[0].type, curve_type::hermite);
+  EXPECT_EQ(next.curves[0].type, curve_type::cardinal);
+  EXPECT_EQ(next.curves[0].exponent, 0.5f);
+  EXPECT_EQ(next.curves[0].tension, 0.4f);
+  EXPECT_EQ(next.curves[0].arc_length_samples, 21u);  // 31 over 3 segments, at that density over 2
   EXPECT_EQ(next.curves[0].point_count(), 3u);
   EXPECT_EQ(next.curves[0].points[2], 4.2f);
   EXPECT_EQ(read("replan.svg").rfind("<svg", 0), 0u);

@@ -25,8 +25,24 @@ TEST(Replan, KeepsPositionAndVelocityAcrossTheSwitch) {
     for (int i = 0; i < 3 * static_cast<int>(old.components); ++i)
       r.points.push_back(std::uniform_real_distribution<float>(-50, 50)(rng));
     const curve next = replan(*cpu, old, r);
-    ASSERT_EQ(next.type, curve_type::hermite);
+    const bool keeps = old.type == curve_type::cardinal || old.type == curve_type::kochanek_bartels ||
+                       old.type == curve_type::monotone || old.type == curve_type::natural;
+    ASSERT_EQ(next.type, keeps ? old.type : curve_type::hermite) << to_string(old.type);
     ASSERT_EQ(next.point_count(), 4u);
+    if (keeps) {
+      EXPECT_EQ(next.tension, old.tension);
+      EXPECT_EQ(next.exponent, old.exponent);
+    }
+    EXPECT_EQ(next.samples_per_segment, old.samples_per_segment);
+    // Through the new points: each is the start of a segment.
+    const samples through = evaluate(*cpu, batch{{next}}, 0);
+    for (std::uint64_t i = 1; i < 4; ++i) {
+      for (std::uint32_t k = 0; k < old.components; ++k) {
+        EXPECT_NEAR(through.position[i * next.samples_per_segment][k], r.points[(i - 1) * old.components + k],
+                    position_budget * spacing(50.0f))
+            << to_string(old.type) << " point " << i;
+      }
+    }
     // The old curve at s, evaluated independently in double.
     curve probe = old;
     probe.at = {s};
@@ -41,6 +57,8 @@ TEST(Replan, KeepsPositionAndVelocityAcrossTheSwitch) {
   }
 }
 
+// A Catmull-Rom curve replanned stays one: after the first segment, the new path is the normal
+// Catmull-Rom curve through its points (a reflected end at the last).
 TEST(Replan, ContinuesAsCatmullRomThroughTheNewPoints) {
   auto cpu = make_cpu_evaluator();
   curve old;
@@ -51,11 +69,11 @@ TEST(Replan, ContinuesAsCatmullRomThroughTheNewPoints) {
   r.at = 1.3;
   r.points = {4.2f, 2.6f, 6, 1, 8, 0};
   const curve next = replan(*cpu, old, r);
+  ASSERT_EQ(next.type, curve_type::cardinal);
   // Segments 1 and 2 of the new path are those of a Catmull-Rom curve through its points.
   curve cr = next;
-  cr.type = curve_type::cardinal;
-  cr.tangents.clear();
-  cr.tension = 0.5f;
+  cr.end = end_condition::automatic;
+  cr.end_tangents.clear();
   const samples a = evaluate(*cpu, batch{{next}}, 1), b = evaluate(*cpu, batch{{cr}}, 1);
   for (std::size_t row = 8; row < a.position.size(); ++row) {
     EXPECT_NEAR(a.position[row].x, b.position[row].x, 1e-5) << row;
