@@ -87,7 +87,7 @@ struct basis_args {
 int run_plot_basis(const common_options& common, const basis_args& args);
 
 struct replan_args {
-  std::string job, points, out, plot;
+  std::string job, points, points_npy, out, plot;
   std::size_t curve = 0;
   double at = 0;
   double duration_ratio = 1;

@@ -9,6 +9,7 @@
 #include "cli/svg.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/job_file.hpp"
+#include "vkinterp/npy.hpp"
 #include "vkinterp/replan.hpp"
 
 namespace vkinterp::cli {
@@ -44,7 +45,17 @@ int run_replan(const common_options& common, const replan_args& args) {
   replan_request request;
   request.at = args.at;
   request.duration_ratio = args.duration_ratio;
-  request.points = parse_points(args.points, old.components, "--points");
+  if (!args.points_npy.empty()) {
+    const npy_matrix m = read_npy(args.points_npy);
+    if (m.rows == 0) throw input_error(fmt::format("--points-npy {}: no points", args.points_npy));
+    if (m.columns != old.components) {
+      throw input_error(fmt::format("--points-npy {}: points have {} component{}, the curve has {}", args.points_npy,
+                                    m.columns, m.columns == 1 ? "" : "s", old.components));
+    }
+    request.points = m.values;
+  } else {
+    request.points = parse_points(args.points, old.components, "--points");
+  }
   if (!(args.at >= 0 && args.at <= static_cast<double>(old.segment_count()))) {
     throw input_error(fmt::format("--at {} is beyond curve {}, whose parameter runs over [0, {}]", args.at, args.curve,
                                   old.segment_count()));

@@ -294,10 +294,14 @@ int main(int argc, char** argv) {
   replan_cmd->add_option("--curve", replan.curve, "Which curve of the job (from 0)")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
   replan_cmd->add_option("--at", replan.at, "Global parameter s = segment + u of the motion")->required();
-  replan_cmd->add_option("--points", replan.points, "The new upcoming points, JSON: \"[[x, y], ...]\"")->required();
+  CLI::Option* replan_points =
+      replan_cmd->add_option("--points", replan.points, "The new upcoming points, JSON: \"[[x, y], ...]\"");
+  CLI::Option* replan_points_npy =
+      replan_cmd->add_option("--points-npy", replan.points_npy, "Or a .npy of them, shape (n, components)");
+  replan_points->excludes(replan_points_npy);
   replan_cmd->add_option("--duration-ratio", replan.duration_ratio,
                          "The new segments' duration over the old one's (default 1)");
-  replan_cmd->add_option("--out", replan.out, "The new path: a job file with one hermite curve")->required();
+  replan_cmd->add_option("--out", replan.out, "The new path: a job file with one curve")->required();
   replan_cmd->add_option("--plot", replan.plot, "Also draw old path, new path and switch point (SVG)");
 
   std::string length_job;
@@ -452,6 +456,11 @@ int main(int argc, char** argv) {
                  one_line(vkinterp::detail::echo(common.device)));
       return exit_usage;
     }
+  }
+  if (replan_cmd->parsed() && replan_points->count() == 0 && replan_points_npy->count() == 0) {
+    fmt::print(stderr,
+               "vkinterp: error: --points or --points-npy is required\nRun with --help for more information.\n");
+    return exit_usage;
   }
   // Standard output has no extension to tell the format by; a file's extension and --format agree.
   if (eval_cmd->parsed()) {

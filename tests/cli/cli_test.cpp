@@ -401,6 +401,28 @@ TEST_F(Cli, ReplanWritesAJobOfTheSameFamilyAndSamplingAndAPicture) {
   EXPECT_EQ(run("eval --job new.json --out new.csv -q").status, 0);
 }
 
+// The new points may come from a .npy, with the same result as inline; one of the two is needed,
+// not both, and the .npy's columns must be the curve's components.
+TEST_F(Cli, ReplanTakesItsPointsFromANpyFile) {
+  write("job.json", R"({"curves": [{"points": [[0, 0], [2, 1.5], [4, 1.5], [6, 0]]}]})");
+  const std::vector<float> points = {4.2f, 2.6f, 6, 0};
+  std::string npy = npy_header(2, 2);
+  npy.append(reinterpret_cast<const char*>(points.data()), points.size() * sizeof(float));
+  write("points.npy", npy);
+  std::string one = npy_header(4, 1);
+  one.append(reinterpret_cast<const char*>(points.data()), points.size() * sizeof(float));
+  write("column.npy", one);
+  ASSERT_EQ(run("-q replan --job job.json --at 1.4 --points [[4.2,2.6],[6,0]] --out inline.json").status, 0);
+  ASSERT_EQ(run("-q replan --job job.json --at 1.4 --points-npy points.npy --out npy.json").status, 0);
+  EXPECT_EQ(read("npy.json"), read("inline.json"));
+  EXPECT_EQ(run("replan --job job.json --at 1.4 --out x.json").status, 2);
+  EXPECT_EQ(run("replan --job job.json --at 1.4 --points [[1,1]] --points-npy points.npy --out x.json").status, 2);
+  const result columns = run("replan --job job.json --at 1.4 --points-npy column.npy --out x.json");
+  EXPECT_EQ(columns.status, 1) << columns.output;
+  EXPECT_NE(columns.output.find("--points-npy column.npy: points have 1 component, the curve has 2"), std::string::npos)
+      << columns.output;
+}
+
 TEST_F(Cli, LengthPrintsEachCurveWithItsBound) {
   write("job.json", R"({"curves": [{"type": "linear", "points": [[0, 0], [3, 4]]}]})");
   const result r = run("length --job job.json");

@@ -192,7 +192,7 @@ INSTANTIATE_TEST_SUITE_P(
     Replan, OptionErrors,
     ::testing::Values(
         bad_option{"replan --job job.json --points [[2,2]] --out n.json", usage, "--at is required"},
-        bad_option{"replan --job job.json --at 0.5 --out n.json", usage, "--points is required"},
+        bad_option{"replan --job job.json --at 0.5 --out n.json", usage, "--points or --points-npy is required"},
         bad_option{"replan --job job.json --at 0.5 --points [[2,2]]", usage, "--out is required"},
         bad_option{"replan --job missing.json --at 0.5 --points [[2,2]] --out n.json", refused, "missing.json"},
         bad_option{"replan --job job.json --at 0.5 --points [[2,2]] --out n.json --plot ''", usage,
