@@ -23,11 +23,11 @@ struct replan_request {
 // and velocity in time continuous at the switch (C1). A cardinal (with its tension and knot
 // exponent), Kochanek-Bartels (TCB 0 at the new points), monotone or natural curve stays in its
 // family: open, with end tangents F'(s) R and, at the last point, the tangent the family's own
-// end gives there. Any other family becomes a Hermite curve whose other tangents are the
-// Catmull-Rom ones 0.5 (P[i+1] - P[i-1]) (the last by reflection). The sampling is kept: S per
-// segment, or equal arc length at the old number of samples per segment (16 a segment replace
-// explicit parameters, which name places on the old curve). F is evaluated by `e`. Throws
-// input_error for an s outside the curve, no new points, or points of the wrong size.
+// end gives there (the old curve's end condition: reflect, duplicate or natural). Any other family becomes a Hermite
+// curve whose other tangents are the Catmull-Rom ones 0.5 (P[i+1] - P[i-1]) (the last by reflection). The sampling is
+// kept: S per segment, or equal arc length at the old number of samples per segment (16 a segment replace explicit
+// parameters, which name places on the old curve). F is evaluated by `e`. Throws input_error for an s outside the
+// curve, no new points, or points of the wrong size.
 curve replan(evaluator& e, const curve& old, const replan_request& request);
 
 }  // namespace vkinterp

@@ -398,7 +398,8 @@ validated_batch parse_job(std::string_view json_text, const std::filesystem::pat
   if (!duplicated.empty())
     throw input_error(fmt::format("field \"{}\" appears twice in one object", detail::echo(duplicated)));
   if (!doc.is_object()) throw input_error(fmt::format("the job must be a JSON object, got {}", kind(doc)));
-  for (const auto& [key, value] : doc.items()) {
+  for (const auto& item : doc.items()) {
+    const std::string& key = item.key();  // a plain reference: lambdas cannot capture bindings in clang 14
     if (key == "curves") continue;
     std::string hint;
     if (std::find_if(field_rules().begin(), field_rules().end(), [&](const field_rule& r) { return key == r.name; }) !=

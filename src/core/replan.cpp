@@ -59,14 +59,15 @@ curve replan(evaluator& e, const curve& old, const replan_request& request) {
                             old.type == curve_type::monotone || old.type == curve_type::natural;
   if (keeps_family) {
     // The old family through F(s) and the new points, open, its first tangent R F'(s) and its last
-    // the one the family's own end gives there (evaluated on the same curve without given ends).
+    // the one the old curve's end condition gives there (evaluated on the same curve with it).
     next.type = old.type;
     next.components = n;
     next.tension = old.tension;
     next.exponent = old.exponent;
     next.points = through;
     if (old.type == curve_type::kochanek_bartels) next.tcb.assign(3 * next.point_count(), 0.0f);
-    curve free_end = next;
+    curve free_end = next;  // with the old curve's own end (given end tangents belong to the old ends)
+    free_end.end = old.end == end_condition::tangents ? end_condition::automatic : old.end;
     free_end.samples_per_segment = 1;
     free_end.at = {static_cast<double>(free_end.segment_count())};
     const samples end = e.evaluate(batch{{free_end}}, options);
