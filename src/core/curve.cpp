@@ -117,12 +117,6 @@ end_condition effective_end(curve_type t, end_condition e) {
 }
 
 void validate(const curve& c, std::uint64_t index) {
-  detail::validate_curve(c, index, true);
-}
-
-namespace detail {
-
-void validate_curve(const curve& c, std::uint64_t index, bool values) {
   if (c.components < 1 || c.components > 4) {
     fail(index, fmt::format("points have {} components; 1 to 4 are supported", c.components));
   }
@@ -136,7 +130,7 @@ void validate_curve(const curve& c, std::uint64_t index, bool values) {
     fail(index, fmt::format("has {} point{}; {} {} curve needs at least {}", n, n == 1 ? "" : "s",
                             c.closed ? "a closed" : "an open", to_string(c.type), needed));
   }
-  const double point_max = values ? checked_max_abs(c.points, c.components, index, "point") : 0;
+  const double point_max = checked_max_abs(c.points, c.components, index, "point");
   double tangent_max = 0, end_tangent_max = 0;
 
   const bool has_tangents = !c.tangents.empty();
@@ -146,7 +140,7 @@ void validate_curve(const curve& c, std::uint64_t index, bool values) {
       fail(index, fmt::format("{} tangent{} for {} points", c.tangents.size() / c.components,
                               c.tangents.size() / c.components == 1 ? "" : "s", n));
     }
-    if (values) tangent_max = checked_max_abs(c.tangents, c.components, index, "tangent");
+    tangent_max = checked_max_abs(c.tangents, c.components, index, "tangent");
   } else if (has_tangents) {
     fail(index, fmt::format("tangents are given but type is {}", to_string(c.type)));
   }
@@ -184,12 +178,12 @@ void validate_curve(const curve& c, std::uint64_t index, bool values) {
       fail(index, fmt::format("end_tangents must be 2 tangents of {} component{}", c.components,
                               c.components == 1 ? "" : "s"));
     }
-    if (values) end_tangent_max = checked_max_abs(c.end_tangents, c.components, index, "end tangent");
+    end_tangent_max = checked_max_abs(c.end_tangents, c.components, index, "end tangent");
   } else if (!c.end_tangents.empty()) {
     fail(index, "end_tangents are given but end is not \"tangents\"");
   }
 
-  if (values) check_magnitudes(c, index, point_max, tangent_max, end_tangent_max);
+  check_magnitudes(c, index, point_max, tangent_max, end_tangent_max);
 
   if (!c.at.empty() && c.arc_length_samples > 0) fail(index, "give \"at\" or \"arc_length_samples\", not both");
   if (c.at.empty() && c.arc_length_samples == 0 &&
@@ -204,19 +198,6 @@ void validate_curve(const curve& c, std::uint64_t index, bool values) {
     }
   }
 }
-
-void check_values(const curve& c, std::uint64_t index, std::uint32_t point_bits) {
-  const double point_max = point_bits < 0x7f800000u ? std::bit_cast<float>(point_bits)
-                                                    : checked_max_abs(c.points, c.components, index, "point");
-  const double tangent_max =
-      c.type == curve_type::hermite ? checked_max_abs(c.tangents, c.components, index, "tangent") : 0;
-  const double end_tangent_max = effective_end(c.type, c.end) == end_condition::tangents
-                                     ? checked_max_abs(c.end_tangents, c.components, index, "end tangent")
-                                     : 0;
-  check_magnitudes(c, index, point_max, tangent_max, end_tangent_max);
-}
-
-}  // namespace detail
 
 std::string_view to_string(curve_type t) noexcept {
   return traits(t).name;

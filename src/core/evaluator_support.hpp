@@ -10,12 +10,6 @@
 
 namespace vkinterp::detail {
 
-// validate(c, index) in its two parts: the structure (and, with `values`, the values too), and
-// the values of points, tangents and end tangents (finite, and small enough not to overflow),
-// given the largest magnitude of the points as float bits (~0u: it reads them).
-void validate_curve(const curve& c, std::uint64_t index, bool values);
-void check_values(const curve& c, std::uint64_t index, std::uint32_t point_bits);
-
 // The largest |x| of `count` floats as bits with the sign cleared: finite floats order like those
 // bits, and NaN and the infinities lie at or above 0x7f800000 (core/chunking.cpp).
 std::uint32_t max_magnitude_bits(const float* v, std::uint64_t count);
