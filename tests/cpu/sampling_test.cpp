@@ -112,49 +112,35 @@ double reference_length(const curve& c, std::uint64_t j_end, double u_end) {
   return total;
 }
 
+// Every family's length lies within its stated bound of an independent double quadrature, and the
+// bound says something. Also far from the origin, where float32 derivatives carry rounding errors
+// of the coordinates' size: the bound must be of the curve's own size, not of its distance from
+// the origin, for offsets up to a million (the case, a curve of length 4.5 at (10000,
+// 10000), among them).
 TEST(ArcLength, LengthsAreWithinTheirStatedBound) {
-  batch_shape shape = every_family(24);
-  shape.at_fraction = 0;
-  shape.max_points = 12;
-  shape.scale = 10;
-  const batch b = random_batch(8, shape);
-  const auto lengths = make_cpu_evaluator()->arc_lengths(b);
-  ASSERT_EQ(lengths.size(), b.curves.size());
-  for (std::size_t i = 0; i < b.curves.size(); ++i) {
-    const curve& c = b.curves[i];
-    const double truth = reference_length(c, c.segment_count() - 1, 1.0);
-    EXPECT_LE(std::fabs(lengths[i].length - truth), lengths[i].error_bound)
-        << "curve " << i << " " << to_string(c.type);
-    EXPECT_LT(lengths[i].error_bound, 2e-2 * truth + 1e-6) << "a bound that says nothing";
-  }
-}
-
-// Far from the origin, float32 derivatives carry rounding errors of the coordinates' size: the
-// length must still lie within its bound (of the curve's own size, not of its distance from the
-// origin), on every family, for offsets up to a million; the case, a curve of length 4.5
-// at (10000, 10000), among them.
-TEST(ArcLength, TheBoundHoldsFarFromTheOrigin) {
   batch_shape shape = every_family(24);
   shape.at_fraction = 0;
   shape.max_points = 12;
   shape.scale = 10;
   const batch near = random_batch(8, shape);
   auto cpu = make_cpu_evaluator();
-  for (const float offset : {1e4f, -3e5f, 1e6f}) {
-    batch far = near;
-    for (curve& c : far.curves) {
+  for (const float offset : {0.0f, 1e4f, -3e5f, 1e6f}) {
+    batch b = near;
+    for (curve& c : b.curves) {
       for (float& v : c.points) v += offset;
     }
-    const auto lengths = cpu->arc_lengths(far);
-    for (std::size_t i = 0; i < far.curves.size(); ++i) {
-      const curve& c = far.curves[i];
+    const auto lengths = cpu->arc_lengths(b);
+    ASSERT_EQ(lengths.size(), b.curves.size());
+    for (std::size_t i = 0; i < b.curves.size(); ++i) {
+      const curve& c = b.curves[i];
       const double truth = reference_length(c, c.segment_count() - 1, 1.0);
       EXPECT_LE(std::fabs(lengths[i].length - truth), lengths[i].error_bound)
           << "offset " << offset << " curve " << i << " " << to_string(c.type);
-      // Every family but a matrix whose weights do not sum to 1 (which a translation reshapes)
-      // is measured where it starts: a bound that says something.
-      if (c.type != curve_type::matrix) {
-        EXPECT_LT(lengths[i].error_bound, 2e-2 * truth + 1e-6) << "offset " << offset << " curve " << i;
+      // A matrix whose weights do not sum to 1 is reshaped by a translation, so it is measured
+      // where it is: informative at the origin only. Every other family is measured where it starts.
+      if (offset == 0.0f || c.type != curve_type::matrix) {
+        EXPECT_LT(lengths[i].error_bound, 2e-2 * truth + 1e-6)
+            << "a bound that says nothing: offset " << offset << " curve " << i;
       }
     }
   }
