@@ -163,7 +163,16 @@ void set_rates(benchmark::State& state, std::uint64_t rows, int derivatives) {
 struct workload {
   curve_type type = curve_type::cardinal;
   float exponent = 0.0f;
+  bool arc_length = false;  // each curve's rows equally spaced in arc length, as many as with S per segment
 };
+
+batch workload_batch(std::uint64_t samples, std::uint32_t S, workload w) {
+  batch b = catmull_rom_3d(std::max<std::uint64_t>(1, samples / S), S, w.type, w.exponent);
+  if (w.arc_length) {
+    for (curve& c : b.curves) c.arc_length_samples = static_cast<std::uint32_t>(c.segment_count() * S + 1);
+  }
+  return b;
+}
 
 void run_parallel(benchmark::State& state, cpu_parallel& e, std::uint32_t S, int derivatives, workload w = {}) {
   const std::uint64_t samples = static_cast<std::uint64_t>(state.range(0));
@@ -251,7 +260,7 @@ void run_paired(benchmark::State& state, evaluator& gpu,
                 const std::function<std::function<void()>(const validated_batch&)>& other, std::uint32_t S,
                 workload w) {
   const std::uint64_t samples = static_cast<std::uint64_t>(state.range(0));
-  const validated_batch b(catmull_rom_3d(std::max<std::uint64_t>(1, samples / S), S, w.type, w.exponent));
+  const validated_batch b(workload_batch(samples, S, w));
   const std::uint64_t rows = batch_layout(b).total_samples();
   buffer_sink sink(rows, false);
   const std::function<void()> other_pass = other(b);
@@ -334,7 +343,7 @@ void run_submit_latency(benchmark::State& state, gpu_evaluator& e) {
 void run(benchmark::State& state, evaluator& e, std::uint32_t S, int derivatives, workload w = {}) {
   const std::uint64_t samples = static_cast<std::uint64_t>(state.range(0));
   // Validated once, as a job file is when it is read: each pass is the evaluation alone.
-  const validated_batch b(catmull_rom_3d(std::max<std::uint64_t>(1, samples / S), S, w.type, w.exponent));
+  const validated_batch b(workload_batch(samples, S, w));
   const std::uint64_t rows = batch_layout(b).total_samples();
   buffer_sink sink(rows, derivatives >= 1);
   eval_options options;
@@ -814,6 +823,15 @@ void register_all() {
 
   reg(
       "memcpy/host", [](benchmark::State& s) { run_memcpy(s); }, 256 << 20);
+  // Rows placed equally in arc length, against centripetal_3d's rows on the same curves: the cost
+  // of the placement (tables from the kernels' derivatives, then a root per row on the host).
+  const workload by_length{curve_type::cardinal, 0.5f, true};
+  reg(
+      "arc_length_3d/cpu_reference", [cpu, by_length](benchmark::State& s) { run(s, *cpu, 8, 0, by_length); },
+      million_x8);
+  if (gpu)
+    reg(
+        "arc_length_3d/gpu", [gpu, by_length](benchmark::State& s) { run(s, *gpu, 8, 0, by_length); }, million_x8);
   const std::pair<const char*, workload> curves[] = {
       {"catmull_rom_3d", uniform}, {"centripetal_3d", centripetal}, {"natural_3d", natural}};
   for (const auto& [name, w] : curves) {

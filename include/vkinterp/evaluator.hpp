@@ -105,9 +105,13 @@ class evaluator {
   samples evaluate_valid(const batch& b, const eval_options& options);
   std::vector<arc_length> arc_lengths_valid(const batch& b);
   detail::prepared_inputs prepare(const batch& b, const eval_options& options);
+  // The tables of curves `which`; out of memory, an error naming the curve and the bytes.
   std::vector<detail::arc_table> arc_tables(const batch& b, const std::vector<std::size_t>& which,
                                             const std::vector<std::vector<float>>& natural_tangents,
                                             const eval_options& options);
+  std::vector<detail::arc_table> arc_tables_unchecked(const batch& b, const std::vector<std::size_t>& which,
+                                                      const std::vector<std::vector<float>>& natural_tangents,
+                                                      const eval_options& options);
 };
 
 // The scalar CPU reference: one thread, the same definitions and operation order as the shaders.

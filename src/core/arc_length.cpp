@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "vkinterp/error.hpp"
-
 namespace vkinterp::detail {
 
 namespace {
@@ -19,40 +17,99 @@ double speed(const std::array<double, 12>& d, std::uint32_t components, double u
   return std::sqrt(s);
 }
 
-struct integral {
-  double value = 0;
-  double error = 0;  // sum of |S(halves) - S(whole)| over the accepted intervals
-};
-
-// Adaptive Simpson of the speed on [a, b] to an absolute tolerance.
-void simpson(const std::array<double, 12>& d, std::uint32_t n, double a, double b, double fa, double fm, double fb,
-             double whole, double tolerance, int depth, integral& out) {
-  const double m = 0.5 * (a + b), lm = 0.5 * (a + m), rm = 0.5 * (m + b);
-  const double flm = speed(d, n, lm), frm = speed(d, n, rm);
-  const double left = (m - a) / 6 * (fa + 4 * flm + fm), right = (b - m) / 6 * (fm + 4 * frm + fb);
-  const double diff = left + right - whole;
-  if (depth >= 48 || std::fabs(diff) <= 15 * tolerance) {
-    out.value += left + right + diff / 15;
-    out.error += std::fabs(diff);
-    return;
-  }
-  simpson(d, n, a, m, fa, flm, fm, left, tolerance / 2, depth + 1, out);
-  simpson(d, n, m, b, fm, frm, fb, right, tolerance / 2, depth + 1, out);
+// The integral of the speed on [a, b] by 5-point Gauss-Legendre: exact for polynomials of
+// degree 9.
+double gauss_legendre(const std::array<double, 12>& d, std::uint32_t n, double a, double b) {
+  constexpr double x1 = 0.5384693101056831, x2 = 0.9061798459386640;
+  constexpr double w0 = 0.5688888888888889, w1 = 0.4786286704993665, w2 = 0.2369268850561891;
+  const double m = 0.5 * (a + b), h = 0.5 * (b - a);
+  return h * (w0 * speed(d, n, m) + w1 * (speed(d, n, m - h * x1) + speed(d, n, m + h * x1)) +
+              w2 * (speed(d, n, m - h * x2) + speed(d, n, m + h * x2)));
 }
 
-integral integrate(const std::array<double, 12>& d, std::uint32_t n, double a, double b, double tolerance) {
-  integral out;
-  if (b <= a) return out;
-  const double fa = speed(d, n, a), fm = speed(d, n, 0.5 * (a + b)), fb = speed(d, n, b);
-  // Start from 4 panels so that a kink near the middle of a segment is never skipped.
-  const double h = (b - a) / 4;
-  for (int i = 0; i < 4; ++i) {
-    const double x0 = a + i * h, x1 = i == 3 ? b : x0 + h;
-    const double f0 = i == 0 ? fa : speed(d, n, x0), f1 = i == 3 ? fb : speed(d, n, x1);
-    const double fx = speed(d, n, 0.5 * (x0 + x1));
-    simpson(d, n, x0, x1, f0, fx, f1, (x1 - x0) / 6 * (f0 + 4 * fx + f1), tolerance / 4, 0, out);
+struct integral {
+  double value = 0;
+  double error = 0;  // sum of |G(halves) - G(whole)| over the accepted intervals
+};
+
+// The intervals an integration from 0 accepted: each one's end and the integral up to it.
+using accepted_pieces = std::vector<std::array<double, 2>>;
+
+// Adaptive Gauss-Legendre of the speed on [a, b] to an absolute tolerance: an interval is
+// accepted where the rule on its halves agrees with the rule on the whole. The speed is smooth
+// but where F' vanishes (a cusp: a kink like |x|), which the bisection closes in on.
+void adaptive(const std::array<double, 12>& d, std::uint32_t n, double a, double b, double whole, double tolerance,
+              int depth, integral& out, accepted_pieces* pieces) {
+  const double m = 0.5 * (a + b);
+  const double left = gauss_legendre(d, n, a, m), right = gauss_legendre(d, n, m, b);
+  const double diff = left + right - whole;
+  if (depth >= 48 || std::fabs(diff) <= tolerance) {
+    out.value += left + right;
+    out.error += std::fabs(diff);
+    if (pieces) pieces->push_back({b, out.value});
+    return;
   }
-  (void)fm;
+  adaptive(d, n, a, m, left, tolerance / 2, depth + 1, out, pieces);
+  adaptive(d, n, m, b, right, tolerance / 2, depth + 1, out, pieces);
+}
+
+// Where the speed has its minima on (0, 1): the sign changes from - to + of the cubic
+// (|F'|^2)' / 2 = F' . F'', found by bisection between the cubic's own turning points. There a
+// speed that touches zero has a kink, and one that nearly does a sharp dip; either may hide
+// between the nodes of a Gauss rule, never at a panel's end.
+int speed_minima(const std::array<double, 12>& d, std::uint32_t n, double* out) {
+  // F' = a u^2 + b u + c per component: F' . F'' = 2A u^3 + 3B u^2 + (C + 2D) u + E.
+  double A = 0, B = 0, C = 0, D = 0, E = 0;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const double a = d[k], b = d[4 + k], c = d[8 + k];
+    A += a * a, B += a * b, C += b * b, D += a * c, E += b * c;
+  }
+  const double g3 = 2 * A, g2 = 3 * B, g1 = C + 2 * D, g0 = E;
+  const auto g = [&](double u) { return ((g3 * u + g2) * u + g1) * u + g0; };
+  // The cubic's turning points split (0, 1) into pieces where it is monotone.
+  double cuts[4] = {0, 0, 0, 1};
+  int count = 1;
+  const double qa = 3 * g3, qb = 2 * g2, qc = g1;  // g'(u)
+  if (qa != 0) {
+    const double disc = qb * qb - 4 * qa * qc;
+    if (disc > 0) {
+      const double r = std::sqrt(disc), q = -0.5 * (qb + std::copysign(r, qb));
+      double r1 = q / qa, r2 = q != 0 ? qc / q : r1;
+      if (r1 > r2) std::swap(r1, r2);
+      if (r1 > 0 && r1 < 1) cuts[count++] = r1;
+      if (r2 > 0 && r2 < 1) cuts[count++] = r2;
+    }
+  } else if (qb != 0) {
+    const double r = -qc / qb;
+    if (r > 0 && r < 1) cuts[count++] = r;
+  }
+  cuts[count++] = 1;
+  std::sort(cuts + 1, cuts + count - 1);
+  int found = 0;
+  for (int i = 0; i + 1 < count; ++i) {
+    double lo = cuts[i], hi = cuts[i + 1];
+    if (!(g(lo) < 0 && g(hi) > 0)) continue;
+    for (int iter = 0; iter < 64 && hi - lo > 1e-16; ++iter) {
+      const double m = 0.5 * (lo + hi);
+      (g(m) < 0 ? lo : hi) = m;
+    }
+    out[found++] = 0.5 * (lo + hi);
+  }
+  return found;
+}
+
+// The speed's integral over the segment, u in [0, 1]: panels of a quarter, also cut at the
+// speed's minima, each integrated adaptively.
+integral integrate(const std::array<double, 12>& d, std::uint32_t n, double tolerance,
+                   accepted_pieces* pieces = nullptr) {
+  double cuts[8] = {0, 0.25, 0.5, 0.75, 1};
+  int count = 5 + speed_minima(d, n, cuts + 5);
+  std::sort(cuts, cuts + count);
+  integral out;
+  for (int i = 0; i + 1 < count; ++i) {
+    const double x0 = cuts[i], x1 = cuts[i + 1];
+    if (x1 > x0) adaptive(d, n, x0, x1, gauss_legendre(d, n, x0, x1), tolerance / 4, 0, out, pieces);
+  }
   return out;
 }
 
@@ -135,10 +192,13 @@ arc_table build_arc_table(const curve& c, const glm::vec4* derivatives) {
     max_speed =
         std::max({max_speed, speed(q, c.components, 0), speed(q, c.components, 0.5), speed(q, c.components, 1)});
   }
-  const double tolerance = 1e-12 * std::max(scale, std::numeric_limits<double>::min());
+  // A segment's quadrature to 1e-9 of the curve's largest derivative: far below the float32
+  // terms of the bound (eps = 1.2e-7 of each value), and about half the work of 1e-12.
+  const double tolerance = 1e-9 * std::max(scale, std::numeric_limits<double>::min());
+  t.tolerance = tolerance;
   double quadrature = 0;
   for (std::uint64_t j = 0; j < segments; ++j) {
-    const integral i = integrate(t.derivative[j], c.components, 0, 1, tolerance);
+    const integral i = integrate(t.derivative[j], c.components, tolerance);
     t.cumulative.push_back(t.cumulative.back() + i.value);
     quadrature += i.error;
   }
@@ -151,43 +211,108 @@ arc_table build_arc_table(const curve& c, const glm::vec4* derivatives) {
   return t;
 }
 
-std::vector<sample_parameter> equal_arc_parameters(const curve& c, const arc_table& table, std::uint32_t count,
-                                                   const std::atomic<bool>* cancel) {
-  const std::uint64_t segments = c.segment_count();
-  std::vector<sample_parameter> out(count);
-  for (std::uint32_t k = 0; k < count; ++k) {
-    if (k % 4096 == 0 && cancel && cancel->load(std::memory_order_relaxed)) throw cancelled_error();
-    if (k == 0 || k + 1 == count) {  // the ends exactly
-      out[k] = k == 0 ? sample_parameter{0, 0.0f} : sample_parameter{static_cast<std::uint32_t>(segments - 1), 1.0f};
+arc_placer::arc_placer(const curve& c, const arc_table& table, std::uint32_t count)
+    : table_(&table), segments_(c.segment_count()), count_(count) {}
+
+namespace {
+
+struct arc_node {
+  double u, s, speed;  // s: arc length from the segment's start
+};
+
+// Nodes along segment j where the samples are placed: the ends of the intervals its adaptive
+// quadrature accepted (where the speed is smooth), each cut into equal steps, about one step per
+// few samples the segment will hold (at most a few ten thousand), so that a sample's first guess
+// is already close.
+void segment_nodes(const arc_table& t, std::uint64_t j, double samples, std::vector<arc_node>& nodes) {
+  const auto& d = t.derivative[j];
+  accepted_pieces pieces;
+  integrate(d, t.components, t.tolerance, &pieces);
+  const double length = pieces.back()[1];
+  const double steps = std::clamp(samples / 4, 1.0, 16384.0);
+  nodes.assign(1, {0.0, 0.0, speed(d, t.components, 0)});
+  double a = 0, sa = 0;
+  for (const auto& [b, sb] : pieces) {
+    const double share = length > 0 ? (sb - sa) / length : 1.0 / static_cast<double>(pieces.size());
+    const int m = static_cast<int>(std::clamp(std::ceil(steps * share), 1.0, 4096.0));
+    double s = sa;
+    for (int i = 1; i <= m; ++i) {
+      const double x0 = a + (b - a) * (i - 1) / m, x1 = i == m ? b : a + (b - a) * i / m;
+      s = i == m ? sb : s + gauss_legendre(d, t.components, x0, x1);
+      nodes.push_back({x1, s, speed(d, t.components, x1)});
+    }
+    a = b;
+    sa = sb;
+  }
+}
+
+}  // namespace
+
+void arc_placer::place(std::uint64_t first, std::uint64_t end, sample_parameter* out) const {
+  const arc_table& t = *table_;
+  std::uint64_t j = segments_;  // the segment whose nodes are at hand: none yet
+  std::vector<arc_node> nodes;
+  std::size_t q = 0;
+  for (std::uint64_t k = first; k < end; ++k) {
+    if (k == 0 || k + 1 == count_) {  // the ends exactly
+      *out++ = k == 0 ? sample_parameter{0, 0.0f} : sample_parameter{static_cast<std::uint32_t>(segments_ - 1), 1.0f};
       continue;
     }
-    const double target = table.length * k / (count - 1);
-    const auto it = std::upper_bound(table.cumulative.begin(), table.cumulative.end(), target);
-    const auto j = std::min<std::uint64_t>(
-        static_cast<std::uint64_t>(std::max<std::ptrdiff_t>(it - table.cumulative.begin() - 1, 0)), segments - 1);
-    const auto& d = table.derivative[j];
-    const double want = target - table.cumulative[j];
-    const double seg = table.cumulative[j + 1] - table.cumulative[j];
-    const double tolerance = 1e-13 * std::max(seg, 1e-300);
-    // Solve integral(0, u) = want: Newton on the speed, kept inside a shrinking bracket.
-    double lo = 0, hi = 1, u = seg > 0 ? std::clamp(want / seg, 0.0, 1.0) : 0.0;
-    for (int iter = 0; iter < 100 && hi - lo > 1e-15; ++iter) {
-      const double f = integrate(d, table.components, 0, u, tolerance).value - want;
-      if (f == 0) break;  // u is the solution (a bisection step would leave it)
-      if (f > 0) {
-        hi = u;
-      } else {
-        lo = u;
-      }
-      const double v = speed(d, table.components, u);
-      double next = v > 0 ? u - f / v : 0.5 * (lo + hi);
-      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-      if (std::fabs(next - u) < 1e-15) break;
-      u = next;
+    const double target = t.length * static_cast<double>(k) / static_cast<double>(count_ - 1);
+    // The last segment starting at or before the target: searched once, then walked (targets
+    // only grow), which finds the same one.
+    std::uint64_t s = j;
+    if (s == segments_) {
+      const auto it = std::upper_bound(t.cumulative.begin(), t.cumulative.end(), target);
+      s = static_cast<std::uint64_t>(std::max<std::ptrdiff_t>(it - t.cumulative.begin() - 1, 0));
+      s = std::min(s, segments_ - 1);
+    } else {
+      while (s + 1 < segments_ && t.cumulative[s + 1] <= target) ++s;
     }
-    out[k] = {static_cast<std::uint32_t>(j), static_cast<float>(std::clamp(u, 0.0, 1.0))};
+    if (s != j) {
+      j = s;
+      const double share = t.length > 0 ? (t.cumulative[j + 1] - t.cumulative[j]) / t.length : 1.0;
+      segment_nodes(t, j, share * count_, nodes);
+      q = 0;
+    }
+    // The first step whose end reaches the rest of the length.
+    const double want = target - t.cumulative[j];
+    while (q + 2 < nodes.size() && nodes[q + 1].s < want) ++q;
+    const arc_node& n0 = nodes[q];
+    const arc_node& n1 = nodes[q + 1];
+    double u = n0.u;
+    if (want >= n1.s) {
+      u = n1.u;
+    } else if (want > n0.s) {
+      // The inverse u(s) as a cubic Hermite on the step (du/ds = 1 / speed at its ends) for a
+      // first guess, then Newton on s0 + integral(u0, u) = want inside a shrinking bracket:
+      // usually one step confirms the guess to double precision.
+      const auto& d = t.derivative[j];
+      const double h = n1.s - n0.s, x = (want - n0.s) / h;
+      if (n0.speed > 0 && n1.speed > 0) {
+        const double x2 = x * x, x3 = x2 * x;
+        u = (2 * x3 - 3 * x2 + 1) * n0.u + (x3 - 2 * x2 + x) * h / n0.speed + (3 * x2 - 2 * x3) * n1.u +
+            (x3 - x2) * h / n1.speed;
+      }
+      if (!(u > n0.u && u < n1.u)) u = n0.u + (n1.u - n0.u) * x;
+      double lo = n0.u, hi = n1.u;
+      for (int iter = 0; iter < 60; ++iter) {
+        const double f = n0.s + gauss_legendre(d, t.components, n0.u, u) - want;
+        if (f == 0) break;
+        (f > 0 ? hi : lo) = u;
+        const double v = speed(d, t.components, u);
+        double next = v > 0 ? u - f / v : 0.5 * (lo + hi);
+        if (std::fabs(next - u) < 1e-10) {  // the last step: Newton's error is now its square
+          if (next > lo && next < hi) u = next;
+          break;
+        }
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        u = next;
+        if (hi - lo <= 1e-15) break;
+      }
+    }
+    *out++ = {static_cast<std::uint32_t>(j), static_cast<float>(std::clamp(u, 0.0, 1.0))};
   }
-  return out;
 }
 
 }  // namespace vkinterp::detail

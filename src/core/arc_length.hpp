@@ -2,11 +2,10 @@
 // Arc length and samples equally spaced along a curve. Every family is a cubic in u on each
 // segment, so F' is a quadratic, recovered exactly from its values at u = 0, 1/2 and 1. Those
 // derivatives come from the back end's own kernels; the integration of the speed |F'(u)|
-// (adaptive Simpson in double, which also copes with the kinks of |F'| at cusps and turning
+// (adaptive Gauss-Legendre in double, which also copes with the kinks of |F'| at cusps and turning
 // points) and the inversion are host code shared by both back ends.
 
 #include <array>
-#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -26,6 +25,7 @@ struct arc_table {
   std::vector<std::array<double, 12>> derivative;  // per segment: F'(u) = a u^2 + b u + c, 4 components each
   std::vector<double> cumulative;                  // arc length at each segment's start, and the total
   std::uint32_t components = 1;
+  double tolerance = 0;  // absolute, of each segment's quadrature
   double length = 0;
   double error_bound = 0;
 };
@@ -41,10 +41,24 @@ curve moved_to_origin(curve c);
 // coordinate the segment reads.
 arc_table build_arc_table(const curve& c, const glm::vec4* derivatives);
 
-// The parameters of `count` samples equally spaced in arc length, first and last at the ends.
-// `cancel`, when set and it becomes true, stops the work with cancelled_error (checked every
-// few thousand samples: a curve may ask for a billion).
-std::vector<sample_parameter> equal_arc_parameters(const curve& c, const arc_table& table, std::uint32_t count,
-                                                   const std::atomic<bool>* cancel = nullptr);
+// The parameters of `count` samples equally spaced in arc length, first and last at the ends,
+// placed a range of rows at a time: a curve may ask for a billion, and its rows are placed chunk
+// by chunk as they are evaluated, never all held. Sample k lies at arc length L k / (count - 1);
+// its segment is the last whose start is at most that (a zero-length segment is never chosen),
+// and u solves the integral from the segment's start to u equals the rest. Each segment is cut
+// into the intervals its adaptive quadrature accepted, where the speed is smooth, and those into
+// steps of about a few samples each; within a step, a cubic guess of u(s) and Newton's method on
+// a 5-point Gauss-Legendre integral from the step's start. The rows of a range do not depend on
+// where the range starts.
+class arc_placer {
+ public:
+  arc_placer(const curve& c, const arc_table& table, std::uint32_t count);
+  void place(std::uint64_t first, std::uint64_t end, sample_parameter* out) const;
+
+ private:
+  const arc_table* table_;
+  std::uint64_t segments_;
+  std::uint32_t count_;
+};
 
 }  // namespace vkinterp::detail

@@ -374,13 +374,15 @@ void copy_components(const glm::vec4* from, std::uint32_t components, std::uint6
   }
 }
 
-void explicit_row_parameters(const batch& b, const prepared_inputs& prepared, const chunk& c, sample_parameter* out) {
-  for (std::size_t ci = c.first_curve; ci < c.end_curve; ++ci) {
-    const std::uint64_t ib = ci == c.first_curve ? c.first_item : 0;
-    const std::uint64_t ie = ci + 1 == c.end_curve ? c.end_item : b.curves[ci].sample_count();
-    out = std::copy(prepared.parameters[ci].begin() + static_cast<std::ptrdiff_t>(ib),
-                    prepared.parameters[ci].begin() + static_cast<std::ptrdiff_t>(ie), out);
+void sample_parameters(const batch& b, const prepared_inputs& prepared, std::size_t ci, std::uint64_t first,
+                       std::uint64_t end, sample_parameter* out) {
+  const curve& c = b.curves[ci];
+  if (ci < prepared.arc.size() && !prepared.arc[ci].cumulative.empty()) {
+    arc_placer(c, prepared.arc[ci], c.arc_length_samples).place(first, end, out);
+    return;
   }
+  const std::vector<sample_parameter>& at = prepared.at[ci];
+  std::copy(at.begin() + static_cast<std::ptrdiff_t>(first), at.begin() + static_cast<std::ptrdiff_t>(end), out);
 }
 
 kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const run& r, const chunk& c,
@@ -419,6 +421,7 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
   }
 
   std::uint64_t pt = 0, row = 0, q = 0;
+  std::vector<sample_parameter> placed;  // one curve's explicit rows in this chunk
   for (std::size_t ci = c.first_curve; ci < c.end_curve; ++ci) {
     const curve& cv = b.curves[ci];
     const kernel_id kernel = kernel_for(cv);
@@ -438,10 +441,12 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
     // The points the entries read: a window of segments, or the whole curve for explicit samples.
     std::uint64_t jb = ib, je = ie;
     if (explicit_mode) {
-      const std::vector<sample_parameter>& s = prepared.parameters[ci];
+      placed.resize(ie - ib);
+      sample_parameters(b, prepared, ci, ib, ie, placed.data());
+      if (out.rows) std::copy(placed.begin(), placed.end(), out.rows + row);
       for (std::uint64_t i = ib; i < ie; ++i) {
-        const std::uint32_t j = s[i].segment;
-        out.at[next[k]] = s[i];
+        const std::uint32_t j = placed[i - ib].segment;
+        out.at[next[k]] = placed[i - ib];
         out.table[next[k]++] = glm::uvec4(static_cast<std::uint32_t>(pt) + j, static_cast<std::uint32_t>(row + i - ib),
                                           lc | entry_bits(j == 0, j + 1 == segments, end_tangents), tension);
       }

@@ -37,6 +37,7 @@
 #include <glm/ext/vector_uint4.hpp>
 #include <glm/vec4.hpp>
 
+#include "core/arc_length.hpp"
 #include "core/wire.hpp"
 #include "vkinterp/batch.hpp"
 #include "vkinterp/samples.hpp"
@@ -150,12 +151,18 @@ class chunk_planner {
 };
 
 // What the kernels read besides the batch, per curve (empty where unused): the solved tangents
-// of natural curves, and the (segment, u) of every explicit sample ("at" converted, or placed by
-// arc length).
+// of natural curves, the (segment, u) of each "at" sample, and the arc-length table from which
+// the rows of an arc_length_samples curve are placed as their chunks are packed (never held all
+// at once: a curve may ask for a billion). A curve with no table takes its rows from `at`.
 struct prepared_inputs {
   std::vector<std::vector<float>> natural_tangents;
-  std::vector<std::vector<sample_parameter>> parameters;
+  std::vector<std::vector<sample_parameter>> at;
+  std::vector<arc_table> arc;
 };
+
+// The (segment, u) of samples [first, end) of explicit curve `ci`, in order.
+void sample_parameters(const batch& b, const prepared_inputs& prepared, std::size_t ci, std::uint64_t first,
+                       std::uint64_t end, sample_parameter* out);
 
 // s = segment + u, with segment = min(floor(s), segments - 1) (docs/JOB_FORMAT.md).
 sample_parameter split_parameter(double s, std::uint64_t segments);
@@ -167,6 +174,7 @@ struct packed_chunk {
   glm::vec4* points = nullptr;
   glm::vec4* point_data = nullptr;
   glm::vec4* params = nullptr;
+  sample_parameter* rows = nullptr;  // explicit mode, where not null: each row's (segment, u), in row order
 };
 
 // Where each kernel's entries lie in the table: [begin[K], end[K]); and whether any of them
@@ -183,9 +191,6 @@ struct kernel_ranges {
   std::uint32_t group_begin[kernel_count] = {};
   std::uint32_t group_end[kernel_count] = {};
 };
-
-// The (segment, u) of every row of an explicit chunk, in row order.
-void explicit_row_parameters(const batch& b, const prepared_inputs& prepared, const chunk& c, sample_parameter* out);
 
 // `count` points of `components` floats into vec4s, zero-padded; and back (the first
 // `components` of each vec4).

@@ -73,17 +73,53 @@ sample_destination samples_sink::destination(std::uint64_t rows) {
           out_.second.empty() ? nullptr : out_.second.data()};
 }
 
+namespace {
+
+// About what the arc-length work for curve c holds at its peak: the curve moved to the origin,
+// its nodes' parameters and derivatives, and its table.
+std::uint64_t arc_table_bytes(const curve& c) {
+  const std::uint64_t segments = c.segment_count(), nodes = segments * detail::arc_nodes_per_segment;
+  return c.points.size() * sizeof(float) + nodes * (sizeof(sample_parameter) + sizeof(glm::vec4)) +
+         segments * (sizeof(std::array<double, 12>) + sizeof(double));
+}
+
+}  // namespace
+
 std::vector<detail::arc_table> evaluator::arc_tables(const batch& b, const std::vector<std::size_t>& which,
                                                      const std::vector<std::vector<float>>& natural_tangents,
                                                      const eval_options& options) {
+  try {
+    return arc_tables_unchecked(b, which, natural_tangents, options);
+  } catch (const std::bad_alloc&) {
+    std::uint64_t total = 0, largest = 0;
+    std::size_t which_largest = 0;
+    for (std::size_t i : which) {
+      const std::uint64_t bytes = arc_table_bytes(b.curves[i]);
+      total += bytes;
+      if (bytes > largest) largest = bytes, which_largest = i;
+    }
+    if (which.size() == 1) {
+      throw error(fmt::format("curve {}: its arc-length table needs about {} bytes, more than could be allocated",
+                              which_largest, total));
+    }
+    throw error(
+        fmt::format("the arc-length tables of {} curves need about {} bytes, more than could be allocated "
+                    "(curve {}, the largest, about {})",
+                    which.size(), total, which_largest, largest));
+  }
+}
+
+std::vector<detail::arc_table> evaluator::arc_tables_unchecked(const batch& b, const std::vector<std::size_t>& which,
+                                                               const std::vector<std::vector<float>>& natural_tangents,
+                                                               const eval_options& options) {
   // Each curve again, sampled at its quadrature nodes, its speeds from this back end's kernels.
   batch nodes;
   detail::prepared_inputs inputs;
   for (std::size_t i : which) {
     curve c = detail::moved_to_origin(b.curves[i]);  // derivative errors of the curve's size
     c.at.clear();
-    inputs.parameters.push_back(detail::arc_length_nodes(c));
-    c.arc_length_samples = static_cast<std::uint32_t>(inputs.parameters.back().size());
+    inputs.at.push_back(detail::arc_length_nodes(c));  // explicit rows, with no table to place them
+    c.arc_length_samples = static_cast<std::uint32_t>(inputs.at.back().size());
     inputs.natural_tangents.push_back(c.type == curve_type::natural ? natural_tangents[i] : std::vector<float>{});
     nodes.curves.push_back(std::move(c));
   }
@@ -112,16 +148,14 @@ detail::prepared_inputs evaluator::prepare(const batch& b, const eval_options& o
     auto solved = solve_natural(b, natural, options);
     for (std::size_t i = 0; i < natural.size(); ++i) p.natural_tangents[natural[i]] = std::move(solved[i]);
   }
-  p.parameters.resize(b.curves.size());
+  p.at.resize(b.curves.size());
   for (std::size_t i = 0; i < b.curves.size(); ++i) {
-    for (double s : b.curves[i].at) p.parameters[i].push_back(detail::split_parameter(s, b.curves[i].segment_count()));
+    for (double s : b.curves[i].at) p.at[i].push_back(detail::split_parameter(s, b.curves[i].segment_count()));
   }
+  p.arc.resize(b.curves.size());
   if (!by_length.empty()) {
-    const auto tables = arc_tables(b, by_length, p.natural_tangents, options);
-    for (std::size_t k = 0; k < by_length.size(); ++k) {
-      const curve& c = b.curves[by_length[k]];
-      p.parameters[by_length[k]] = detail::equal_arc_parameters(c, tables[k], c.arc_length_samples, options.cancel);
-    }
+    auto tables = arc_tables(b, by_length, p.natural_tangents, options);
+    for (std::size_t k = 0; k < by_length.size(); ++k) p.arc[by_length[k]] = std::move(tables[k]);
   }
   return p;
 }

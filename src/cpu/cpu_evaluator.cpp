@@ -82,9 +82,13 @@ class cpu_evaluator final : public evaluator {
       detail::chunk c;
       while (planner.next(c)) {
         detail::throw_if_cancelled(options);
-        const detail::kernel_ranges ranges = detail::pack_chunk(
-            b, prepared, r, c,
-            {table_.data(), at_.data(), curves_.data(), points_.data(), point_data_.data(), params_.data()});
+        // Explicit rows carry their parameters; the table order is by kernel, so packing also
+        // gives them in row order.
+        if (r.explicit_samples()) row_parameters_.resize(c.samples);
+        const detail::kernel_ranges ranges =
+            detail::pack_chunk(b, prepared, r, c,
+                               {table_.data(), at_.data(), curves_.data(), points_.data(), point_data_.data(),
+                                params_.data(), r.explicit_samples() ? row_parameters_.data() : nullptr});
         const detail::cpu::chunk_output out =
             direct ? detail::cpu::chunk_output{dest.position + c.first_row,
                                                d >= 1 ? dest.derivative + c.first_row : nullptr,
@@ -106,13 +110,7 @@ class cpu_evaluator final : public evaluator {
           in.derivatives = d;
           detail::cpu::kernels[k](in, out);
         }
-        // Explicit rows carry their parameters; the table order is by kernel, so regroup them.
-        const sample_parameter* parameters = nullptr;
-        if (r.explicit_samples()) {
-          row_parameters_.resize(c.samples);
-          detail::explicit_row_parameters(b, prepared, c, row_parameters_.data());
-          parameters = row_parameters_.data();
-        }
+        const sample_parameter* parameters = r.explicit_samples() ? row_parameters_.data() : nullptr;
         sink.consume(c.first_row, c.samples, {out.position, out.first, out.second, parameters});
         ++stats_.chunks;
       }

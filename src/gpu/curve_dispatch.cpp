@@ -88,6 +88,7 @@ void vulkan_evaluator::evaluate_runs(const batch& b, const detail::prepared_inpu
       if (s.pending) finish(s, sink);
       ensure_capacity(s, sizes);
       bind_outputs(s, direct ? &columns : nullptr, c, d);
+      if (r.explicit_samples()) s.row_parameters.resize(c.samples);  // packing gives them in row order
       const detail::kernel_ranges ranges =
           detail::pack_chunk(b, prepared, r, c,
                              {static_cast<glm::uvec4*>(s.buffers[b_table].storage.mapped),
@@ -95,16 +96,13 @@ void vulkan_evaluator::evaluate_runs(const batch& b, const detail::prepared_inpu
                               static_cast<glm::uvec4*>(s.buffers[b_curves].storage.mapped),
                               static_cast<glm::vec4*>(s.buffers[b_points].storage.mapped),
                               static_cast<glm::vec4*>(s.buffers[b_point_data].storage.mapped),
-                              static_cast<glm::vec4*>(s.buffers[b_params].storage.mapped)},
+                              static_cast<glm::vec4*>(s.buffers[b_params].storage.mapped),
+                              r.explicit_samples() ? s.row_parameters.data() : nullptr},
                              group_size(r, blocks, c));
       flush_inputs(s);
       s.work = c;
       s.derivatives = d;
       s.explicit_rows = r.explicit_samples();
-      if (s.explicit_rows) {
-        s.row_parameters.resize(c.samples);
-        detail::explicit_row_parameters(b, prepared, c, s.row_parameters.data());
-      }
       record_and_submit(s, [&](VkCommandBuffer cmd) { record_dispatches(cmd, r, ranges, d, blocks, s.row_base); });
       ++stats_.chunks;
     }

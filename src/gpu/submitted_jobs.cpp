@@ -67,16 +67,14 @@ void vulkan_evaluator::pack_job(const batch& b, const detail::prepared_inputs& p
                                 unsigned char* inputs) {
   for (detail::job_plan::chunk_layout& l : plan.chunks) {
     auto at = [&](std::uint32_t k) { return inputs + l.at[k]; };
+    if (l.r.explicit_samples()) l.rows.resize(l.c.samples);  // packing gives them in row order
     l.ranges =
         detail::pack_chunk(b, prepared, l.r, l.c,
                            {reinterpret_cast<glm::uvec4*>(at(b_table)), reinterpret_cast<sample_parameter*>(at(b_at)),
                             reinterpret_cast<glm::uvec4*>(at(b_curves)), reinterpret_cast<glm::vec4*>(at(b_points)),
-                            reinterpret_cast<glm::vec4*>(at(b_point_data)), reinterpret_cast<glm::vec4*>(at(b_params))},
+                            reinterpret_cast<glm::vec4*>(at(b_point_data)), reinterpret_cast<glm::vec4*>(at(b_params)),
+                            l.r.explicit_samples() ? l.rows.data() : nullptr},
                            l.group);
-    if (l.r.explicit_samples()) {
-      l.rows.resize(l.c.samples);
-      detail::explicit_row_parameters(b, prepared, l.c, l.rows.data());
-    }
   }
 }
 

@@ -15,6 +15,7 @@
 
 #include "support/cli_fixture.hpp"
 #include "support/reference.hpp"
+#include "support/sanitizers.hpp"
 #include "vkinterp/batch.hpp"
 #include "vkinterp/job_file.hpp"
 #include "vkinterp/npy.hpp"
@@ -447,6 +448,28 @@ TEST_F(Cli, EvalUnderTheValidationLayerIsClean) {
   write("job.json", two_curves);
   const result r = run("--validation eval --job job.json --out out.csv --max-chunk-segments 1");
   EXPECT_EQ(r.status, 0) << r.output;
+}
+
+// Out of memory for a curve's arc-length table (here under a 500 MB address-space limit), the
+// refusal names the curve and the bytes, and nothing is written. (Not under AddressSanitizer,
+// whose shadow memory needs more address space than the limit.)
+TEST_F(Cli, ArcLengthsOutOfMemoryNameTheCurveAndTheBytes) {
+#if defined(VKINTERP_TEST_ASAN)
+  GTEST_SKIP() << "an address-space limit and AddressSanitizer do not mix";
+#else
+  const std::uint64_t n = 4'000'000;  // the table takes about 180 bytes a point
+  std::string npy = npy_header(n, 1);
+  std::vector<float> points(n);
+  for (std::uint64_t i = 0; i < n; ++i) points[i] = static_cast<float>(i % 7);
+  npy.append(reinterpret_cast<const char*>(points.data()), points.size() * sizeof(float));
+  write("big.npy", npy);
+  write("job.json", R"({"curves": [{"points_npy": "big.npy", "arc_length_samples": 3}]})");
+  const result r = run_under("ulimit -v 500000", "--device cpu eval --job job.json --out out.npy");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("curve 0: its arc-length table needs about "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" bytes"), std::string::npos) << r.output;
+  expect_only({"big.npy", "job.json"});
+#endif
 }
 
 }  // namespace

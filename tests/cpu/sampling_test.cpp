@@ -169,34 +169,43 @@ TEST(ArcLength, SamplesAreEquallySpacedWithinTheBound) {
   }
 }
 
-// A curve may ask for a billion equally spaced samples, placed before any row is written: the
-// placement itself stops when the job is cancelled (as the rows' chunks do).
-TEST(ArcLength, PlacingTheSamplesStopsWhenCancelled) {
+// A curve may ask for a billion equally spaced samples: they are placed chunk by chunk as the
+// rows are evaluated, so a cancelled job stops before its first chunk, with no row written.
+TEST(ArcLength, ACancelledJobPlacesNoSamples) {
   curve c;
   c.components = 2;
   c.points = {0, 0, 1, 0, 2, 0};
-  c.arc_length_samples = 1u << 20;
-  detail::arc_table table;  // a unit speed along x: the length is the parameter
-  table.components = 2;
-  table.derivative.assign(c.segment_count(), {});
-  for (auto& d : table.derivative) d[2 * 4] = 1.0;  // the constant term c of x' on each segment
-  table.cumulative = {0.0, 1.0, 2.0};
-  table.length = 2.0;
+  c.arc_length_samples = 1u << 30;
   std::atomic<bool> cancel{true};
-  EXPECT_THROW(detail::equal_arc_parameters(c, table, c.arc_length_samples, &cancel), cancelled_error);
-  cancel = false;
-  const auto placed = detail::equal_arc_parameters(c, table, 5, &cancel);
-  ASSERT_EQ(placed.size(), 5u);
-  EXPECT_EQ(placed.back().segment, 1u);
-  EXPECT_EQ(placed.back().u, 1.0f);
-  cancel = true;
   eval_options o;
   o.cancel = &cancel;
   recording_sink sink;
-  batch b;
-  b.curves.push_back(c);
-  EXPECT_THROW(make_cpu_evaluator()->evaluate(b, o, sink), cancelled_error);
+  EXPECT_THROW(make_cpu_evaluator()->evaluate(batch{{c}}, o, sink), cancelled_error);
   EXPECT_TRUE(sink.parameters.empty());
+}
+
+// The rows of a range do not depend on where the range starts: placed in pieces of any size (as
+// chunks place them), they are the rows placed at once, bit for bit.
+TEST(ArcLength, PlacementDoesNotDependOnTheChunks) {
+  batch_shape shape = every_family(6);
+  shape.at_fraction = 0;
+  shape.max_points = 9;
+  batch b = random_batch(21, shape);
+  auto cpu = make_cpu_evaluator();
+  for (curve& c : b.curves) c.arc_length_samples = 1000;
+  recording_sink whole;
+  cpu->evaluate(b, {}, whole);
+  for (std::uint64_t chunk : {1u, 7u, 333u}) {
+    eval_options o;
+    o.max_chunk_segments = chunk;
+    recording_sink pieces;
+    cpu->evaluate(b, o, pieces);
+    ASSERT_EQ(pieces.parameters.size(), whole.parameters.size());
+    for (std::size_t r = 0; r < whole.parameters.size(); ++r) {
+      ASSERT_EQ(pieces.parameters[r].segment, whole.parameters[r].segment) << chunk << " " << r;
+      ASSERT_EQ(pieces.parameters[r].u, whole.parameters[r].u) << chunk << " " << r;
+    }
+  }
 }
 
 // The first row of an arc-length curve is its start, (segment 0, u = 0) exactly, and the last

@@ -39,8 +39,10 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  result run(const std::string& args) {
-    const std::string cmd = "cd '" + dir_.string() + "' && '" VKINTERP_CLI "' " + args + " 2>&1";
+  result run(const std::string& args) { return run_under("true", args); }
+  // The same after shell command `prefix` (a ulimit, say) in the same shell.
+  result run_under(const std::string& prefix, const std::string& args) {
+    const std::string cmd = "cd '" + dir_.string() + "' && " + prefix + " && '" VKINTERP_CLI "' " + args + " 2>&1";
     result r;
     FILE* p = ::popen(cmd.c_str(), "r");
     if (!p) return r;
