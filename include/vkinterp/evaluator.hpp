@@ -49,11 +49,10 @@ struct arc_length {
   double error_bound = 0;  // |length - the true arc length| is below this
 };
 
-// Threads: one evaluate() or arc_lengths() at a time per evaluator (a second call while one runs,
-// from another thread or from a sink, throws input_error and leaves the first running);
-// different evaluators (CPU or GPU, on one context or several) may run on different threads at
-// once. last_stats() describes
-// the last call, for the thread that made it. gpu_evaluator adds submit() (gpu_evaluator.hpp).
+// Threads: one evaluate(), arc_lengths() or parameters_at_lengths() at a time per evaluator (a second call while one
+// runs, from another thread or from a sink, throws input_error and leaves the first running); different evaluators (CPU
+// or GPU, on one context or several) may run on different threads at once. last_stats() describes the last call, for
+// the thread that made it. gpu_evaluator adds submit() (gpu_evaluator.hpp).
 class evaluator {
  public:
   virtual ~evaluator() = default;
@@ -75,6 +74,12 @@ class evaluator {
   // The arc length of every curve of `b` with a bound on its error (docs/FAMILIES.md).
   std::vector<arc_length> arc_lengths(const batch& b);
   std::vector<arc_length> arc_lengths(const validated_batch& b);
+
+  // The global parameter s = segment + u of curve `c` at each arc length of `lengths` from its
+  // start, from the table arc_lengths() measures (docs/FAMILIES.md): 0 gives 0 and the whole
+  // length the curve's end. A length below 0 or beyond the curve's (by more than its error
+  // bound) throws input_error naming the value and the curve's length.
+  std::vector<double> parameters_at_lengths(const curve& c, const std::vector<double>& lengths);
 
   const eval_stats& last_stats() const noexcept { return stats_; }
 

@@ -89,7 +89,7 @@ int run_plot_basis(const common_options& common, const basis_args& args);
 struct replan_args {
   std::string job, points, points_npy, out, plot;
   std::size_t curve = 0;
-  double at = 0;
+  std::optional<double> at, at_length;  // one of them
   double duration_ratio = 1;
 };
 int run_replan(const common_options& common, const replan_args& args);

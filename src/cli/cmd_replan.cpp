@@ -35,7 +35,9 @@ std::vector<glm::dvec2> control_points(const curve& c) {
 int run_replan(const common_options& common, const replan_args& args) {
   check_extension("--out", args.out, ".json", "the new path (a job file)");
   if (!args.plot.empty()) check_extension("--plot", args.plot, ".svg", "the picture");
-  if (!std::isfinite(args.at)) throw input_error(fmt::format("--at {} is not a finite number", args.at));
+  const char* at_option = args.at ? "--at" : "--at-length";
+  const double at_value = args.at ? *args.at : *args.at_length;
+  if (!std::isfinite(at_value)) throw input_error(fmt::format("{} {} is not a finite number", at_option, at_value));
   const validated_batch b = read_job(args.job, common);
   if (args.curve >= b->curves.size()) {
     throw input_error(fmt::format("--curve {}: the job has {} curve{}", args.curve, b->curves.size(),
@@ -43,7 +45,6 @@ int run_replan(const common_options& common, const replan_args& args) {
   }
   const curve& old = b->curves[args.curve];
   replan_request request;
-  request.at = args.at;
   request.duration_ratio = args.duration_ratio;
   if (!args.points_npy.empty()) {
     const npy_matrix m = read_npy(args.points_npy);
@@ -56,14 +57,23 @@ int run_replan(const common_options& common, const replan_args& args) {
   } else {
     request.points = parse_points(args.points, old.components, "--points");
   }
-  if (!(args.at >= 0 && args.at <= static_cast<double>(old.segment_count()))) {
-    throw input_error(fmt::format("--at {} is beyond curve {}, whose parameter runs over [0, {}]", args.at, args.curve,
+  if (args.at && !(*args.at >= 0 && *args.at <= static_cast<double>(old.segment_count()))) {
+    throw input_error(fmt::format("--at {} is beyond curve {}, whose parameter runs over [0, {}]", *args.at, args.curve,
                                   old.segment_count()));
   }
   replacement_file file(args.out);
   std::unique_ptr<replacement_file> picture =
       args.plot.empty() ? nullptr : std::make_unique<replacement_file>(args.plot);
   backend be = open_backend(common);
+  if (args.at) {
+    request.at = *args.at;
+  } else {
+    try {
+      request.at = be.eval->parameters_at_lengths(old, {*args.at_length}).at(0);
+    } catch (const input_error& e) {
+      throw input_error(fmt::format("--at-length: curve {}: {}", args.curve, e.what()));
+    }
+  }
   const curve next = replan(*be.eval, old, request);
   file.write(job_to_json(batch{{next}}));
 
@@ -77,9 +87,9 @@ int run_replan(const common_options& common, const replan_args& args) {
     curve after = next;
     after.samples_per_segment = 32;
     const samples new_path = be.eval->evaluate(batch{{after}});
-    svg_plot plot(
-        960, 720,
-        fmt::format("replan of curve {} at s = {}: old path, new path and the switch point", args.curve, args.at));
+    svg_plot plot(960, 720,
+                  fmt::format("replan of curve {} at s = {:.6g}: old path, new path and the switch point", args.curve,
+                              request.at));
     plot.polyline(path(old_path), "#999999", 2.0);
     plot.polyline(path(new_path), "#1f77b4", 2.5);
     plot.markers(control_points(old), "#999999", 4.0);
@@ -97,8 +107,8 @@ int run_replan(const common_options& common, const replan_args& args) {
   file.commit();
   if (picture) picture->commit();
   if (!common.quiet) {
-    fmt::print(stderr, "vkinterp: curve {} replanned at s = {} through {} new point{} -> {}\n", args.curve, args.at,
-               next.point_count() - 1, next.point_count() == 2 ? "" : "s", args.out);
+    fmt::print(stderr, "vkinterp: curve {} replanned at s = {:.9g} through {} new point{} -> {}\n", args.curve,
+               request.at, next.point_count() - 1, next.point_count() == 2 ? "" : "s", args.out);
   }
   return exit_ok;
 }

@@ -293,7 +293,11 @@ int main(int argc, char** argv) {
   replan_cmd->add_option("--job", replan.job, "Job file with the current path, or - for standard input")->required();
   replan_cmd->add_option("--curve", replan.curve, "Which curve of the job (from 0)")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
-  replan_cmd->add_option("--at", replan.at, "Global parameter s = segment + u of the motion")->required();
+  CLI::Option* replan_at =
+      replan_cmd->add_option("--at", replan.at, "Where the motion is: global parameter s = segment + u");
+  CLI::Option* replan_at_length =
+      replan_cmd->add_option("--at-length", replan.at_length, "Or the arc length from the curve's start");
+  replan_at->excludes(replan_at_length);
   CLI::Option* replan_points =
       replan_cmd->add_option("--points", replan.points, "The new upcoming points, JSON: \"[[x, y], ...]\"");
   CLI::Option* replan_points_npy =
@@ -460,6 +464,10 @@ int main(int argc, char** argv) {
   if (replan_cmd->parsed() && replan_points->count() == 0 && replan_points_npy->count() == 0) {
     fmt::print(stderr,
                "vkinterp: error: --points or --points-npy is required\nRun with --help for more information.\n");
+    return exit_usage;
+  }
+  if (replan_cmd->parsed() && replan_at->count() == 0 && replan_at_length->count() == 0) {
+    fmt::print(stderr, "vkinterp: error: --at or --at-length is required\nRun with --help for more information.\n");
     return exit_usage;
   }
   // Standard output has no extension to tell the format by; a file's extension and --format agree.

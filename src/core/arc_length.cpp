@@ -216,10 +216,6 @@ arc_placer::arc_placer(const curve& c, const arc_table& table, std::uint32_t cou
 
 namespace {
 
-struct arc_node {
-  double u, s, speed;  // s: arc length from the segment's start
-};
-
 // Nodes along segment j where the samples are placed: the ends of the intervals its adaptive
 // quadrature accepted (where the speed is smooth), each cut into equal steps, about one step per
 // few samples the segment will hold (at most a few ten thousand), so that a sample's first guess
@@ -249,70 +245,82 @@ void segment_nodes(const arc_table& t, std::uint64_t j, double samples, std::vec
 }  // namespace
 
 void arc_placer::place(std::uint64_t first, std::uint64_t end, sample_parameter* out) const {
-  const arc_table& t = *table_;
-  std::uint64_t j = segments_;  // the segment whose nodes are at hand: none yet
-  std::vector<arc_node> nodes;
-  std::size_t q = 0;
+  cursor at;
   for (std::uint64_t k = first; k < end; ++k) {
     if (k == 0 || k + 1 == count_) {  // the ends exactly
       *out++ = k == 0 ? sample_parameter{0, 0.0f} : sample_parameter{static_cast<std::uint32_t>(segments_ - 1), 1.0f};
       continue;
     }
-    const double target = t.length * static_cast<double>(k) / static_cast<double>(count_ - 1);
-    // The last segment starting at or before the target: searched once, then walked (targets
-    // only grow), which finds the same one.
-    std::uint64_t s = j;
-    if (s == segments_) {
-      const auto it = std::upper_bound(t.cumulative.begin(), t.cumulative.end(), target);
-      s = static_cast<std::uint64_t>(std::max<std::ptrdiff_t>(it - t.cumulative.begin() - 1, 0));
-      s = std::min(s, segments_ - 1);
-    } else {
-      while (s + 1 < segments_ && t.cumulative[s + 1] <= target) ++s;
-    }
-    if (s != j) {
-      j = s;
-      const double share = t.length > 0 ? (t.cumulative[j + 1] - t.cumulative[j]) / t.length : 1.0;
-      segment_nodes(t, j, share * count_, nodes);
-      q = 0;
-    }
-    // The first step whose end reaches the rest of the length.
-    const double want = target - t.cumulative[j];
-    while (q + 2 < nodes.size() && nodes[q + 1].s < want) ++q;
-    const arc_node& n0 = nodes[q];
-    const arc_node& n1 = nodes[q + 1];
-    double u = n0.u;
-    if (want >= n1.s) {
-      u = n1.u;
-    } else if (want > n0.s) {
-      // The inverse u(s) as a cubic Hermite on the step (du/ds = 1 / speed at its ends) for a
-      // first guess, then Newton on s0 + integral(u0, u) = want inside a shrinking bracket:
-      // usually one step confirms the guess to double precision.
-      const auto& d = t.derivative[j];
-      const double h = n1.s - n0.s, x = (want - n0.s) / h;
-      if (n0.speed > 0 && n1.speed > 0) {
-        const double x2 = x * x, x3 = x2 * x;
-        u = (2 * x3 - 3 * x2 + 1) * n0.u + (x3 - 2 * x2 + x) * h / n0.speed + (3 * x2 - 2 * x3) * n1.u +
-            (x3 - x2) * h / n1.speed;
-      }
-      if (!(u > n0.u && u < n1.u)) u = n0.u + (n1.u - n0.u) * x;
-      double lo = n0.u, hi = n1.u;
-      for (int iter = 0; iter < 60; ++iter) {
-        const double f = n0.s + gauss_legendre(d, t.components, n0.u, u) - want;
-        if (f == 0) break;
-        (f > 0 ? hi : lo) = u;
-        const double v = speed(d, t.components, u);
-        double next = v > 0 ? u - f / v : 0.5 * (lo + hi);
-        if (std::fabs(next - u) < 1e-10) {  // the last step: Newton's error is now its square
-          if (next > lo && next < hi) u = next;
-          break;
-        }
-        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        u = next;
-        if (hi - lo <= 1e-15) break;
-      }
-    }
-    *out++ = {static_cast<std::uint32_t>(j), static_cast<float>(std::clamp(u, 0.0, 1.0))};
+    const auto [j, u] = locate(table_->length * static_cast<double>(k) / static_cast<double>(count_ - 1), at);
+    *out++ = {static_cast<std::uint32_t>(j), static_cast<float>(u)};
   }
+}
+
+std::pair<std::uint64_t, double> arc_placer::at_length(double target) const {
+  if (target <= 0) return {0, 0.0};
+  if (target >= table_->length) return {segments_ - 1, 1.0};
+  cursor at;
+  return locate(target, at);
+}
+
+std::pair<std::uint64_t, double> arc_placer::locate(double target, cursor& at) const {
+  const arc_table& t = *table_;
+  // The last segment starting at or before the target: searched once, then walked (targets
+  // only grow), which finds the same one.
+  std::uint64_t s = at.segment;
+  if (s == no_segment) {
+    const auto it = std::upper_bound(t.cumulative.begin(), t.cumulative.end(), target);
+    s = static_cast<std::uint64_t>(std::max<std::ptrdiff_t>(it - t.cumulative.begin() - 1, 0));
+    s = std::min(s, segments_ - 1);
+  } else {
+    while (s + 1 < segments_ && t.cumulative[s + 1] <= target) ++s;
+  }
+  const std::uint64_t j = s;
+  std::vector<arc_node>& nodes = at.nodes;
+  if (j != at.segment) {
+    at.segment = j;
+    const double share = t.length > 0 ? (t.cumulative[j + 1] - t.cumulative[j]) / t.length : 1.0;
+    segment_nodes(t, j, share * count_, nodes);
+    at.step = 0;
+  }
+  // The first step whose end reaches the rest of the length.
+  const double want = target - t.cumulative[j];
+  std::size_t& q = at.step;
+  while (q + 2 < nodes.size() && nodes[q + 1].s < want) ++q;
+  const arc_node& n0 = nodes[q];
+  const arc_node& n1 = nodes[q + 1];
+  double u = n0.u;
+  if (want >= n1.s) {
+    u = n1.u;
+  } else if (want > n0.s) {
+    // The inverse u(s) as a cubic Hermite on the step (du/ds = 1 / speed at its ends) for a
+    // first guess, then Newton on s0 + integral(u0, u) = want inside a shrinking bracket:
+    // usually one step confirms the guess to double precision.
+    const auto& d = t.derivative[j];
+    const double h = n1.s - n0.s, x = (want - n0.s) / h;
+    if (n0.speed > 0 && n1.speed > 0) {
+      const double x2 = x * x, x3 = x2 * x;
+      u = (2 * x3 - 3 * x2 + 1) * n0.u + (x3 - 2 * x2 + x) * h / n0.speed + (3 * x2 - 2 * x3) * n1.u +
+          (x3 - x2) * h / n1.speed;
+    }
+    if (!(u > n0.u && u < n1.u)) u = n0.u + (n1.u - n0.u) * x;
+    double lo = n0.u, hi = n1.u;
+    for (int iter = 0; iter < 60; ++iter) {
+      const double f = n0.s + gauss_legendre(d, t.components, n0.u, u) - want;
+      if (f == 0) break;
+      (f > 0 ? hi : lo) = u;
+      const double v = speed(d, t.components, u);
+      double next = v > 0 ? u - f / v : 0.5 * (lo + hi);
+      if (std::fabs(next - u) < 1e-10) {  // the last step: Newton's error is now its square
+        if (next > lo && next < hi) u = next;
+        break;
+      }
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      u = next;
+      if (hi - lo <= 1e-15) break;
+    }
+  }
+  return {j, std::clamp(u, 0.0, 1.0)};
 }
 
 }  // namespace vkinterp::detail

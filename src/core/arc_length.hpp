@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <glm/vec4.hpp>
@@ -50,12 +51,28 @@ arc_table build_arc_table(const curve& c, const glm::vec4* derivatives);
 // steps of about a few samples each; within a step, a cubic guess of u(s) and Newton's method on
 // a 5-point Gauss-Legendre integral from the step's start. The rows of a range do not depend on
 // where the range starts.
+// A point of a segment where samples are placed from: s is the arc length from the segment's
+// start, speed |F'(u)|.
+struct arc_node {
+  double u, s, speed;
+};
+
 class arc_placer {
  public:
   arc_placer(const curve& c, const arc_table& table, std::uint32_t count);
   void place(std::uint64_t first, std::uint64_t end, sample_parameter* out) const;
+  // The segment and u (in double) at arc length `target` from the curve's start, clamped to
+  // the curve.
+  std::pair<std::uint64_t, double> at_length(double target) const;
 
  private:
+  static constexpr std::uint64_t no_segment = ~std::uint64_t{0};
+  struct cursor {  // where the previous target was found: later ones are found from there
+    std::uint64_t segment = no_segment;
+    std::vector<arc_node> nodes;  // that segment's steps
+    std::size_t step = 0;
+  };
+  std::pair<std::uint64_t, double> locate(double target, cursor& at) const;
   const arc_table* table_;
   std::uint64_t segments_;
   std::uint32_t count_;

@@ -187,6 +187,30 @@ std::vector<arc_length> evaluator::arc_lengths_valid(const batch& b) {
   return out;
 }
 
+std::vector<double> evaluator::parameters_at_lengths(const curve& c, const std::vector<double>& lengths) {
+  const batch b{{c}};
+  validate(b);
+  const one_call once(busy_, "parameters_at_lengths");
+  const std::unique_lock<std::mutex> lock = entry_lock();
+  std::vector<std::vector<float>> tangents(1);
+  if (c.type == curve_type::natural) tangents[0] = std::move(solve_natural(b, {0}, {})[0]);
+  const std::vector<detail::arc_table> tables = arc_tables(b, {0}, tangents, {});
+  const detail::arc_table& t = tables[0];
+  const detail::arc_placer placer(c, t, 2);
+  std::vector<double> out;
+  out.reserve(lengths.size());
+  for (std::size_t i = 0; i < lengths.size(); ++i) {
+    const double l = lengths[i];
+    if (!(l >= 0 && l <= t.length + t.error_bound)) {
+      throw input_error(fmt::format("arc length {} is outside the curve, whose length is {:.9g} (error below {:.2g})",
+                                    l, t.length, t.error_bound));
+    }
+    const auto [segment, u] = placer.at_length(l);
+    out.push_back(static_cast<double>(segment) + u);
+  }
+  return out;
+}
+
 detail::prepared_inputs evaluator::checked_prepare(const batch& b, const eval_options& options) {
   check_options(options);
   return prepare(b, options);

@@ -424,6 +424,27 @@ TEST_F(Cli, ReplanTakesItsPointsFromANpyFile) {
       << columns.output;
 }
 
+// Where the motion is may be given as the arc length from the curve's start: on a polyline of
+// chords 5 and 6, 8 is halfway along the second, at (3, 7).
+TEST_F(Cli, ReplanTakesThePositionAsAnArcLength) {
+  write("job.json", R"({"curves": [{"type": "linear", "points": [[0, 0], [3, 4], [3, 10]]}]})");
+  const result r = run("replan --job job.json --at-length 8 --points [[6,10]] --out new.json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("replanned at s = 1.5 "), std::string::npos) << r.output;
+  const batch next = load_job(dir_ / "new.json");
+  ASSERT_EQ(next.curves.size(), 1u);
+  EXPECT_NEAR(next.curves[0].points[0], 3.0, 1e-5);
+  EXPECT_NEAR(next.curves[0].points[1], 7.0, 1e-5);
+  const result beyond = run("replan --job job.json --at-length 12 --points [[6,10]] --out x.json");
+  EXPECT_EQ(beyond.status, 1) << beyond.output;
+  EXPECT_NE(beyond.output.find("--at-length: curve 0: arc length 12 is outside the curve, whose length is 11 "),
+            std::string::npos)
+      << beyond.output;
+  EXPECT_EQ(run("replan --job job.json --points [[6,10]] --out x.json").status, 2);
+  EXPECT_EQ(run("replan --job job.json --at 1 --at-length 8 --points [[6,10]] --out x.json").status, 2);
+  expect_only({"job.json", "new.json"});
+}
+
 TEST_F(Cli, LengthPrintsEachCurveWithItsBound) {
   write("job.json", R"({"curves": [{"type": "linear", "points": [[0, 0], [3, 4]]}]})");
   const result r = run("length --job job.json");

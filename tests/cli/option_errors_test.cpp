@@ -191,7 +191,7 @@ INSTANTIATE_TEST_SUITE_P(
 INSTANTIATE_TEST_SUITE_P(
     Replan, OptionErrors,
     ::testing::Values(
-        bad_option{"replan --job job.json --points [[2,2]] --out n.json", usage, "--at is required"},
+        bad_option{"replan --job job.json --points [[2,2]] --out n.json", usage, "--at or --at-length is required"},
         bad_option{"replan --job job.json --at 0.5 --out n.json", usage, "--points or --points-npy is required"},
         bad_option{"replan --job job.json --at 0.5 --points [[2,2]]", usage, "--out is required"},
         bad_option{"replan --job missing.json --at 0.5 --points [[2,2]] --out n.json", refused, "missing.json"},
@@ -210,6 +210,11 @@ INSTANTIATE_TEST_SUITE_P(
         bad_option{"replan --job job.json --at 2.5 --points [[2,2]] --out n.json", refused,
                    "--at 2.5 is beyond curve 0"},
         bad_option{"replan --job job.json --at x --points [[2,2]] --out n.json", usage, "--at"},
+        bad_option{"replan --job job.json --at-length nan --points [[2,2]] --out n.json", refused,
+                   "--at-length nan is not a finite number"},
+        bad_option{"replan --job job.json --at-length -1 --points [[2,2]] --out n.json", refused,
+                   "--at-length: curve 0: arc length -1 is outside the curve"},
+        bad_option{"replan --job job.json --at 1 --at-length 1 --points [[2,2]] --out n.json", usage, "--at"},
         bad_option{"replan --job job.json --at 0.5 --points '' --out n.json", refused, "--points"},
         bad_option{"replan --job job.json --at 0.5 --points [] --out n.json", refused, "--points: no points"},
         bad_option{"replan --job job.json --at 0.5 --points [[2]] --out n.json", refused,

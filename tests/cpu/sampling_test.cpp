@@ -169,6 +169,34 @@ TEST(ArcLength, SamplesAreEquallySpacedWithinTheBound) {
   }
 }
 
+// The parameter at a given arc length lands within the bound of it, by an independent
+// integration of the reference curve; a length outside the curve is refused.
+TEST(ArcLength, ParametersAtLengthsLandWithinTheBound) {
+  batch_shape shape = every_family(12);
+  shape.at_fraction = 0;
+  shape.max_points = 10;
+  shape.scale = 10;
+  const batch b = random_batch(13, shape);
+  auto cpu = make_cpu_evaluator();
+  const auto lengths = cpu->arc_lengths(b);
+  for (std::size_t i = 0; i < b.curves.size(); ++i) {
+    const curve& c = b.curves[i];
+    const double L = reference_length(c, c.segment_count() - 1, 1.0);
+    const std::vector<double> targets = {0.0, 0.25 * L, 0.6 * L, 0.9 * L, lengths[i].length};
+    const std::vector<double> s = cpu->parameters_at_lengths(c, targets);
+    ASSERT_EQ(s.size(), targets.size());
+    EXPECT_EQ(s.front(), 0.0);
+    EXPECT_EQ(s.back(), static_cast<double>(c.segment_count()));
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      const auto segment = std::min<std::uint64_t>(static_cast<std::uint64_t>(s[k]), c.segment_count() - 1);
+      const double at = reference_length(c, segment, s[k] - static_cast<double>(segment));
+      EXPECT_NEAR(at, targets[k], 2 * lengths[i].error_bound + 1e-9 * L) << "curve " << i << " target " << k;
+    }
+    EXPECT_THROW(cpu->parameters_at_lengths(c, {-1.0}), input_error);
+    EXPECT_THROW(cpu->parameters_at_lengths(c, {1.01 * L + 1}), input_error);
+  }
+}
+
 // A curve may ask for a billion equally spaced samples: they are placed chunk by chunk as the
 // rows are evaluated, so a cancelled job stops before its first chunk, with no row written.
 TEST(ArcLength, ACancelledJobPlacesNoSamples) {
