@@ -65,8 +65,14 @@ struct gradient_spec {
 // tangent per sample per axis.
 enum class upscale_method : std::uint8_t { nearest, linear, cubic, artifact_free };
 
+// The output's size: `width` x `height` pixels where both are given, else the input's size times
+// `scale` (and `scale_y` down the columns, where it is not 0), rounded. Each axis is enlarged or
+// kept, never reduced: these interpolations take no average over the pixels a smaller picture
+// would merge, so a reduction would alias, and it is refused.
 struct upscale_spec {
   float scale = 2;
+  float scale_y = 0;  // 0: scale
+  std::uint32_t width = 0, height = 0;
   upscale_method method = upscale_method::artifact_free;
   colour_space space = colour_space::linear;
   int bits = 0;  // 0: the input's
@@ -98,8 +104,9 @@ class image_engine {
   // unspecified.
   void gradient(const gradient_spec& spec, image_result& out);
 
-  // Upscales `in` by spec.scale (at most the maximum image size). Throws input_error for an
-  // empty image, a scale that is not finite and positive, or an output too large.
+  // Upscales `in` to the size spec gives (at most the maximum image size). Throws input_error
+  // for an empty image, a scale that is not finite, a scale below 1 or a size smaller than the
+  // input on either axis, or an output too large.
   image_result upscale(const image& in, const upscale_spec& spec);
   void upscale(const image& in, const upscale_spec& spec, image_result& out);
 

@@ -106,10 +106,13 @@ int run_gradient(const common_options& common, const gradient_args& args);
 
 struct upscale_args {
   std::string in, method = "artifact-free", space = "linear", out, raw;
-  float scale = 2;
+  std::string scale, size;  // one of them: "S" or "SXxSY", and "WxH"
   int bits = 0;
 };
 int run_upscale(const common_options& common, const upscale_args& args);
+// One factor of --scale: a number strtof reads whole (nan and inf included, for the library to
+// refuse in its words), or nothing.
+std::optional<float> parse_scale_part(const std::string& text);
 
 struct compare_args {
   std::string stops, in, space, out;  // space: oklab for stops, linear for an upscale

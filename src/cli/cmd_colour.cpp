@@ -94,11 +94,13 @@ colour_space space_of(const std::string& name) {
   return s;
 }
 
-// Writes the PNG (and the raw floats) only when both can be written.
-void write_outputs(const std::string& out, const std::string& raw, const image_result& r, bool validation_failed) {
+// Writes the PNG (and the raw floats) only when both can be written; the PNG with `channels` (1
+// grey, 2 grey and alpha, 3 RGB, 4 RGBA).
+void write_outputs(const std::string& out, const std::string& raw, const image_result& r, bool validation_failed,
+                   int channels = 4) {
   replacement_file png(out);
   std::unique_ptr<replacement_file> floats = raw.empty() ? nullptr : std::make_unique<replacement_file>(raw);
-  write_png(png, r.pixels);
+  write_png(png, r.pixels, 6, channels);
   if (floats) {
     floats->write(npy_header({r.pixels.height, r.pixels.width, 4}));
     floats->write(r.raw.data(), r.raw.size() * sizeof(glm::vec4));
@@ -169,10 +171,24 @@ int run_gradient(const common_options& common, const gradient_args& args) {
   return exit_ok;
 }
 
+std::optional<float> parse_scale_part(const std::string& text) {
+  char* end = nullptr;
+  const float v = std::strtof(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) return std::nullopt;
+  return v;
+}
+
 int run_upscale(const common_options& common, const upscale_args& args) {
-  const raster in = read_png(args.in);
+  int channels = 4;
+  const raster in = read_png(args.in, &channels);
   upscale_spec spec;
-  spec.scale = args.scale;
+  if (!args.size.empty()) {
+    std::tie(spec.width, spec.height) = parse_size(args.size, "--size");
+  } else {
+    const std::size_t x = args.scale.find('x');
+    spec.scale = parse_scale_part(args.scale.substr(0, x)).value_or(0.0f);
+    if (x != std::string::npos) spec.scale_y = parse_scale_part(args.scale.substr(x + 1)).value_or(0.0f);
+  }
   if (!parse_upscale_method(args.method, spec.method)) {
     throw input_error(fmt::format("--method '{}' is not one of nearest, linear, cubic, artifact-free", args.method));
   }
@@ -185,7 +201,7 @@ int run_upscale(const common_options& common, const upscale_args& args) {
   image_backend be = open_image_backend(common);
   const image_result r = be.engine->upscale(in, spec);
   const bool failed = report(be);
-  write_outputs(args.out, args.raw, r, failed);
+  write_outputs(args.out, args.raw, r, failed, channels);
   if (failed) return exit_validation;
   if (!common.quiet) {
     fmt::print(stderr, "vkinterp: {}x{} -> {}x{} ({}, {}) on {} in {:.3f} s -> {}; {} channel value{} clipped\n",

@@ -80,24 +80,37 @@ std::string one_line(std::string_view text) {
   return out;
 }
 
-// A number for a float32 option, refused in its own words when float32 cannot hold it (CLI11
-// would read 1e300 as infinity and 1e-300 as 0, and the later message would name those).
-const CLI::Validator float32_number(
+// Why float32 cannot hold the number `text`, or "" where it can or where `text` is no number
+// (CLI11's own conversion, or the caller, names that): CLI11 would read 1e300 as infinity and
+// 1e-300 as 0, and the later message would name those.
+std::string float32_problem(const std::string& text, bool* malformed = nullptr) {
+  float v = 0;
+  const detail::number_text kind = detail::parse_float_text(text, v);
+  if (malformed) *malformed = kind == detail::number_text::malformed;
+  if (kind == detail::number_text::beyond_float) return fmt::format("'{}' is beyond float32's range", text);
+  if (kind == detail::number_text::rounds_to_zero) {
+    return fmt::format("'{}' is too small for float32 (it would be 0)", text);
+  }
+  return {};
+}
+
+// A number for a float32 option, refused in its own words when float32 cannot hold it.
+const CLI::Validator float32_number([](std::string& text) { return float32_problem(text); }, "FLOAT");
+
+// An upscale factor, or one per axis ("2x3"), each refused as float32_number refuses a number;
+// nan and inf pass to the library, which names them.
+const CLI::Validator scale_text(
     [](std::string& text) {
-      float v = 0;
-      switch (detail::parse_float_text(text, v)) {
-        case detail::number_text::beyond_float:
-          return fmt::format("'{}' is beyond float32's range", text);
-        case detail::number_text::rounds_to_zero:
-          return fmt::format("'{}' is too small for float32 (it would be 0)", text);
-        case detail::number_text::ok:
-          return std::string();
-        case detail::number_text::malformed:
-          break;
+      if (text.empty()) return std::string("the value is empty");
+      const std::size_t x = text.find('x');
+      for (const std::string& part : {text.substr(0, x), x == std::string::npos ? "1" : text.substr(x + 1)}) {
+        bool malformed = false;
+        if (std::string problem = float32_problem(part, &malformed); !problem.empty()) return problem;
+        if (malformed && !cli::parse_scale_part(part)) return fmt::format("'{}' is not a factor or SXxSY", text);
       }
-      return std::string();  // CLI11's own conversion names what is not a number
+      return std::string();
     },
-    "FLOAT");
+    "S|SXxSY");
 
 }  // namespace
 
@@ -338,7 +351,12 @@ int main(int argc, char** argv) {
   upscale_args upscale;
   CLI::App* upscale_cmd = app.add_subcommand("upscale", "Upscale a PNG on the device");
   upscale_cmd->add_option("--in", upscale.in, "Input picture (PNG)")->required();
-  upscale_cmd->add_option("--scale", upscale.scale, "Factor, e.g. 4")->required()->check(float32_number);
+  CLI::Option* upscale_scale =
+      upscale_cmd->add_option("--scale", upscale.scale, "Factor, e.g. 4, or one per axis: 2x3 (at least 1)")
+          ->check(scale_text);
+  CLI::Option* upscale_size =
+      upscale_cmd->add_option("--size", upscale.size, "Or the output's size: WIDTHxHEIGHT (at least the input's)");
+  upscale_scale->excludes(upscale_size);
   upscale_cmd->add_option("--method", upscale.method, "artifact-free (default), cubic, linear or nearest");
   upscale_cmd->add_option("--space", upscale.space, "srgb, linear (default) or oklab");
   upscale_cmd->add_option("--bits", upscale.bits, "8 or 16 (default: the input's)")->check(CLI::IsMember({0, 8, 16}));
@@ -464,6 +482,10 @@ int main(int argc, char** argv) {
   if (replan_cmd->parsed() && replan_points->count() == 0 && replan_points_npy->count() == 0) {
     fmt::print(stderr,
                "vkinterp: error: --points or --points-npy is required\nRun with --help for more information.\n");
+    return exit_usage;
+  }
+  if (upscale_cmd->parsed() && upscale_scale->count() == 0 && upscale_size->count() == 0) {
+    fmt::print(stderr, "vkinterp: error: --scale or --size is required\nRun with --help for more information.\n");
     return exit_usage;
   }
   if (replan_cmd->parsed() && replan_at->count() == 0 && replan_at_length->count() == 0) {

@@ -129,13 +129,17 @@ class png_write_guard {
   png_infop info_ = nullptr;
 };
 
-// Reads the header and sets the transformations to RGBA at 8 or 16 bits; false on a libpng error.
-bool read_header(png_structp png, png_infop info) {
+// Reads the header and sets the transformations to RGBA at 8 or 16 bits, and `channels` to the
+// file's own layout; false on a libpng error.
+bool read_header(png_structp png, png_infop info, int& channels) {
   if (setjmp(png_jmpbuf(png))) return false;
   png_read_info(png, info);
   const int colour = png_get_color_type(png, info);
   const int depth = png_get_bit_depth(png, info);
   const bool transparency = png_get_valid(png, info, PNG_INFO_tRNS) != 0;
+  const bool grey = (colour & PNG_COLOR_MASK_COLOR) == 0;
+  const bool alpha = (colour & PNG_COLOR_MASK_ALPHA) != 0 || transparency;
+  channels = (grey ? 1 : 3) + (alpha ? 1 : 0);
   if (colour == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
   if (colour == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
   if (transparency) png_set_tRNS_to_alpha(png);
@@ -175,6 +179,23 @@ struct file_closer {
   void operator()(std::FILE* file) const noexcept { std::fclose(file); }
 };
 
+// Row y of `image` with `channels` of its four values a pixel: into `packed` (a row's worth) unless
+// all four are kept.
+const std::uint16_t* pack_row(const raster& image, std::uint32_t y, int channels, std::uint16_t* packed) {
+  const std::uint16_t* v = image.rgba.data() + std::size_t{y} * image.width * 4;
+  if (channels == 4) return v;
+  for (std::uint32_t x = 0; x < image.width; ++x, v += 4) {
+    std::uint16_t* p = packed + std::size_t{x} * channels;
+    if (channels >= 3) {
+      p[0] = v[0], p[1] = v[1], p[2] = v[2];
+    } else {
+      p[0] = static_cast<std::uint16_t>((std::uint32_t{v[0]} + v[1] + v[2] + 1) / 3);
+      if (channels == 2) p[1] = v[3];
+    }
+  }
+  return packed;
+}
+
 // Empty when `image` is well formed, else what is wrong with it.
 std::string raster_problem(const raster& image) {
   if (image.bits != 8 && image.bits != 16) {
@@ -188,16 +209,20 @@ std::string raster_problem(const raster& image) {
   return {};
 }
 
-// Writes the header and the pixels, packed a row at a time into `row`; false on a libpng error.
-bool write_rows(png_structp png, png_infop info, const raster& image, int compression_level, png_bytep row) {
+// Writes the header and the pixels, packed a row at a time into `row` (`channels` of the pixels'
+// four, through `packed`); false on a libpng error.
+bool write_rows(png_structp png, png_infop info, const raster& image, int compression_level, int channels,
+                std::uint16_t* packed, png_bytep row) {
   if (setjmp(png_jmpbuf(png))) return false;
-  png_set_IHDR(png, info, image.width, image.height, image.bits, PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
+  constexpr int colour_types[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
+                                  PNG_COLOR_TYPE_RGB_ALPHA};
+  png_set_IHDR(png, info, image.width, image.height, image.bits, colour_types[channels - 1], PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_compression_level(png, compression_level);
   png_write_info(png, info);
-  const std::size_t values = std::size_t{image.width} * 4;
+  const std::size_t values = std::size_t{image.width} * channels;
   for (std::uint32_t y = 0; y < image.height; ++y) {
-    const std::uint16_t* v = image.rgba.data() + y * values;
+    const std::uint16_t* v = pack_row(image, y, channels, packed);
     if (image.bits == 16) {
       // PNG stores 16-bit samples most significant byte first.
       for (std::size_t i = 0; i < values; ++i) {
@@ -215,14 +240,14 @@ bool write_rows(png_structp png, png_infop info, const raster& image, int compre
 
 }  // namespace
 
-raster read_png(const fs::path& path) {
+raster read_png(const fs::path& path, int* channels) {
   const std::string name = path.string();
   const std::unique_ptr<std::FILE, file_closer> file(std::fopen(path.c_str(), "rb"));
   if (!file) throw input_error(fmt::format("cannot open '{}': {}", name, std::strerror(errno)));
-  return read_png(file.get(), name);
+  return read_png(file.get(), name, channels);
 }
 
-raster read_png(std::FILE* file, const std::string& name) {
+raster read_png(std::FILE* file, const std::string& name, int* channels) {
   png_reader in;
   in.file = file;
   unsigned char signature[8];
@@ -259,9 +284,11 @@ raster read_png(std::FILE* file, const std::string& name) {
   png_set_read_fn(guard.png(), &in, read_bytes);
   png_set_sig_bytes(guard.png(), sizeof signature);
   png_set_user_limits(guard.png(), PNG_UINT_31_MAX, PNG_UINT_31_MAX);  // max_png_pixels rules
-  if (!read_header(guard.png(), guard.info())) {
+  int layout = 4;
+  if (!read_header(guard.png(), guard.info(), layout)) {
     throw input_error(fmt::format("'{}': invalid PNG data: {}", name, in.message));
   }
+  if (channels) *channels = layout;
   const std::uint32_t width = png_get_image_width(guard.png(), guard.info());
   const std::uint32_t height = png_get_image_height(guard.png(), guard.info());
   check_size(name, width, height);
@@ -295,7 +322,7 @@ raster read_png(std::FILE* file, const std::string& name) {
   return image;
 }
 
-void write_png(replacement_file& file, const raster& image, int compression_level) {
+void write_png(replacement_file& file, const raster& image, int compression_level, int channels) {
   const std::string name = file.target().string();
   if (const std::string problem = raster_problem(image); !problem.empty()) {
     throw input_error(fmt::format("cannot write PNG '{}': {}", name, problem));
@@ -307,6 +334,9 @@ void write_png(replacement_file& file, const raster& image, int compression_leve
   if (compression_level < 0 || compression_level > 9) {
     throw input_error(
         fmt::format("cannot write PNG '{}': compression level {} is outside 0..9", name, compression_level));
+  }
+  if (channels < 1 || channels > 4) {
+    throw input_error(fmt::format("cannot write PNG '{}': {} channels (1 to 4 are supported)", name, channels));
   }
   if (image.bits == 8) {
     const auto high = std::find_if(image.rgba.begin(), image.rgba.end(), [](std::uint16_t v) { return v > 255; });
@@ -325,7 +355,8 @@ void write_png(replacement_file& file, const raster& image, int compression_leve
   png_set_write_fn(guard.png(), &out, write_bytes, flush_bytes);
   png_set_user_limits(guard.png(), PNG_UINT_31_MAX, PNG_UINT_31_MAX);
   std::vector<png_byte> row(std::size_t{image.width} * 4 * (image.bits / 8));
-  if (!write_rows(guard.png(), guard.info(), image, compression_level, row.data())) {
+  std::vector<std::uint16_t> packed(channels < 4 ? std::size_t{image.width} * channels : 0);
+  if (!write_rows(guard.png(), guard.info(), image, compression_level, channels, packed.data(), row.data())) {
     if (out.failure) std::rethrow_exception(out.failure);
     throw input_error(fmt::format("cannot write PNG '{}': libpng: {}", name, out.message));
   }

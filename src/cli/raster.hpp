@@ -27,15 +27,19 @@ inline constexpr std::uint64_t max_png_pixels = vkinterp::max_image_pixels;
 
 // Reads any PNG as RGBA: 16-bit files stay 16-bit, all others become 8-bit. Throws input_error
 // naming the file when it cannot be opened, is not a PNG, is truncated or corrupt, or has a
-// width or height of 0 or more than max_png_pixels pixels.
-raster read_png(const std::filesystem::path& path);
+// width or height of 0 or more than max_png_pixels pixels. Where `channels` is given, it gets
+// the file's own layout: 1 grey, 2 grey and alpha, 3 RGB, 4 RGBA (a palette is RGB, or RGBA
+// with a transparency chunk; grey with one is grey and alpha).
+raster read_png(const std::filesystem::path& path, int* channels = nullptr);
 // The same from an open stream, which stays the caller's; `name` names it in errors.
-raster read_png(std::FILE* file, const std::string& name);
+raster read_png(std::FILE* file, const std::string& name, int* channels = nullptr);
 
-// Writes `image` as an 8- or 16-bit RGBA PNG into `file` (the caller commits it). Throws
+// Writes `image` as an 8- or 16-bit PNG into `file` (the caller commits it) with `channels` as
+// read_png gives them: RGBA by default; RGB drops alpha; grey is the rounded mean of R, G and B
+// (equal for a grey picture, within a unit where an interpolation space mixed them). Throws
 // input_error when the raster is malformed (bits, size, a value above 255 at 8 bits), the
-// compression level is outside 0..9, or libpng or the file fails.
-void write_png(replacement_file& file, const raster& image, int compression_level = 6);
+// compression level is outside 0..9, channels is outside 1..4, or libpng or the file fails.
+void write_png(replacement_file& file, const raster& image, int compression_level = 6, int channels = 4);
 
 // Draws anti-aliased text in DejaVu Sans (FreeType) into rasters. Each byte of the text is one
 // character: ASCII, with bytes above 0x7f read as Latin-1. Move-only.

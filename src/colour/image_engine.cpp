@@ -149,17 +149,41 @@ void image_engine::upscale(const image& in, const upscale_spec& spec, image_resu
     throw input_error("upscale input: pixel data does not match its size");
   if (spec.method > upscale_method::artifact_free || spec.space > colour_space::oklab)
     throw input_error("upscale: the method or space is not one of its enumeration's values");
-  if (!(spec.scale > 0.0f) || !std::isfinite(spec.scale)) {
-    throw input_error(fmt::format("upscale: scale {} must be a positive number", spec.scale));
-  }
-  const double ow = std::round(static_cast<double>(in.width) * spec.scale),
-               oh = std::round(static_cast<double>(in.height) * spec.scale);
-  if (ow < 1 || oh < 1 || ow > max_image_side || oh > max_image_side ||
-      ow * oh > static_cast<double>(max_image_pixels)) {
+  double ow = spec.width, oh = spec.height;
+  std::string asked;  // the request, in the words of the messages
+  if ((spec.width == 0) != (spec.height == 0)) {
     throw input_error(
-        fmt::format("upscale: scale {}: the output would be {:.0f} x {:.0f} pixels; at most {} on a side and {} "
+        fmt::format("upscale: size {} x {}: give both the width and the height", spec.width, spec.height));
+  }
+  if (spec.width > 0) {
+    asked = fmt::format("size {} x {}", spec.width, spec.height);
+    if (spec.width < in.width || spec.height < in.height) {
+      throw input_error(
+          fmt::format("upscale: {} is smaller than the input ({} x {}) on an axis: upscale does not reduce (it would "
+                      "alias without an averaging prefilter)",
+                      asked, in.width, in.height));
+    }
+  } else {
+    const float sx = spec.scale, sy = spec.scale_y == 0.0f ? spec.scale : spec.scale_y;
+    asked = spec.scale_y == 0.0f ? fmt::format("scale {}", sx) : fmt::format("scale {} x {}", sx, sy);
+    for (const float s : {sx, sy}) {
+      if (!std::isfinite(s) || !(s > 0.0f))
+        throw input_error(fmt::format("upscale: {} must be a positive number", asked));
+      if (s < 1.0f) {
+        throw input_error(
+            fmt::format("upscale: {} is below 1: upscale does not reduce (it would alias without an averaging "
+                        "prefilter)",
+                        asked));
+      }
+    }
+    ow = std::round(static_cast<double>(in.width) * sx);
+    oh = std::round(static_cast<double>(in.height) * sy);
+  }
+  if (ow > max_image_side || oh > max_image_side || ow * oh > static_cast<double>(max_image_pixels)) {
+    throw input_error(
+        fmt::format("upscale: {}: the output would be {:.0f} x {:.0f} pixels; at most {} on a side and {} "
                     "in all are supported",
-                    spec.scale, ow, oh, max_image_side, max_image_pixels));
+                    asked, ow, oh, max_image_side, max_image_pixels));
   }
   detail::upscale_job job;
   job.spec = &spec;

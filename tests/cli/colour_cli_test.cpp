@@ -40,6 +40,70 @@ TEST_F(ColourCli, TheCpuAndTheGpuWriteTheSamePicture) {
   }
 }
 
+// An upscale writes the channels it read: grey, grey and alpha, RGB or RGBA (the PNG colour
+// type in the header, byte 25). The same grey picture gives the same values in every layout.
+TEST_F(ColourCli, UpscaleKeepsTheInputsChannels) {
+  cli::raster grey{6, 4, 8, {}};
+  grey.rgba.resize(6 * 4 * 4);
+  for (std::uint32_t y = 0; y < 4; ++y) {
+    for (std::uint32_t x = 0; x < 6; ++x) {
+      std::uint16_t* p = grey.rgba.data() + 4 * (y * 6 + x);
+      p[0] = p[1] = p[2] = static_cast<std::uint16_t>(40 * x + 10 * y);
+      p[3] = static_cast<std::uint16_t>(255 - 30 * x);
+    }
+  }
+  cli::raster opaque = grey;
+  for (std::size_t i = 3; i < opaque.rgba.size(); i += 4) opaque.rgba[i] = 255;
+  std::vector<cli::raster> out;
+  for (int channels = 1; channels <= 4; ++channels) {
+    const std::string in = "in" + std::to_string(channels) + ".png", up = "up" + std::to_string(channels) + ".png";
+    {
+      cli::replacement_file file(dir_ / in);
+      cli::write_png(file, channels % 2 == 0 ? grey : opaque, 6, channels);
+      file.commit();
+    }
+    const result r = run("upscale --in " + in + " --scale 3 --out " + up + " -q");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string bytes = read(up);
+    ASSERT_GT(bytes.size(), 26u);
+    constexpr int colour_type[] = {0, 4, 2, 6};  // grey, grey and alpha, RGB, RGBA
+    EXPECT_EQ(static_cast<unsigned char>(bytes[25]), colour_type[channels - 1]) << channels;
+    out.push_back(cli::read_png(dir_ / up));
+    EXPECT_EQ(out.back().width, 18u);
+    EXPECT_EQ(out.back().height, 12u);
+  }
+  EXPECT_EQ(out[0].rgba, out[2].rgba);  // grey as RGB, both opaque
+  EXPECT_EQ(out[1].rgba, out[3].rgba);  // with alpha
+  EXPECT_NE(out[0].rgba, out[1].rgba);
+}
+
+// The output's size may be given, or a scale per axis; an axis is never reduced.
+TEST_F(ColourCli, UpscaleTakesASizeOrAScalePerAxis) {
+  ASSERT_EQ(run(std::string("gradient --stops ") + stops + " --size 20x10 -q --out small.png").status, 0);
+  ASSERT_EQ(run("upscale --in small.png --size 50x35 --out a.png -q").status, 0);
+  EXPECT_EQ(cli::read_png(dir_ / "a.png").width, 50u);
+  EXPECT_EQ(cli::read_png(dir_ / "a.png").height, 35u);
+  ASSERT_EQ(run("upscale --in small.png --scale 2x3 --out b.png -q").status, 0);
+  EXPECT_EQ(cli::read_png(dir_ / "b.png").width, 40u);
+  EXPECT_EQ(cli::read_png(dir_ / "b.png").height, 30u);
+  const result half = run("upscale --in small.png --scale 0.5 --out c.png");
+  EXPECT_EQ(half.status, 1);
+  EXPECT_NE(half.output.find("upscale: scale 0.5 is below 1: upscale does not reduce"), std::string::npos)
+      << half.output;
+  const result axis = run("upscale --in small.png --scale 2x0.9 --out c.png");
+  EXPECT_EQ(axis.status, 1);
+  EXPECT_NE(axis.output.find("upscale: scale 2 x 0.9 is below 1"), std::string::npos) << axis.output;
+  const result smaller = run("upscale --in small.png --size 10x40 --out c.png");
+  EXPECT_EQ(smaller.status, 1);
+  EXPECT_NE(smaller.output.find("upscale: size 10 x 40 is smaller than the input (20 x 10)"), std::string::npos)
+      << smaller.output;
+  EXPECT_EQ(run("upscale --in small.png --scale 2 --size 40x20 --out c.png").status, 2);
+  const result neither = run("upscale --in small.png --out c.png");
+  EXPECT_EQ(neither.status, 2);
+  EXPECT_NE(neither.output.find("--scale or --size is required"), std::string::npos) << neither.output;
+  expect_only({"small.png", "a.png", "b.png"});
+}
+
 TEST_F(ColourCli, UpscaleComparesAndAnalyzes) {
   ASSERT_EQ(run(std::string("gradient --stops ") + stops + " --size 20x10 -q --out small.png").status, 0);
   const result up = run("upscale --in small.png --scale 4 --out big.png");

@@ -314,7 +314,9 @@ INSTANTIATE_TEST_SUITE_P(
     Upscale, OptionErrors,
     ::testing::Values(
         bad_option{"upscale --scale 2 --out u.png", usage, "--in is required"},
-        bad_option{"upscale --in ok.png --out u.png", usage, "--scale is required"},
+        bad_option{"upscale --in ok.png --out u.png", usage, "--scale or --size is required"},
+        bad_option{"upscale --in ok.png --scale 2x --out u.png", usage, "--scale: '2x' is not a factor or SXxSY"},
+        bad_option{"upscale --in ok.png --size 2 --out u.png", refused, "--size '2' is not WIDTHxHEIGHT"},
         bad_option{"upscale --in ok.png --scale 2", usage, "--out is required"},
         bad_option{"upscale --in ok.png --scale 1e300 --out u.png", usage,
                    "--scale: '1e300' is beyond float32's range"},

@@ -117,14 +117,18 @@ TEST_F(ColourGpu, UpscalesMatchTheCpuInEveryConfiguration) {
     auto cpu = make_cpu_image_engine();
     for (int m = 0; m < 4; ++m) {
       for (int space = 0; space < 3; ++space) {
-        for (float scale : {0.6f, 2.0f, 3.5f}) {  // a shrink too: bands of many input rows
+        // Kept, even and uneven factors, and per axis.
+        for (const auto [scale, scale_y] : {std::pair{1.0f, 0.0f}, std::pair{2.0f, 0.0f}, std::pair{3.5f, 0.0f},
+                                            std::pair{1.0f, 2.7f}, std::pair{4.0f, 1.3f}}) {
           upscale_spec s;
           s.scale = scale;
+          s.scale_y = scale_y;
           s.method = static_cast<upscale_method>(m);
           s.space = static_cast<colour_space>(space);
           s.raw = true;
-          expect_same(cpu->upscale(in, s), gpu->upscale(in, s),
-                      fmt::format("{}/{}/{} bits/x{}", to_string(s.method), to_string(s.space), bits, scale));
+          expect_same(
+              cpu->upscale(in, s), gpu->upscale(in, s),
+              fmt::format("{}/{}/{} bits/x{} x{}", to_string(s.method), to_string(s.space), bits, scale, scale_y));
         }
       }
     }
