@@ -142,13 +142,13 @@ if(VKINTERP_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   find_package(PNG REQUIRED)
   find_package(Freetype REQUIRED)
-  # PNG files and text drawing, with the atomic output files they are written through.
-  add_library(vkinterp_raster STATIC src/cli/raster.cpp src/cli/output.cpp)
+  # Pictures (PNG files, text drawing, SVG plots), with the atomic output files they are written
+  # through.
+  add_library(vkinterp_raster STATIC src/cli/raster.cpp src/cli/svg.cpp src/cli/output.cpp)
   target_link_libraries(vkinterp_raster PUBLIC vkinterp::vkinterp vkinterp::jobs vkinterp_internal
                                         PRIVATE fmt::fmt PNG::PNG Freetype::Freetype vkinterp_warnings)
   add_executable(vkinterp_cli
     src/cli/main.cpp
-    src/cli/svg.cpp
     src/cli/cmd_devices.cpp
     src/cli/cmd_eval.cpp
     src/cli/cmd_demo.cpp

@@ -75,6 +75,7 @@ int run_demo(const common_options& common, const demo_args& args);
 
 struct plot_args {
   std::string job, out;
+  std::string curves;         // "0,3,5-9"; empty: all
   std::uint32_t samples = 0;  // 0: the job's own sampling
 };
 int run_plot(const common_options& common, const plot_args& args);

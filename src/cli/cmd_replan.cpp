@@ -90,6 +90,8 @@ int run_replan(const common_options& common, const replan_args& args) {
     svg_plot plot(960, 720,
                   fmt::format("replan of curve {} at s = {:.6g}: old path, new path and the switch point", args.curve,
                               request.at));
+    plot.axes("x", "y");
+    if (old.components > 2) plot.note("Curves of 3 or more components are drawn as their x-y projection.");
     plot.polyline(path(old_path), "#999999", 2.0);
     plot.polyline(path(new_path), "#1f77b4", 2.5);
     plot.markers(control_points(old), "#999999", 4.0);

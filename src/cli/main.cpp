@@ -287,6 +287,7 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--out", plot.out, "Picture: FILE.svg")->required();
   plot_cmd->add_option("--samples", plot.samples, "Samples per segment for every curve (default: the job's)")
       ->check(CLI::Range(1u, vkinterp::max_samples_per_segment));
+  plot_cmd->add_option("--curves", plot.curves, "Which curves to draw, e.g. 0,3,5-9 (default: all)");
 
   basis_args basis;
   CLI::App* basis_cmd = app.add_subcommand("plot-basis", "Draw a family's blending polynomials and derivatives");

@@ -1,6 +1,7 @@
 #include "cli/svg.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include <fmt/format.h>
@@ -50,6 +51,32 @@ void svg_plot::legend(std::string label, std::string colour) {
   legend_.emplace_back(std::move(label), std::move(colour));
 }
 
+void svg_plot::axes(std::string x_label, std::string y_label) {
+  x_label_ = std::move(x_label);
+  y_label_ = std::move(y_label);
+}
+
+void svg_plot::note(std::string text) {
+  note_ = std::move(text);
+}
+
+std::vector<double> ticks(double lo, double hi, int target) {
+  std::vector<double> out;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi) || target < 1) return out;
+  const double raw = (hi - lo) / target, magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = magnitude;
+  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
+    step = m * magnitude;
+    if (step >= raw) break;
+  }
+  if (!(step > 0) || !std::isfinite(step)) return out;
+  for (double k = std::ceil(lo / step); k * step <= hi * (1 + 1e-12) + 1e-300; k += 1) {
+    out.push_back(std::fabs(k) < 0.5 ? 0.0 : k * step);  // no -0
+    if (out.size() > 100) break;
+  }
+  return out;
+}
+
 std::string svg_plot::render(int x, int y) const {
   glm::dvec2 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
   for (const series& s : series_) {
@@ -60,8 +87,9 @@ std::string svg_plot::render(int x, int y) const {
   }
   if (!(lo.x <= hi.x)) lo = glm::dvec2(0), hi = glm::dvec2(1);
   const bool small = width_ < 500;
-  const double left = graph_ ? (small ? 52 : 64) : (small ? 16 : 40), right = small ? 16 : 40;
-  const double top = (small ? 36 : 50) + 18.0 * static_cast<double>(legend_.size()) + 12, bottom = graph_ ? 36 : 24;
+  const double left = (small ? 52 : 72) + (y_label_.empty() ? 0 : 16), right = small ? 16 : 40;
+  const double top = (small ? 36 : 50) + 18.0 * static_cast<double>(legend_.size()) + 12;
+  const double bottom = 36 + (x_label_.empty() ? 0 : 16) + (note_.empty() ? 0 : 18);
   const double span = std::max({hi.x - lo.x, hi.y - lo.y, 1e-30});
   glm::dvec2 scale((width_ - left - right) / std::max(hi.x - lo.x, span * 1e-3),
                    (height_ - top - bottom) / std::max(hi.y - lo.y, span * 1e-3));
@@ -86,25 +114,49 @@ std::string svg_plot::render(int x, int y) const {
         small ? 16 : 40, legend_y, colour, (small ? 16 : 40) + 20, legend_y + 5, escape(label));
     legend_y += 18;
   }
-  if (graph_) {
-    // The frame, the zero line, and the ranges of both axes.
-    const glm::dvec2 a = map(lo), b = map(hi);
+  // The frame around the plotting area, the zero line of a graph, and the ticks with their values.
+  const double frame_left = left, frame_right = width_ - right, frame_top = top, frame_bottom = height_ - bottom;
+  auto unmap = [&](glm::dvec2 q) {
+    return glm::dvec2(centre.x + (q.x - left - (width_ - left - right) * 0.5) / scale.x,
+                      centre.y - (q.y - top - (height_ - top - bottom) * 0.5) / scale.y);
+  };
+  const glm::dvec2 seen_lo = unmap(glm::dvec2(frame_left, frame_bottom)),
+                   seen_hi = unmap(glm::dvec2(frame_right, frame_top));
+  out += fmt::format(
+      "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#bbb\"/>\n",
+      frame_left, frame_top, frame_right - frame_left, frame_bottom - frame_top);
+  if (graph_ && lo.y < 0 && hi.y > 0) {
+    const double zy = map(glm::dvec2(0, 0)).y;
     out += fmt::format(
-        "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#bbb\"/>\n", a.x,
-        b.y, b.x - a.x, a.y - b.y);
-    if (lo.y < 0 && hi.y > 0) {
-      const double zy = map(glm::dvec2(0, 0)).y;
-      out += fmt::format(
-          "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#bbb\" stroke-dasharray=\"4 3\"/>\n",
-          a.x, zy, b.x, zy);
-    }
-    const char* label =
-        "<text x=\"{:.1f}\" y=\"{:.1f}\" font-family=\"sans-serif\" font-size=\"11\" "
-        "text-anchor=\"{}\">{:.3g}</text>\n";
-    out += fmt::format(fmt::runtime(label), a.x - 4, a.y, "end", lo.y);
-    out += fmt::format(fmt::runtime(label), a.x - 4, b.y + 8, "end", hi.y);
-    out += fmt::format(fmt::runtime(label), a.x, a.y + 16, "middle", lo.x);
-    out += fmt::format(fmt::runtime(label), b.x, a.y + 16, "middle", hi.x);
+        "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#bbb\" stroke-dasharray=\"4 3\"/>\n",
+        frame_left, zy, frame_right, zy);
+  }
+  const char* tick_text =
+      "<text x=\"{:.1f}\" y=\"{:.1f}\" font-family=\"sans-serif\" font-size=\"11\" text-anchor=\"{}\">{}</text>\n";
+  const char* tick_line = "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#bbb\"/>\n";
+  for (const double v : ticks(seen_lo.x, seen_hi.x, small ? 4 : 7)) {
+    const double at = map(glm::dvec2(v, 0)).x;
+    out += fmt::format(fmt::runtime(tick_line), at, frame_bottom, at, frame_bottom + 5);
+    out += fmt::format(fmt::runtime(tick_text), at, frame_bottom + 17, "middle", fmt::format("{:.6g}", v));
+  }
+  for (const double v : ticks(seen_lo.y, seen_hi.y, small ? 4 : 6)) {
+    const double at = map(glm::dvec2(0, v)).y;
+    out += fmt::format(fmt::runtime(tick_line), frame_left - 5, at, frame_left, at);
+    out += fmt::format(fmt::runtime(tick_text), frame_left - 8, at + 4, "end", fmt::format("{:.6g}", v));
+  }
+  if (!x_label_.empty()) {
+    out += fmt::format(fmt::runtime(tick_text), (frame_left + frame_right) / 2, frame_bottom + 33, "middle",
+                       escape(x_label_));
+  }
+  if (!y_label_.empty()) {
+    out += fmt::format(
+        "<text x=\"{0:.1f}\" y=\"{1:.1f}\" font-family=\"sans-serif\" font-size=\"11\" text-anchor=\"middle\" "
+        "transform=\"rotate(-90 {0:.1f} {1:.1f})\">{2}</text>\n",
+        frame_left - (small ? 40 : 58), (frame_top + frame_bottom) / 2, escape(y_label_));
+  }
+  if (!note_.empty()) {
+    out += fmt::format("<text x=\"{}\" y=\"{}\" font-family=\"sans-serif\" font-size=\"12\" fill=\"#555\">{}</text>\n",
+                       small ? 16 : 40, height_ - 10, escape(note_));
   }
   for (const series& s : series_) {
     if (s.line) {

@@ -1,5 +1,6 @@
 #pragma once
-// A small SVG plot: polylines and markers in data coordinates, fitted to the picture, y up.
+// A small SVG plot: polylines and markers in data coordinates, fitted to the picture, y up, in a
+// frame with ticks and their values on both axes.
 
 #include <string>
 #include <vector>
@@ -17,6 +18,10 @@ class svg_plot {
   void polyline(std::vector<glm::dvec2> points, std::string colour, double stroke_width = 1.5);
   void markers(std::vector<glm::dvec2> points, std::string colour, double radius = 3.0);
   void legend(std::string label, std::string colour);
+  // The axes' names, under the x axis and beside the y axis.
+  void axes(std::string x_label, std::string y_label);
+  // A line of text under the plot.
+  void note(std::string text);
   // The whole document; with an offset, an <svg> element to nest in another document.
   std::string render(int x = -1, int y = -1) const;
   int width() const noexcept { return width_; }
@@ -34,7 +39,12 @@ class svg_plot {
   bool graph_;
   std::vector<series> series_;
   std::vector<std::pair<std::string, std::string>> legend_;
+  std::string x_label_, y_label_, note_;
 };
+
+// About `target` round values (1, 2 or 5 times a power of ten apart) from lo to hi, both
+// included where they are round; none when hi <= lo or either is not finite.
+std::vector<double> ticks(double lo, double hi, int target = 6);
 
 // Plots side by side, `columns` to a row, in one document.
 std::string render_grid(const std::vector<svg_plot>& plots, int columns, const std::string& title);

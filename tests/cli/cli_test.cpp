@@ -381,6 +381,47 @@ TEST_F(Cli, PlotsJobsAndBases) {
       run("plot-basis --type matrix --matrix [[0,0,0,0],[0,0,0,0],[0,-1,1,0],[0,1,0,0]] --out basis.svg -q").status, 0);
 }
 
+// A job of 1-component and 3-component curves: two panels with ticks, a note on the projection,
+// a selection by --curves that names a bad index, and messages that count in words.
+TEST_F(Cli, PlotsGraphsProjectionsAndSelections) {
+  write("job.json", R"({"curves": [{"points": [[0, 0, 0], [2, 1, 5], [3, 3, 1]]},
+                                   {"type": "monotone", "points": [1, 3, 2, 5], "at": [0, 0.5, 1.2, 2.9]},
+                                   {"points": [[0, 0], [1, 1], [2, 0]]}]})");
+  const result all = run("plot --job job.json --out all.svg");
+  ASSERT_EQ(all.status, 0) << all.output;
+  EXPECT_NE(all.output.find("vkinterp: 3 curves -> all.svg"), std::string::npos) << all.output;
+  const std::string svg = read("all.svg");
+  EXPECT_NE(svg.find("2 curves in the x-y plane"), std::string::npos);
+  EXPECT_NE(svg.find("1 1-component curve"), std::string::npos);
+  EXPECT_NE(svg.find("x-y projection"), std::string::npos);
+  EXPECT_NE(svg.find(">s = segment + u</text>"), std::string::npos);
+  EXPECT_NE(svg.find("text-anchor=\"middle\">2.5</text>"), std::string::npos);  // a tick of the graph's s axis
+  const result one = run("plot --job job.json --curves 2 --out one.svg");
+  ASSERT_EQ(one.status, 0) << one.output;
+  EXPECT_NE(one.output.find("vkinterp: 1 curve -> one.svg"), std::string::npos) << one.output;
+  const std::string only = read("one.svg");
+  EXPECT_NE(only.find("curve 2: cardinal"), std::string::npos);
+  EXPECT_EQ(only.find("curve 0:"), std::string::npos);
+  EXPECT_EQ(only.find("projection"), std::string::npos);
+  for (const auto& [selection, message] :
+       {std::pair{"5", "--curves '5': curve 5 is beyond the job's 3 curves"},
+        std::pair{"2-1", "--curves '2-1': the range 2-1 runs backwards"},
+        std::pair{"0,x", "--curves '0,x': 'x' is not a curve number or a range like 5-9"},
+        std::pair{"1,", "--curves '1,': '' is not a curve number"}}) {
+    const result r = run(std::string("plot --job job.json --curves '") + selection + "' --out bad.svg");
+    EXPECT_EQ(r.status, 1) << selection;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+  }
+  std::string many = R"({"curves": [)";
+  for (int i = 0; i < 201; ++i) many += std::string(i ? "," : "") + R"({"points": [[0, 0], [1, 1]]})";
+  write("many.json", many + "]}");
+  const result warned = run("plot --job many.json --out many.svg");
+  ASSERT_EQ(warned.status, 0) << warned.output;
+  EXPECT_NE(warned.output.find("warning: drawing 201 curves"), std::string::npos) << warned.output;
+  EXPECT_NE(read("many.svg").find("... and 189 more"), std::string::npos);
+  expect_only({"job.json", "all.svg", "one.svg", "many.json", "many.svg"});
+}
+
 // A centripetal curve sampled by arc length stays centripetal and sampled by arc length.
 TEST_F(Cli, ReplanWritesAJobOfTheSameFamilyAndSamplingAndAPicture) {
   write("job.json", R"({"curves": [{"points": [[0, 0], [2, 1.5], [4, 1.5], [6, 0]], "arc_length_samples": 31,

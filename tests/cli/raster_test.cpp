@@ -5,13 +5,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "cli/svg.hpp"
 #include "vkinterp/error.hpp"
 
 namespace vkinterp::test {
@@ -560,6 +563,19 @@ TEST(TextPainter, RejectsBadArguments) {
   }
   image.rgba.pop_back();
   EXPECT_THROW(painter.draw(image, 0, 3, "a", {0, 0, 0}), input_error);
+}
+
+// Plot ticks are 1, 2 or 5 times a power of ten apart, cover the range, and never read -0.
+TEST(Svg, TicksAreRoundAndCoverTheRange) {
+  EXPECT_EQ(cli::ticks(0, 4.3), (std::vector<double>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(cli::ticks(-0.07, 0.33), (std::vector<double>{0, 0.1, 0.2, 0.30000000000000004}));
+  EXPECT_EQ(cli::ticks(-1250, 1250, 5), (std::vector<double>{-1000, -500, 0, 500, 1000}));
+  const std::vector<double> far = cli::ticks(13102.2, 13102.8, 3), expected = {13102.2, 13102.4, 13102.6, 13102.8};
+  ASSERT_EQ(far.size(), expected.size());
+  for (std::size_t i = 0; i < far.size(); ++i) EXPECT_NEAR(far[i], expected[i], 1e-9) << i;
+  EXPECT_TRUE(cli::ticks(1, 1).empty());
+  EXPECT_TRUE(cli::ticks(0, std::numeric_limits<double>::infinity()).empty());
+  for (const double v : cli::ticks(-3e-7, 2e-7)) EXPECT_FALSE(std::signbit(v) && v == 0);
 }
 
 }  // namespace
