@@ -1,5 +1,5 @@
 #pragma once
-// NumPy .npy arrays: float32/float64 matrices in, float32 matrices out.
+// NumPy .npy arrays: float32/float64 arrays and int64/int32 indices in, float32 arrays out.
 
 #include <cstdint>
 #include <filesystem>
@@ -16,8 +16,20 @@ struct npy_matrix {
 
 // Reads a little-endian, C-order float32 or float64 array of 1 or 2 dimensions. Throws
 // input_error naming the file and the problem (dtype, order, shape, truncation, a float64
-// value that overflows float32).
+// value that overflows float32); for another dtype or Fortran order, the message says how
+// numpy converts it.
 npy_matrix read_npy(const std::filesystem::path& path);
+
+struct npy_array {
+  std::vector<std::uint64_t> shape;  // at least one dimension
+  std::vector<float> values;         // C order, converted to float32
+};
+
+// The same for any number of dimensions (at least one).
+npy_array read_npy_array(const std::filesystem::path& path);
+
+// A 1-dimensional little-endian int64 (or int32) array, such as the offsets of a ragged batch.
+std::vector<std::int64_t> read_npy_indices(const std::filesystem::path& path);
 
 // The header of a float32 C-order (rows, columns) array, padded as the format requires.
 std::string npy_header(std::uint64_t rows, std::uint64_t columns);

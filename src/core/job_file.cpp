@@ -108,8 +108,8 @@ bool inside(const std::filesystem::path& folder, const std::filesystem::path& pa
   return std::mismatch(base.begin(), base.end(), resolved.begin(), resolved.end()).first == base.end();
 }
 
-std::vector<float> read_point_npy(const json& v, std::size_t curve, const char* field, const input_folder& folder,
-                                  std::uint32_t& components) {
+// The file a field names, in the job's folder (and confined to it where asked).
+std::filesystem::path input_path(const json& v, std::size_t curve, const char* field, const input_folder& folder) {
   if (!v.is_string()) fail(curve, fmt::format("\"{}\" must be a file name, got {}", field, kind(v)));
   const std::string name = v.get<std::string>();
   const std::filesystem::path path = folder.base / name;
@@ -117,12 +117,23 @@ std::vector<float> read_point_npy(const json& v, std::size_t curve, const char* 
     fail(curve, fmt::format("\"{}\": '{}' is outside the job's folder '{}' (inputs are confined to it)", field,
                             detail::echo(name), folder.base.empty() ? "." : folder.base.string()));
   }
-  npy_matrix m;
+  return path;
+}
+
+// A reader's result, its errors prefixed with the curve and the field.
+template <typename Read>
+auto read_field_file(std::size_t curve, const char* field, Read read) -> decltype(read()) {
   try {
-    m = read_npy(path);
+    return read();
   } catch (const input_error& e) {
     fail(curve, fmt::format("\"{}\": {}", field, e.what()));
   }
+}
+
+std::vector<float> read_point_npy(const json& v, std::size_t curve, const char* field, const input_folder& folder,
+                                  std::uint32_t& components) {
+  const std::filesystem::path path = input_path(v, curve, field, folder);
+  npy_matrix m = read_field_file(curve, field, [&] { return read_npy(path); });
   if (m.columns < 1 || m.columns > 4) {
     fail(curve, fmt::format("\"{}\": {} has {} columns; points need 1 to 4", field, path.string(), m.columns));
   }
@@ -132,6 +143,127 @@ std::vector<float> read_point_npy(const json& v, std::size_t curve, const char* 
   }
   components = static_cast<std::uint32_t>(m.columns);
   return std::move(m.values);
+}
+
+// The points of one entry: one curve's, or those of a batch of curves that share the entry's
+// other fields: "points_npy" of shape (curves, n, components), or of shape (points, components)
+// or (points,) with "offsets_npy", each curve's first point and one past the last. A hermite
+// batch's tangents come the same way, in the points' shape.
+struct entry_points {
+  std::uint32_t components = 0;
+  bool batch = false;
+  std::vector<std::vector<float>> points, tangents;  // per curve; tangents empty where none
+};
+
+// Splits array `a` of field `field` into the curves of a batch (`offsets` empty: a 3-D array).
+std::vector<std::vector<float>> split_batch(const npy_array& a, const std::vector<std::int64_t>& offsets,
+                                            std::size_t curve, const char* field, const std::string& path,
+                                            std::uint32_t& components) {
+  std::vector<std::vector<float>> out;
+  std::uint64_t k = 0;
+  if (offsets.empty()) {
+    k = a.shape[2];
+    const std::uint64_t n = a.shape[1];
+    if (a.shape[0] == 0 || n == 0) fail(curve, fmt::format("\"{}\": {} holds no points", field, path));
+    for (std::uint64_t i = 0; i < a.shape[0]; ++i) {
+      const auto from = a.values.begin() + static_cast<std::ptrdiff_t>(i * n * k);
+      out.emplace_back(from, from + static_cast<std::ptrdiff_t>(n * k));
+    }
+  } else {
+    k = a.shape.size() == 2 ? a.shape[1] : 1;
+    for (std::size_t i = 0; i + 1 < offsets.size(); ++i) {
+      const auto from = a.values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::uint64_t>(offsets[i]) * k);
+      out.emplace_back(from,
+                       a.values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::uint64_t>(offsets[i + 1]) * k));
+    }
+  }
+  if (k < 1 || k > 4)
+    fail(curve, fmt::format("\"{}\": {} has {} components a point; points need 1 to 4", field, path, k));
+  if (components != 0 && k != components) {
+    fail(curve, fmt::format("\"{}\": {} has {} components a point, the points have {}", field, path, k, components));
+  }
+  components = static_cast<std::uint32_t>(k);
+  return out;
+}
+
+// Checks a batch's offsets against the number of points: from 0, rising, to the end.
+void check_offsets(const std::vector<std::int64_t>& offsets, std::uint64_t points, std::size_t curve) {
+  if (offsets.size() < 2) {
+    fail(curve, fmt::format("\"offsets_npy\" has {} value{}; it needs one more than the curves (at least 2)",
+                            offsets.size(), offsets.size() == 1 ? "" : "s"));
+  }
+  if (offsets[0] != 0) fail(curve, fmt::format("\"offsets_npy\" must start at 0, got {}", offsets[0]));
+  for (std::size_t i = 1; i < offsets.size(); ++i) {
+    if (offsets[i] <= offsets[i - 1]) {
+      fail(curve, fmt::format("\"offsets_npy\"[{}] = {} is not above [{}] = {}: curve {} of the batch would have no "
+                              "points",
+                              i, offsets[i], i - 1, offsets[i - 1], i - 1));
+    }
+  }
+  if (static_cast<std::uint64_t>(offsets.back()) != points) {
+    fail(curve, fmt::format("\"offsets_npy\" ends at {}, but \"points_npy\" has {} points", offsets.back(), points));
+  }
+}
+
+// The points (and tangents) of entry `j`, whose first curve is number `index`.
+entry_points read_entry_points(const json& j, std::size_t index, const input_folder& folder) {
+  entry_points e;
+  const bool has_points = j.contains("points"), has_points_npy = j.contains("points_npy");
+  if (has_points && has_points_npy) fail(index, "give \"points\" or \"points_npy\", not both");
+  if (!has_points && !has_points_npy) fail(index, "\"points\" is missing");
+  const bool has_offsets = j.contains("offsets_npy");
+  if (has_offsets && !has_points_npy) fail(index, "\"offsets_npy\" splits \"points_npy\", which is missing");
+  const bool has_tangents = j.contains("tangents"), has_tangents_npy = j.contains("tangents_npy");
+  if (has_tangents && has_tangents_npy) fail(index, "give \"tangents\" or \"tangents_npy\", not both");
+
+  npy_array points;
+  std::string points_path;
+  if (has_points_npy) {
+    const std::filesystem::path path = input_path(j["points_npy"], index, "points_npy", folder);
+    points_path = path.string();
+    points = read_field_file(index, "points_npy", [&] { return read_npy_array(path); });
+    e.batch = has_offsets || points.shape.size() == 3;
+    if (points.shape.size() > 3 || (has_offsets && points.shape.size() == 3)) {
+      fail(index, fmt::format("\"points_npy\": {} has {} dimensions; points are (n, components), (curves, n, "
+                              "components), or (points, components) with \"offsets_npy\"",
+                              points_path, points.shape.size()));
+    }
+  }
+  if (!e.batch) {
+    e.points.push_back(has_points ? read_point_array(j["points"], index, "points", "point", e.components)
+                                  : read_point_npy(j["points_npy"], index, "points_npy", folder, e.components));
+    if (has_tangents || has_tangents_npy) {
+      std::uint32_t tc = 0;
+      e.tangents.push_back(has_tangents ? read_point_array(j["tangents"], index, "tangents", "tangent", tc)
+                                        : read_point_npy(j["tangents_npy"], index, "tangents_npy", folder, tc));
+      if (tc != e.components) {
+        fail(index,
+             fmt::format("tangents have {} components, points have {}", tc, e.components == 0 ? 1 : e.components));
+      }
+    }
+    return e;
+  }
+  std::vector<std::int64_t> offsets;
+  if (has_offsets) {
+    const std::filesystem::path path = input_path(j["offsets_npy"], index, "offsets_npy", folder);
+    offsets = read_field_file(index, "offsets_npy", [&] { return read_npy_indices(path); });
+    check_offsets(offsets, points.shape[0], index);
+  }
+  e.points = split_batch(points, offsets, index, "points_npy", points_path, e.components);
+  if (has_tangents) {
+    fail(index, "\"tangents\" cannot be shared by the curves of a batch; give \"tangents_npy\" in the points' shape");
+  }
+  if (has_tangents_npy) {
+    const std::filesystem::path path = input_path(j["tangents_npy"], index, "tangents_npy", folder);
+    const npy_array t = read_field_file(index, "tangents_npy", [&] { return read_npy_array(path); });
+    if (t.shape != points.shape) {
+      fail(index,
+           fmt::format("\"tangents_npy\": {} has another shape than the points' {}", path.string(), points_path));
+    }
+    std::uint32_t tc = e.components;
+    e.tangents = split_batch(t, offsets, index, "tangents_npy", path.string(), tc);
+  }
+  return e;
 }
 
 // Which families a field applies to (an empty list: all of them).
@@ -146,6 +278,7 @@ const std::vector<field_rule>& field_rules() {
       {"type", {}},
       {"points", {}},
       {"points_npy", {}},
+      {"offsets_npy", {}},
       {"closed", {}},
       {"samples_per_segment", {}},
       {"at", {}},
@@ -200,7 +333,8 @@ std::vector<float> read_per_point(const json& v, std::size_t curve, const char* 
   return std::vector<float>(points, to_float(v, curve, fmt::format("\"{}\"", field)));
 }
 
-curve read_curve(const json& j, std::size_t index, const input_folder& base_dir) {
+// The curves of entry `j` (one, or a batch), the first numbered `index`, each validated.
+std::vector<curve> read_curves(const json& j, std::size_t index, const input_folder& base_dir) {
   if (!j.is_object()) fail(index, fmt::format("expected an object, got {}", kind(j)));
   curve c;
   if (auto it = j.find("type"); it != j.end()) {
@@ -229,32 +363,28 @@ curve read_curve(const json& j, std::size_t index, const input_folder& base_dir)
     }
   }
 
-  const bool has_points = j.contains("points"), has_points_npy = j.contains("points_npy");
-  if (has_points && has_points_npy) fail(index, "give \"points\" or \"points_npy\", not both");
-  if (!has_points && !has_points_npy) fail(index, "\"points\" is missing");
-  std::uint32_t components = 0;
-  c.points = has_points ? read_point_array(j["points"], index, "points", "point", components)
-                        : read_point_npy(j["points_npy"], index, "points_npy", base_dir, components);
-  c.components = components == 0 ? 1 : components;
+  entry_points given = read_entry_points(j, index, base_dir);
+  c.points = std::move(given.points[0]);
+  c.components = given.components == 0 ? 1 : given.components;
   const std::uint64_t n = c.point_count();
 
   if (auto it = j.find("closed"); it != j.end()) {
     if (!it->is_boolean()) fail(index, fmt::format("\"closed\" must be true or false, got {}", kind(*it)));
     c.closed = it->get<bool>();
   }
-  const bool has_tangents = j.contains("tangents"), has_tangents_npy = j.contains("tangents_npy");
-  if (has_tangents && has_tangents_npy) fail(index, "give \"tangents\" or \"tangents_npy\", not both");
-  if (c.type == curve_type::hermite && !has_tangents && !has_tangents_npy) {
+  if (c.type == curve_type::hermite && given.tangents.empty()) {
     fail(index, "hermite curve needs \"tangents\" (or \"tangents_npy\"), one per point");
   }
-  if (has_tangents || has_tangents_npy) {
-    std::uint32_t tc = 0;
-    c.tangents = has_tangents ? read_point_array(j["tangents"], index, "tangents", "tangent", tc)
-                              : read_point_npy(j["tangents_npy"], index, "tangents_npy", base_dir, tc);
-    if (tc != c.components) fail(index, fmt::format("tangents have {} components, points have {}", tc, c.components));
-  }
+  if (!given.tangents.empty()) c.tangents = std::move(given.tangents[0]);
 
   if (c.type == curve_type::kochanek_bartels) {
+    if (given.batch) {
+      for (const char* field : {"tension", "continuity", "bias"}) {
+        if (auto it = j.find(field); it != j.end() && it->is_array()) {
+          fail(index, fmt::format("\"{}\": give one number for all the points of a batch", field));
+        }
+      }
+    }
     std::vector<float> t(n, 0.0f), cont(n, 0.0f), bias(n, 0.0f);
     if (auto it = j.find("tension"); it != j.end()) t = read_per_point(*it, index, "tension", n);
     if (auto it = j.find("continuity"); it != j.end()) cont = read_per_point(*it, index, "continuity", n);
@@ -338,7 +468,22 @@ curve read_curve(const json& j, std::size_t index, const input_folder& base_dir)
     }
   }
   validate(c, index);
-  return c;
+  std::vector<curve> out;
+  out.reserve(given.points.size());
+  out.push_back(std::move(c));
+  for (std::size_t k = 1; k < given.points.size(); ++k) {
+    curve next = out.front();  // the shared fields; its points and tangents replaced
+    next.points = std::move(given.points[k]);
+    if (!given.tangents.empty()) next.tangents = std::move(given.tangents[k]);
+    if (next.type == curve_type::kochanek_bartels) {  // one (tension, continuity, bias) for all points
+      const std::array<float, 3> tcb = {next.tcb[0], next.tcb[1], next.tcb[2]};
+      next.tcb.resize(3 * next.point_count());
+      for (std::size_t i = 0; i < next.tcb.size(); ++i) next.tcb[i] = tcb[i % 3];
+    }
+    validate(next, index + k);
+    out.push_back(std::move(next));
+  }
+  return out;
 }
 
 }  // namespace
@@ -417,8 +562,11 @@ validated_batch parse_job(std::string_view json_text, const std::filesystem::pat
   batch b;
   b.curves.reserve(it->size());
   const input_folder folder{base_dir, options.confine_inputs};
-  for (std::size_t i = 0; i < it->size(); ++i) b.curves.push_back(read_curve((*it)[i], i, folder));
-  return detail::adopt_validated(std::move(b));  // read_curve validated each curve
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    std::vector<curve> curves = read_curves((*it)[i], b.curves.size(), folder);
+    b.curves.insert(b.curves.end(), std::make_move_iterator(curves.begin()), std::make_move_iterator(curves.end()));
+  }
+  return detail::adopt_validated(std::move(b));  // read_curves validated each curve
 }
 
 namespace {

@@ -153,17 +153,33 @@ class header_parser {
 
 }  // namespace
 
-npy_matrix read_npy(const std::filesystem::path& path) {
+namespace {
+
+enum class element { float32, float64, int32, int64 };
+
+// An opened .npy file: its dictionary, and the stream at its first data byte with exactly the
+// bytes the shape needs after it (checked). `fail` names the file.
+struct opened_npy {
+  header_dict dict;
+  element type = element::float32;
+  std::uint64_t count = 0;
+  std::ifstream in;
+};
+
+// Opens `path`, parses its header and checks the shape (at most `max_rank` dimensions, 0: any)
+// and the data's length; `integers` says whether the caller reads integers or floats.
+opened_npy open_npy(const std::filesystem::path& path, bool integers, std::size_t max_rank,
+                    const std::function<input_error(const std::string&)>& fail) {
   static_assert(std::endian::native == std::endian::little, "the .npy reader assumes a little-endian host");
   const std::string name = path.string();
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
     throw input_error(fmt::format("{}: not a regular file", name));
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw input_error(fmt::format("{}: cannot open: {}", name, std::strerror(errno)));
-  auto fail = [&](const std::string& why) { return input_error(fmt::format("{}: {}", name, why)); };
-
+  opened_npy f;
+  f.in.open(path, std::ios::binary);
+  if (!f.in) throw input_error(fmt::format("{}: cannot open: {}", name, std::strerror(errno)));
+  std::ifstream& in = f.in;
   char magic[8];
   if (!in.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0) throw fail("not a .npy file");
   std::uint32_t header_len = 0;
@@ -182,62 +198,136 @@ npy_matrix read_npy(const std::filesystem::path& path) {
   std::string header(header_len, '\0');
   if (!in.read(header.data(), header_len)) throw fail("truncated header");
 
-  const std::function<input_error(const std::string&)> failure = fail;
-  const header_dict d = header_parser(header, failure).parse();
+  f.dict = header_parser(header, fail).parse();
+  const header_dict& d = f.dict;
+  const std::string descr = d.has_descr ? d.descr : "";
+  const auto is = [&](const char* type) {
+    return descr == std::string("<") + type || descr == std::string("=") + type;
+  };
   std::size_t item = 0;
-  if (d.has_descr && (d.descr == "<f4" || d.descr == "=f4")) {
-    item = 4;
-  } else if (d.has_descr && (d.descr == "<f8" || d.descr == "=f8")) {
-    item = 8;
-  } else {
-    throw fail(fmt::format("dtype {} is not supported; use little-endian float32 or float64",
+  if (!integers && is("f4")) {
+    f.type = element::float32, item = 4;
+  } else if (!integers && is("f8")) {
+    f.type = element::float64, item = 8;
+  } else if (integers && is("i8")) {
+    f.type = element::int64, item = 8;
+  } else if (integers && is("i4")) {
+    f.type = element::int32, item = 4;
+  } else if (integers) {
+    throw fail(fmt::format("dtype {} is not supported; use little-endian int64 (numpy: a.astype(np.int64))",
                            d.has_descr ? d.descr_text : "(missing)"));
+  } else {
+    throw fail(
+        fmt::format("dtype {} is not supported; use little-endian float32 or float64 (numpy: "
+                    "a.astype(np.float32))",
+                    d.has_descr ? d.descr_text : "(missing)"));
   }
   if (!d.has_fortran) throw fail("the header has no fortran_order");
-  if (d.fortran) throw fail("Fortran-order arrays are not supported");
+  if (d.fortran) throw fail("Fortran-order arrays are not supported; write C order (numpy: np.ascontiguousarray(a))");
   if (!d.has_shape) throw fail("shape is missing");
-  const std::string& shape = d.shape_text;
-  const std::vector<std::uint64_t>& dims = d.shape;
-  npy_matrix m;
-  if (dims.size() == 1) {
-    m.rows = dims[0];
-    m.columns = 1;
-  } else if (dims.size() == 2) {
-    m.rows = dims[0];
-    m.columns = dims[1];
-  } else {
-    throw fail(fmt::format("shape {} has {} dimensions; 1 or 2 are supported", shape, dims.size()));
+  if (d.shape.empty()) throw fail(fmt::format("shape {} is a scalar; an array is needed", d.shape_text));
+  if (max_rank != 0 && d.shape.size() > max_rank) {
+    throw fail(fmt::format("shape {} has {} dimensions; {} supported", d.shape_text, d.shape.size(),
+                           max_rank == 1   ? "1 is"
+                           : max_rank == 2 ? "1 or 2 are"
+                                           : fmt::format("1 to {} are", max_rank)));
   }
-  if (m.columns != 0 && m.rows > (std::uint64_t{1} << 40) / m.columns) throw fail("shape is too large");
-  const std::uint64_t count = m.rows * m.columns;
-
+  f.count = 1;
+  for (const std::uint64_t n : d.shape) {
+    if (n != 0 && f.count > (std::uint64_t{1} << 40) / n) throw fail("shape is too large");
+    f.count *= n;
+  }
   const auto data_start = in.tellg();
   in.seekg(0, std::ios::end);
   const std::uint64_t available = static_cast<std::uint64_t>(in.tellg() - data_start);
   in.seekg(data_start);
-  if (available < count * item) {
+  const std::uint64_t needed = f.count * item;
+  if (available < needed) {
     throw fail(
-        fmt::format("truncated: shape {} needs {} bytes of data, the file has {}", shape, count * item, available));
+        fmt::format("truncated: shape {} needs {} bytes of data, the file has {}", d.shape_text, needed, available));
   }
-  if (available > count * item) {
-    throw fail(fmt::format("shape {} needs {} bytes of data, the file has {} more after them", shape, count * item,
-                           available - count * item));
+  if (available > needed) {
+    throw fail(fmt::format("shape {} needs {} bytes of data, the file has {} more after them", d.shape_text, needed,
+                           available - needed));
   }
-  m.values.resize(count);
-  if (item == 4) {
-    in.read(reinterpret_cast<char*>(m.values.data()), static_cast<std::streamsize>(count * 4));
+  return f;
+}
+
+std::string index_text(std::uint64_t i, const std::vector<std::uint64_t>& shape) {
+  std::vector<std::uint64_t> at(shape.size());
+  for (std::size_t k = shape.size(); k-- > 0;) {
+    at[k] = shape[k] ? i % shape[k] : 0;
+    i = shape[k] ? i / shape[k] : 0;
+  }
+  std::string out = "[";
+  for (std::size_t k = 0; k < at.size(); ++k) out += fmt::format("{}{}", k ? ", " : "", at[k]);
+  return out + "]";
+}
+
+}  // namespace
+
+namespace {
+
+npy_array read_floats(const std::filesystem::path& path, std::size_t max_rank) {
+  const std::string name = path.string();
+  const std::function<input_error(const std::string&)> fail = [&](const std::string& why) {
+    return input_error(fmt::format("{}: {}", name, why));
+  };
+  opened_npy f = open_npy(path, false, max_rank, fail);
+  npy_array a;
+  a.shape = f.dict.shape;
+  a.values.resize(f.count);
+  if (f.type == element::float32) {
+    f.in.read(reinterpret_cast<char*>(a.values.data()), static_cast<std::streamsize>(f.count * 4));
   } else {
-    std::vector<double> wide(count);
-    in.read(reinterpret_cast<char*>(wide.data()), static_cast<std::streamsize>(count * 8));
-    for (std::uint64_t i = 0; i < count; ++i) {
+    std::vector<double> wide(f.count);
+    f.in.read(reinterpret_cast<char*>(wide.data()), static_cast<std::streamsize>(f.count * 8));
+    for (std::uint64_t i = 0; i < f.count; ++i) {
       const double v = wide[i];
       if (std::isfinite(v) && std::fabs(v) > std::numeric_limits<float>::max()) {
-        throw fail(fmt::format("row {}, column {}: {} overflows float32", i / m.columns, i % m.columns, v));
+        const std::uint64_t columns = a.shape.size() == 2 ? a.shape[1] : 1;
+        throw fail(fmt::format("{}: {} overflows float32",
+                               a.shape.size() <= 2 ? fmt::format("row {}, column {}", i / columns, i % columns)
+                                                   : "element " + index_text(i, a.shape),
+                               v));
       }
-      m.values[i] = static_cast<float>(v);
+      a.values[i] = static_cast<float>(v);
     }
   }
-  if (!in) throw fail("read error");
+  if (!f.in) throw fail("read error");
+  return a;
+}
+
+}  // namespace
+
+npy_array read_npy_array(const std::filesystem::path& path) {
+  return read_floats(path, 0);
+}
+
+std::vector<std::int64_t> read_npy_indices(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  const std::function<input_error(const std::string&)> fail = [&](const std::string& why) {
+    return input_error(fmt::format("{}: {}", name, why));
+  };
+  opened_npy f = open_npy(path, true, 1, fail);
+  std::vector<std::int64_t> out(f.count);
+  if (f.type == element::int64) {
+    f.in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(f.count * 8));
+  } else {
+    std::vector<std::int32_t> narrow(f.count);
+    f.in.read(reinterpret_cast<char*>(narrow.data()), static_cast<std::streamsize>(f.count * 4));
+    std::copy(narrow.begin(), narrow.end(), out.begin());
+  }
+  if (!f.in) throw fail("read error");
+  return out;
+}
+
+npy_matrix read_npy(const std::filesystem::path& path) {
+  npy_array a = read_floats(path, 2);
+  npy_matrix m;
+  m.rows = a.shape[0];
+  m.columns = a.shape.size() == 2 ? a.shape[1] : 1;
+  m.values = std::move(a.values);
   return m;
 }
 

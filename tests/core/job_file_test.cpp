@@ -5,7 +5,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "vkinterp/batch.hpp"
 #include "vkinterp/error.hpp"
@@ -292,6 +295,130 @@ TEST_F(JobFileWithFiles, ReadsPointsAndTangentsFromNpyFilesBesideTheJob) {
   EXPECT_EQ(b.curves[0].components, 2u);
   EXPECT_EQ(b.curves[0].points, (std::vector<float>{0, 0, 1, 2, 3, 4}));
   EXPECT_EQ(b.curves[0].tangents.size(), 6u);
+}
+
+std::string npy_of(const std::vector<std::uint64_t>& shape, const std::vector<float>& v) {
+  std::string s = npy_header(shape);
+  s.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float));
+  return s;
+}
+
+// An int64 .npy written by hand, as numpy writes np.array([...], dtype=np.int64).
+std::string int64_npy(const std::vector<std::int64_t>& v) {
+  std::string dict = "{'descr': '<i8', 'fortran_order': False, 'shape': (" + std::to_string(v.size()) + ",), }";
+  while ((10 + dict.size() + 1) % 64 != 0) dict += ' ';
+  dict += '\n';
+  std::string s("\x93NUMPY\x01\x00", 8);
+  s += static_cast<char>(dict.size() & 0xff);
+  s += static_cast<char>(dict.size() >> 8);
+  s += dict;
+  s.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(std::int64_t));
+  return s;
+}
+
+// One entry with a (curves, n, components) array is those curves, each with the entry's other
+// fields: the same batch as the curves written out one by one.
+TEST_F(JobFileWithFiles, AThreeDimensionalArrayIsABatchOfEqualCurves) {
+  std::vector<float> values(3 * 4 * 2);
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(i % 7) * 0.5f - 1.0f;
+  write("p.npy", npy_of({3, 4, 2}, values));
+  write("job.json", R"({"curves": [{"points": [[9, 9], [8, 8]]},
+                                   {"points_npy": "p.npy", "tension": 0.3, "samples_per_segment": 5}]})");
+  const batch b = load_job(dir_ / "job.json");
+  ASSERT_EQ(b.curves.size(), 4u);
+  std::string inline_job = R"({"curves": [{"points": [[9, 9], [8, 8]]})";
+  for (int c = 0; c < 3; ++c) {
+    inline_job += R"(, {"tension": 0.3, "samples_per_segment": 5, "points": [)";
+    for (int p = 0; p < 4; ++p) {
+      inline_job += fmt::format("{}[{}, {}]", p ? ", " : "", values[(c * 4 + p) * 2], values[(c * 4 + p) * 2 + 1]);
+    }
+    inline_job += "]}";
+  }
+  const batch expected = parse_job(inline_job + "]}", dir_, {}).get();
+  ASSERT_EQ(expected.curves.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(b.curves[i].points, expected.curves[i].points) << i;
+    EXPECT_EQ(b.curves[i].components, expected.curves[i].components) << i;
+    EXPECT_EQ(b.curves[i].tension, expected.curves[i].tension) << i;
+    EXPECT_EQ(b.curves[i].samples_per_segment, expected.curves[i].samples_per_segment) << i;
+  }
+}
+
+// A 2-D array with offsets is a ragged batch; tangents come in the same shape; per-point
+// Kochanek-Bartels values are one number for all.
+TEST_F(JobFileWithFiles, OffsetsSplitARaggedBatch) {
+  const std::vector<float> points = {0, 0, 1, 1, 2, 0, 5, 5, 6, 6, 7, 5, 8, 8};  // 7 points of 2
+  write("p.npy", npy_of({7, 2}, points));
+  write("t.npy", npy_of({7, 2}, std::vector<float>(14, 1.0f)));
+  write("o.npy", int64_npy({0, 3, 7}));
+  write("job.json", R"({"curves": [{"type": "hermite", "points_npy": "p.npy", "offsets_npy": "o.npy",
+                                     "tangents_npy": "t.npy"},
+                                    {"type": "kochanek-bartels", "points_npy": "p.npy", "offsets_npy": "o.npy",
+                                     "bias": 0.25}]})");
+  const batch b = load_job(dir_ / "job.json");
+  ASSERT_EQ(b.curves.size(), 4u);
+  EXPECT_EQ(b.curves[0].points, (std::vector<float>{0, 0, 1, 1, 2, 0}));
+  EXPECT_EQ(b.curves[1].points, (std::vector<float>{5, 5, 6, 6, 7, 5, 8, 8}));
+  EXPECT_EQ(b.curves[1].tangents, std::vector<float>(8, 1.0f));
+  EXPECT_EQ(b.curves[3].type, curve_type::kochanek_bartels);
+  ASSERT_EQ(b.curves[3].tcb.size(), 12u);
+  for (std::size_t p = 0; p < 4; ++p) EXPECT_EQ(b.curves[3].tcb[3 * p + 2], 0.25f) << p;
+}
+
+// What a batch cannot be, each named by its curve and field; nothing is read past the error.
+TEST_F(JobFileWithFiles, BadBatchesNameTheCurveAndTheField) {
+  write("p.npy", npy_of({7, 2}, std::vector<float>(14, 1.0f)));
+  write("p4.npy", npy_of({1, 2, 2, 2}, std::vector<float>(8, 1.0f)));
+  write("p5.npy", npy_of({2, 3, 5}, std::vector<float>(30, 1.0f)));
+  write("up.npy", int64_npy({0, 4, 3, 7}));
+  write("short.npy", int64_npy({0, 3, 6}));
+  write("late.npy", int64_npy({1, 7}));
+  write("ok.npy", int64_npy({0, 3, 7}));
+  write("p3.npy", npy_of({2, 3, 2}, std::vector<float>(12, 1.0f)));
+  write("f.npy", npy_of({3}, {0, 3, 7}));
+  const auto error_of = [&](const std::string& job) {
+    write("job.json", job);
+    try {
+      load_job(dir_ / "job.json");
+    } catch (const input_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string one = R"({"curves": [{"points": [[0, 0], [1, 1]]}, )";
+  EXPECT_NE(
+      error_of(one + R"({"points_npy": "p.npy", "offsets_npy": "up.npy"}]})")
+          .find("curve 1: \"offsets_npy\"[2] = 3 is not above [1] = 4: curve 1 of the batch would have no points"),
+      std::string::npos);
+  EXPECT_NE(error_of(one + R"({"points_npy": "p.npy", "offsets_npy": "short.npy"}]})")
+                .find("curve 1: \"offsets_npy\" ends at 6, but \"points_npy\" has 7 points"),
+            std::string::npos);
+  EXPECT_NE(error_of(one + R"({"points_npy": "p.npy", "offsets_npy": "late.npy"}]})")
+                .find("curve 1: \"offsets_npy\" must start at 0, got 1"),
+            std::string::npos);
+  EXPECT_NE(error_of(one + R"({"points_npy": "p.npy", "offsets_npy": "f.npy"}]})")
+                .find("dtype '<f4' is not supported; use little-endian int64 (numpy: a.astype(np.int64))"),
+            std::string::npos);
+  EXPECT_NE(error_of(one + R"({"points": [[0, 0], [1, 1]], "offsets_npy": "up.npy"}]})")
+                .find("curve 1: \"offsets_npy\" splits \"points_npy\", which is missing"),
+            std::string::npos);
+  EXPECT_NE(error_of(one + R"({"points_npy": "p4.npy"}]})").find("has 4 dimensions; points are (n, components)"),
+            std::string::npos);
+  EXPECT_NE(error_of(one + R"({"points_npy": "p5.npy"}]})").find("has 5 components a point; points need 1 to 4"),
+            std::string::npos);
+  EXPECT_NE(error_of(one + R"({"type": "hermite", "points_npy": "p3.npy", "tangents": [[1, 1]]}]})")
+                .find("\"tangents\" cannot be shared by the curves of a batch"),
+            std::string::npos);
+  EXPECT_NE(error_of(one + R"({"type": "kochanek-bartels", "points_npy": "p.npy", "offsets_npy": "ok.npy",
+                              "tension": [0, 0, 0]}]})")
+                .find("curve 1: \"tension\": give one number for all the points of a batch"),
+            std::string::npos);
+  // A bad point inside the batch names its own curve: the third curve of the entry is curve 3.
+  std::vector<float> values(3 * 2 * 2, 1.0f);
+  values[2 * 2 * 2 + 1] = std::numeric_limits<float>::quiet_NaN();
+  write("nan.npy", npy_of({3, 2, 2}, values));
+  EXPECT_NE(error_of(one + R"({"points_npy": "nan.npy"}]})").find("curve 3, point 0: coordinate y is NaN"),
+            std::string::npos);
 }
 
 // With confine_inputs, an input outside the job's folder is refused however it is named (a
