@@ -58,6 +58,7 @@ struct eval_args {
   std::string job, out;
   std::string format;  // csv | npy; empty: from the extension of --out
   int derivatives = 0;
+  bool dense = false;  // a (curves, rows, components) .npy, derivatives in FILE.d1.npy and FILE.d2.npy
   std::uint64_t max_chunk_segments = 0;
   std::uint64_t memory_budget = 0;
 };

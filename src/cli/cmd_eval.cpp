@@ -4,7 +4,10 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <memory>
 #include <optional>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -21,11 +24,26 @@ int run_eval(const common_options& common, const eval_args& args) {
   const table_format format =
       !args.format.empty() ? (args.format == "npy" ? table_format::npy : table_format::csv) : format_for(args.out);
   check_writable(b, format);
+  if (args.dense) {
+    if (format != table_format::npy) throw input_error("--dense writes .npy arrays: give --out FILE.npy");
+    if (to_stdout && args.derivatives > 0) {
+      throw input_error("--dense --derivatives writes more than one file: give --out FILE.npy, not -");
+    }
+    dense_rows(b);
+  }
   if (to_stdout && format == table_format::npy && ::isatty(STDOUT_FILENO)) {
     throw input_error("--out - --format npy: standard output is a terminal; redirect it to a file or a pipe");
   }
   std::optional<replacement_file> file;  // fails here, before any work, when the output is not writable
   if (!to_stdout) file.emplace(args.out);
+  // --dense --derivatives: FILE.d1.npy and FILE.d2.npy beside FILE.npy, committed together.
+  std::vector<std::unique_ptr<replacement_file>> extra;
+  if (args.dense) {
+    for (int d = 1; d <= args.derivatives; ++d) {
+      extra.push_back(std::make_unique<replacement_file>(
+          std::filesystem::path(args.out).replace_extension(fmt::format(".d{}.npy", d))));
+    }
+  }
   byte_writer out;
   if (to_stdout) {
     out = [](const void* data, std::size_t bytes) {
@@ -39,7 +57,16 @@ int run_eval(const common_options& common, const eval_args& args) {
   backend be = open_backend(common);
 
   const std::uint64_t total = batch_layout(b).total_samples();
-  auto writer = make_table_writer(b, format, args.derivatives, out);
+  std::unique_ptr<sample_sink> writer;
+  if (args.dense) {
+    std::vector<byte_writer> arrays = {out};
+    for (auto& f : extra) {
+      arrays.push_back([file = f.get()](const void* data, std::size_t bytes) { file->write(data, bytes); });
+    }
+    writer = make_dense_writer(b, args.derivatives, std::move(arrays));
+  } else {
+    writer = make_table_writer(b, format, args.derivatives, out);
+  }
   progress_sink progress(*writer, total, "eval", !common.quiet && ::isatty(STDERR_FILENO) ? stderr : nullptr);
   eval_options options;
   options.derivatives = args.derivatives;
@@ -55,7 +82,10 @@ int run_eval(const common_options& common, const eval_args& args) {
   }
   if (report_validation(be)) return exit_validation;
   if (file) {
+    file->finish();
+    for (auto& f : extra) f->finish();
     file->commit();
+    for (auto& f : extra) f->commit();
   } else if (std::fflush(stdout) != 0) {
     throw input_error(fmt::format("cannot write to standard output: {}", std::strerror(errno)));
   }

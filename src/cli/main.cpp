@@ -250,6 +250,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"csv", "npy"}));
   eval_cmd->add_option("--derivatives", eval.derivatives, "0: positions; 1: also d/du; 2: also d2/du2")
       ->check(CLI::Range(0, 2));
+  eval_cmd->add_flag("--dense", eval.dense,
+                     "A .npy of shape (curves, rows, components), derivatives in FILE.d1.npy and FILE.d2.npy "
+                     "(curves of one row count)");
   eval_cmd
       ->add_option("--max-chunk-segments", eval.max_chunk_segments,
                    "Cap on segments per chunk (0: device limits and memory budget decide)")

@@ -175,7 +175,65 @@ class npy_writer final : public sample_sink {
   std::vector<float> buffer_;
 };
 
+class dense_writer final : public sample_sink {
+ public:
+  dense_writer(const batch& b, std::vector<byte_writer> out)
+      : components_(b.curves[0].components), write_(std::move(out)), buffer_(write_.size()) {
+    const std::string header = npy_header({b.curves.size(), dense_rows(b), components_});
+    for (const byte_writer& w : write_) w(header.data(), header.size());
+  }
+
+  void consume(std::uint64_t, std::uint64_t count, const sample_columns& c) override {
+    const glm::vec4* columns[] = {c.position, c.derivative, c.second};
+    for (std::size_t k = 0; k < write_.size(); ++k) {
+      std::vector<float>& b = buffer_[k];
+      for (std::uint64_t i = 0; i < count; ++i) {
+        for (std::uint32_t j = 0; j < components_; ++j) b.push_back(columns[k][i][j]);
+        if (b.size() > (1u << 18)) flush(k);
+      }
+      flush(k);
+    }
+  }
+
+ private:
+  void flush(std::size_t k) {
+    write_[k](buffer_[k].data(), buffer_[k].size() * sizeof(float));
+    buffer_[k].clear();
+  }
+
+  std::uint32_t components_;
+  std::vector<byte_writer> write_;
+  std::vector<std::vector<float>> buffer_;
+};
+
 }  // namespace
+
+std::uint64_t dense_rows(const batch& b) {
+  const std::uint64_t rows = b.curves[0].sample_count();
+  for (std::size_t i = 1; i < b.curves.size(); ++i) {
+    const curve& c = b.curves[i];
+    if (c.sample_count() != rows) {
+      throw input_error(
+          fmt::format("--dense: curve {} has {} rows, curve 0 has {}: a dense array needs one row count "
+                      "(write the table instead)",
+                      i, c.sample_count(), rows));
+    }
+    if (c.components != b.curves[0].components) {
+      throw input_error(
+          fmt::format("--dense: curve {} has {} component{}, curve 0 has {}: a dense array needs one "
+                      "component count",
+                      i, c.components, c.components == 1 ? "" : "s", b.curves[0].components));
+    }
+  }
+  return rows;
+}
+
+std::unique_ptr<sample_sink> make_dense_writer(const batch& b, int derivatives, std::vector<byte_writer> out) {
+  if (out.size() != static_cast<std::size_t>(derivatives) + 1) {
+    throw error("internal error: a dense output needs one writer per array");
+  }
+  return std::make_unique<dense_writer>(b, std::move(out));
+}
 
 std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format format, int derivatives, byte_writer out) {
   if (format == table_format::csv) return std::make_unique<csv_writer>(b, derivatives, std::move(out));

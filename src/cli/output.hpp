@@ -35,6 +35,15 @@ using byte_writer = std::function<void(const void* data, std::size_t bytes)>;
 // then with derivatives their d/du and d2/du2 (docs/JOB_FORMAT.md).
 std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format format, int derivatives, byte_writer out);
 
+// The rows per curve of `b` when every curve has the same number of rows and components, for a
+// dense (curves, rows, components) array; otherwise throws input_error naming the first curve
+// that differs from curve 0.
+std::uint64_t dense_rows(const batch& b);
+
+// Streams evaluation rows as dense .npy arrays of shape (curves, rows, components): positions to
+// `out[0]`, d/du to `out[1]` and d2/du2 to `out[2]` where `derivatives` asks (docs/JOB_FORMAT.md).
+std::unique_ptr<sample_sink> make_dense_writer(const batch& b, int derivatives, std::vector<byte_writer> out);
+
 // Reports the rows done on one line of `out` (a terminal; null: nothing), at most five times a
 // second: the fraction, the count, the rate and the time left. finish() replaces it with the
 // final line (100%, the rate over the whole job) and a newline, so that what is printed next

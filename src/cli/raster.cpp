@@ -268,8 +268,8 @@ raster read_png(std::FILE* file, const std::string& name, int* channels) {
     // filtered rows over that cannot hold them: refuse it before allocating the picture (a
     // 141-byte file claiming 16384 x 16384 would otherwise cost gigabytes first).
     const int depth = in.prefix[16], colour = in.prefix[17];
-    const int channels = colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 1;
-    const std::uint64_t row_bytes = (std::uint64_t{w} * channels * std::max(depth, 1) + 7) / 8;
+    const int stored = colour == 2 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 1;  // samples a pixel
+    const std::uint64_t row_bytes = (std::uint64_t{w} * stored * std::max(depth, 1) + 7) / 8;
     const std::uint64_t least = std::uint64_t{h} * (1 + row_bytes) / 1040;
     struct stat st {};
     if (::fstat(::fileno(file), &st) == 0 && S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) < least) {

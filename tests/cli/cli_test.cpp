@@ -381,6 +381,42 @@ TEST_F(Cli, PlotsJobsAndBases) {
       run("plot-basis --type matrix --matrix [[0,0,0,0],[0,0,0,0],[0,-1,1,0],[0,1,0,0]] --out basis.svg -q").status, 0);
 }
 
+// --dense writes (curves, rows, components) arrays, the derivatives beside them, with the
+// values of the table; curves of different row counts, a CSV, or several arrays to standard
+// output are refused, and nothing is written.
+TEST_F(Cli, EvalWritesDenseArraysOfABatch) {
+  std::vector<float> values(2 * 4 * 2);
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>((i * 7) % 5) - 2.0f;
+  std::string npy = npy_header({2, 4, 2});
+  npy.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float));
+  write("p.npy", npy);
+  write("job.json", R"({"curves": [{"points_npy": "p.npy", "samples_per_segment": 3}]})");
+  ASSERT_EQ(run("eval --job job.json --out table.npy --derivatives 1 -q").status, 0);
+  const result r = run("eval --job job.json --out dense.npy --dense --derivatives 1 -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(read("dense.npy").find("'shape': (2, 10, 2)"), std::string::npos);
+  EXPECT_NE(read("dense.d1.npy").find("'shape': (2, 10, 2)"), std::string::npos);
+  const npy_matrix table = read_npy(dir_ / "table.npy");  // curve, segment, u, x, y, dx, dy
+  const npy_array dense = read_npy_array(dir_ / "dense.npy"), d1 = read_npy_array(dir_ / "dense.d1.npy");
+  ASSERT_EQ(table.rows, 20u);
+  ASSERT_EQ(dense.values.size(), 40u);
+  for (std::uint64_t row = 0; row < 20; ++row) {
+    for (std::uint64_t k = 0; k < 2; ++k) {
+      EXPECT_EQ(dense.values[row * 2 + k], table.values[row * 7 + 3 + k]) << row;
+      EXPECT_EQ(d1.values[row * 2 + k], table.values[row * 7 + 5 + k]) << row;
+    }
+  }
+  write("ragged.json", R"({"curves": [{"points": [[0, 0], [1, 1]]}, {"points": [[0, 0], [1, 1], [2, 0]]}]})");
+  const result ragged = run("eval --job ragged.json --out x.npy --dense");
+  EXPECT_EQ(ragged.status, 1);
+  EXPECT_NE(ragged.output.find("--dense: curve 1 has 33 rows, curve 0 has 17"), std::string::npos) << ragged.output;
+  EXPECT_EQ(run("eval --job job.json --out x.csv --dense").status, 1);
+  const result piped = run("eval --job job.json --out - --format npy --dense --derivatives 1");
+  EXPECT_EQ(piped.status, 1);
+  EXPECT_NE(piped.output.find("--dense --derivatives writes more than one file"), std::string::npos) << piped.output;
+  expect_only({"p.npy", "job.json", "table.npy", "dense.npy", "dense.d1.npy", "ragged.json"});
+}
+
 // A job of 1-component and 3-component curves: two panels with ticks, a note on the projection,
 // a selection by --curves that names a bad index, and messages that count in words.
 TEST_F(Cli, PlotsGraphsProjectionsAndSelections) {

@@ -118,8 +118,8 @@ TEST_F(ColourGpu, UpscalesMatchTheCpuInEveryConfiguration) {
     for (int m = 0; m < 4; ++m) {
       for (int space = 0; space < 3; ++space) {
         // Kept, even and uneven factors, and per axis.
-        for (const auto [scale, scale_y] : {std::pair{1.0f, 0.0f}, std::pair{2.0f, 0.0f}, std::pair{3.5f, 0.0f},
-                                            std::pair{1.0f, 2.7f}, std::pair{4.0f, 1.3f}}) {
+        for (const auto& [scale, scale_y] : {std::pair{1.0f, 0.0f}, std::pair{2.0f, 0.0f}, std::pair{3.5f, 0.0f},
+                                             std::pair{1.0f, 2.7f}, std::pair{4.0f, 1.3f}}) {
           upscale_spec s;
           s.scale = scale;
           s.scale_y = scale_y;
