@@ -8,6 +8,7 @@
 #include "cli/cli.hpp"
 #include "cli/output.hpp"
 #include "cli/raster.hpp"
+#include "core/echo.hpp"
 #include "core/numbers.hpp"
 #include "vkinterp/analysis.hpp"
 #include "vkinterp/error.hpp"
@@ -263,7 +264,8 @@ int compare_upscales(const common_options& common, const compare_args& args) {
     const std::uint32_t left = gap + static_cast<std::uint32_t>(m) * (w + gap), top = title + label;
     small.draw(out, static_cast<int>(left), static_cast<int>(title + 16), std::string(to_string(methods[m])),
                {0, 0, 0});
-    small.draw(out, static_cast<int>(left), static_cast<int>(title + 32), fmt::format("{} values clipped", r.clipped),
+    small.draw(out, static_cast<int>(left), static_cast<int>(title + 32),
+               detail::counted(r.clipped, "value", "values") + " clipped",
                r.clipped ? std::array<std::uint16_t, 3>{150, 0, 0} : std::array<std::uint16_t, 3>{90, 90, 90});
     composite(out, r.pixels, left, top);
   }
@@ -313,8 +315,8 @@ int run_compare(const common_options& common, const compare_args& args) {
     composite(out, r.pixels, label_width, top);
     small.draw(out, 8, static_cast<int>(top + strip / 2 - 2), std::string(to_string(spec.method)), {0, 0, 0});
     if (r.clipped) {
-      small.draw(out, 8, static_cast<int>(top + strip / 2 + 14), fmt::format("{} values clipped", r.clipped),
-                 {150, 0, 0});
+      small.draw(out, 8, static_cast<int>(top + strip / 2 + 14),
+                 detail::counted(r.clipped, "value", "values") + " clipped", {150, 0, 0});
     }
   }
   replacement_file file(args.out);

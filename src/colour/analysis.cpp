@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "core/echo.hpp"
 #include "vkinterp/error.hpp"
 
 namespace vkinterp {
@@ -32,7 +33,9 @@ double hue_shift(glm::vec4 raw) {
 
 artifact_report analyze_gradient(image_engine& engine, const std::vector<colour_stop>& stops, colour_method method,
                                  colour_space space, std::uint32_t samples) {
-  if (samples < 3) throw input_error(fmt::format("analyze: {} samples; at least 3 are needed", samples));
+  if (samples < 3) {
+    throw input_error(fmt::format("analyze: {}; at least 3 are needed", detail::counted(samples, "sample", "samples")));
+  }
   gradient_spec spec;
   spec.stops = stops;
   spec.method = method;

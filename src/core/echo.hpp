@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,6 +23,11 @@ inline std::string echo(std::string_view text, std::size_t limit = echo_limit) {
   std::size_t keep = limit;
   while (keep > 0 && (static_cast<unsigned char>(text[keep]) & 0xc0) == 0x80) --keep;  // a continuation byte
   return fmt::format("{}... ({} bytes)", text.substr(0, keep), text.size());
+}
+
+// "1 point", "2 points": a count with its noun, singular for one.
+inline std::string counted(std::uint64_t n, std::string_view one, std::string_view many) {
+  return fmt::format("{} {}", n, n == 1 ? one : many);
 }
 
 }  // namespace vkinterp::detail

@@ -201,7 +201,8 @@ void check_offsets(const std::vector<std::int64_t>& offsets, std::uint64_t point
     }
   }
   if (static_cast<std::uint64_t>(offsets.back()) != points) {
-    fail(curve, fmt::format("\"offsets_npy\" ends at {}, but \"points_npy\" has {} points", offsets.back(), points));
+    fail(curve, fmt::format("\"offsets_npy\" ends at {}, but \"points_npy\" has {}", offsets.back(),
+                            detail::counted(points, "point", "points")));
   }
 }
 
@@ -323,7 +324,8 @@ std::uint64_t read_count(const json& v, std::size_t curve, const char* field, st
 std::vector<float> read_per_point(const json& v, std::size_t curve, const char* field, std::uint64_t points) {
   if (v.is_array()) {
     if (v.size() != points) {
-      fail(curve, fmt::format("\"{}\" has {} values for {} points", field, v.size(), points));
+      fail(curve,
+           fmt::format("\"{}\" has {} for {} points", field, detail::counted(v.size(), "value", "values"), points));
     }
     std::vector<float> out;
     for (std::size_t i = 0; i < v.size(); ++i)

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "core/echo.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/evaluator.hpp"
 
@@ -19,8 +20,8 @@ curve replan(evaluator& e, const curve& old, const replan_request& request) {
   }
   if (request.points.empty()) throw input_error("replan: no new points");
   if (request.points.size() % n != 0) {
-    throw input_error(fmt::format("replan: the new points have {} values, not a whole number of {}-component points",
-                                  request.points.size(), n));
+    throw input_error(fmt::format("replan: the new points have {}, not a whole number of {}-component points",
+                                  detail::counted(request.points.size(), "value", "values"), n));
   }
   if (!(std::isfinite(request.duration_ratio) && request.duration_ratio > 0)) {
     throw input_error(fmt::format("replan: duration ratio {} must be a positive number", request.duration_ratio));

@@ -231,6 +231,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "curve 0: \"exponent\" applies only to cardinal curves"},
         bad_job{R"({"curves": [{"type": "kochanek-bartels", "points": [[0], [1], [2]], "continuity": [1, 2]}]})",
                 "curve 0: \"continuity\" has 2 values for 3 points"},
+        bad_job{R"({"curves": [{"type": "kochanek-bartels", "points": [[0], [1], [2]], "bias": [1]}]})",
+                "curve 0: \"bias\" has 1 value for 3 points"},
         bad_job{R"({"curves": [{"type": "kochanek-bartels", "points": [[0], [1]], "bias": "left"}]})",
                 "curve 0: \"bias\": expected a number, got a string"},
         bad_job{R"({"curves": [{"type": "matrix", "points": [[0], [1]]}]})",
