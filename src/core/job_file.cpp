@@ -130,19 +130,24 @@ auto read_field_file(std::size_t curve, const char* field, Read read) -> decltyp
   }
 }
 
-std::vector<float> read_point_npy(const json& v, std::size_t curve, const char* field, const input_folder& folder,
-                                  std::uint32_t& components) {
-  const std::filesystem::path path = input_path(v, curve, field, folder);
-  npy_matrix m = read_field_file(curve, field, [&] { return read_npy(path); });
+// The points of one curve from a matrix (n, components) or a column (n,) read from `path`.
+std::vector<float> matrix_points(npy_matrix m, std::size_t curve, const char* field, const std::string& path,
+                                 std::uint32_t& components) {
   if (m.columns < 1 || m.columns > 4) {
-    fail(curve, fmt::format("\"{}\": {} has {} columns; points need 1 to 4", field, path.string(), m.columns));
+    fail(curve, fmt::format("\"{}\": {} has {} columns; points need 1 to 4", field, path, m.columns));
   }
   if (components != 0 && m.columns != components) {
-    fail(curve,
-         fmt::format("\"{}\": {} has {} columns, the points have {}", field, path.string(), m.columns, components));
+    fail(curve, fmt::format("\"{}\": {} has {} columns, the points have {}", field, path, m.columns, components));
   }
   components = static_cast<std::uint32_t>(m.columns);
   return std::move(m.values);
+}
+
+std::vector<float> read_point_npy(const json& v, std::size_t curve, const char* field, const input_folder& folder,
+                                  std::uint32_t& components) {
+  const std::filesystem::path path = input_path(v, curve, field, folder);
+  return matrix_points(read_field_file(curve, field, [&] { return read_npy(path); }), curve, field, path.string(),
+                       components);
 }
 
 // The points of one entry: one curve's, or those of a batch of curves that share the entry's
@@ -231,8 +236,15 @@ entry_points read_entry_points(const json& j, std::size_t index, const input_fol
     }
   }
   if (!e.batch) {
-    e.points.push_back(has_points ? read_point_array(j["points"], index, "points", "point", e.components)
-                                  : read_point_npy(j["points_npy"], index, "points_npy", folder, e.components));
+    if (has_points) {
+      e.points.push_back(read_point_array(j["points"], index, "points", "point", e.components));
+    } else {  // the array already read, of 1 or 2 dimensions
+      npy_matrix m;
+      m.rows = points.shape[0];
+      m.columns = points.shape.size() == 2 ? points.shape[1] : 1;
+      m.values = std::move(points.values);
+      e.points.push_back(matrix_points(std::move(m), index, "points_npy", points_path, e.components));
+    }
     if (has_tangents || has_tangents_npy) {
       std::uint32_t tc = 0;
       e.tangents.push_back(has_tangents ? read_point_array(j["tangents"], index, "tangents", "tangent", tc)
