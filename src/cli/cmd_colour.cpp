@@ -188,7 +188,14 @@ int run_upscale(const common_options& common, const upscale_args& args) {
   } else {
     const std::size_t x = args.scale.find('x');
     spec.scale = parse_scale_part(args.scale.substr(0, x)).value_or(0.0f);
-    if (x != std::string::npos) spec.scale_y = parse_scale_part(args.scale.substr(x + 1)).value_or(0.0f);
+    if (x != std::string::npos) {
+      spec.scale_y = parse_scale_part(args.scale.substr(x + 1)).value_or(0.0f);
+      // scale_y 0 means "as scale" to the library; a given factor of 0 is refused as --scale 0 is.
+      if (!(spec.scale_y > 0.0f)) {
+        throw input_error(fmt::format("upscale: scale {} x {} must be a positive number", args.scale.substr(0, x),
+                                      args.scale.substr(x + 1)));
+      }
+    }
   }
   if (!parse_upscale_method(args.method, spec.method)) {
     throw input_error(fmt::format("--method '{}' is not one of nearest, linear, cubic, artifact-free", args.method));

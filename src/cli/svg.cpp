@@ -70,7 +70,11 @@ std::vector<double> ticks(double lo, double hi, int target) {
     if (step >= raw) break;
   }
   if (!(step > 0) || !std::isfinite(step)) return out;
-  for (double k = std::ceil(lo / step); k * step <= hi * (1 + 1e-12) + 1e-300; k += 1) {
+  // A value within a billionth of a step of an end counts as on it; beyond 2^52 steps from 0,
+  // k + 1 would not advance.
+  const double slack = 1e-9 * step;
+  if (std::fabs(lo / step) > 4503599627370496.0 || std::fabs(hi / step) > 4503599627370496.0) return out;
+  for (double k = std::ceil((lo - slack) / step); k * step <= hi + slack; k += 1) {
     out.push_back(std::fabs(k) < 0.5 ? 0.0 : k * step);  // no -0
     if (out.size() > 100) break;
   }

@@ -249,9 +249,9 @@ entry_points read_entry_points(const json& j, std::size_t index, const input_fol
       std::uint32_t tc = 0;
       e.tangents.push_back(has_tangents ? read_point_array(j["tangents"], index, "tangents", "tangent", tc)
                                         : read_point_npy(j["tangents_npy"], index, "tangents_npy", folder, tc));
-      if (tc != e.components) {
-        fail(index,
-             fmt::format("tangents have {} components, points have {}", tc, e.components == 0 ? 1 : e.components));
+      const std::uint32_t point_components = e.components == 0 ? 1 : e.components;  // as the curve will have
+      if (tc != point_components) {
+        fail(index, fmt::format("tangents have {} components, points have {}", tc, point_components));
       }
     }
     return e;

@@ -548,6 +548,26 @@ TEST_F(Cli, EvalUnderTheValidationLayerIsClean) {
   EXPECT_EQ(r.status, 0) << r.output;
 }
 
+// A billion equally spaced rows stream within a 1 GB address-space limit: rows reach the
+// output file (so their placement did not need 8 GB held first), and an interruption then
+// leaves nothing. (Not under AddressSanitizer, whose shadow memory needs more address space.)
+TEST_F(Cli, ArcLengthSamplesStreamInBoundedMemory) {
+#if defined(VKINTERP_TEST_ASAN)
+  GTEST_SKIP() << "an address-space limit and AddressSanitizer do not mix";
+#else
+  write("job.json", R"({"curves": [{"points": [[0, 0], [1, 2], [3, 1], [4, 4]], "arc_length_samples": 1073741824}]})");
+  const auto streamed = [&] {
+    const std::string t = temporary();
+    std::error_code ec;
+    return !t.empty() && fs::file_size(dir_ / t, ec) > (8u << 20) && !ec;  // 8 MB of rows written
+  };
+  const int status =
+      run_and_signal("--device cpu eval --job job.json --out out.npy", SIGTERM, streamed, 60.0, "ulimit -v 1000000");
+  EXPECT_EQ(status, 130);
+  expect_only({"job.json"});
+#endif
+}
+
 // Out of memory for a curve's arc-length table (here under a 500 MB address-space limit), the
 // refusal names the curve and the bytes, and nothing is written. (Not under AddressSanitizer,
 // whose shadow memory needs more address space than the limit.)

@@ -93,6 +93,9 @@ TEST_F(ColourCli, UpscaleTakesASizeOrAScalePerAxis) {
   const result axis = run("upscale --in small.png --scale 2x0.9 --out c.png");
   EXPECT_EQ(axis.status, 1);
   EXPECT_NE(axis.output.find("upscale: scale 2 x 0.9 is below 1"), std::string::npos) << axis.output;
+  const result zero = run("upscale --in small.png --scale 3x0 --out c.png");
+  EXPECT_EQ(zero.status, 1);
+  EXPECT_NE(zero.output.find("upscale: scale 3 x 0 must be a positive number"), std::string::npos) << zero.output;
   const result smaller = run("upscale --in small.png --size 10x40 --out c.png");
   EXPECT_EQ(smaller.status, 1);
   EXPECT_NE(smaller.output.find("upscale: size 10 x 40 is smaller than the input (20 x 10)"), std::string::npos)

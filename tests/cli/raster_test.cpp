@@ -573,6 +573,9 @@ TEST(Svg, TicksAreRoundAndCoverTheRange) {
   const std::vector<double> far = cli::ticks(13102.2, 13102.8, 3), expected = {13102.2, 13102.4, 13102.6, 13102.8};
   ASSERT_EQ(far.size(), expected.size());
   for (std::size_t i = 0; i < far.size(); ++i) EXPECT_NEAR(far[i], expected[i], 1e-9) << i;
+  EXPECT_EQ(cli::ticks(-5, -1), (std::vector<double>{-5, -4, -3, -2, -1}));  // round ends, below 0 too
+  EXPECT_EQ(cli::ticks(7e-15, 99).front(), 0.0);                             // an end a rounding away
+  EXPECT_TRUE(cli::ticks(1e300, 1e300 * (1 + 1e-15)).empty());               // steps k + 1 cannot count
   EXPECT_TRUE(cli::ticks(1, 1).empty());
   EXPECT_TRUE(cli::ticks(0, std::numeric_limits<double>::infinity()).empty());
   for (const double v : cli::ticks(-3e-7, 2e-7)) EXPECT_FALSE(std::signbit(v) && v == 0);

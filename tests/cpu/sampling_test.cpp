@@ -197,8 +197,8 @@ TEST(ArcLength, ParametersAtLengthsLandWithinTheBound) {
   }
 }
 
-// A curve may ask for a billion equally spaced samples: they are placed chunk by chunk as the
-// rows are evaluated, so a cancelled job stops before its first chunk, with no row written.
+// A job cancelled before it starts stops with no row, even one asking for a billion equally
+// spaced samples (that they stream in bounded memory is Cli.ArcLengthSamplesStreamInBoundedMemory).
 TEST(ArcLength, ACancelledJobPlacesNoSamples) {
   curve c;
   c.components = 2;

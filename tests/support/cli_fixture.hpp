@@ -63,9 +63,12 @@ class Cli : public ::testing::Test {
   // Starts the tool with `args` in the test's directory, waits until `ready()` holds (or
   // `seconds` pass), sends `signal`, and returns the exit status (128 + n when the signal itself
   // ended it before the tool's handler was in place), or -1 when it had finished already.
+  // `prefix`, a shell command (a ulimit), runs first in the same shell.
   template <class Ready>
-  int run_and_signal(const std::string& args, int signal, Ready ready, double seconds) {
-    const std::string cmd = "cd '" + dir_.string() + "' && exec '" VKINTERP_CLI "' " + args + " >/dev/null 2>&1";
+  int run_and_signal(const std::string& args, int signal, Ready ready, double seconds,
+                     const std::string& prefix = "true") {
+    const std::string cmd =
+        "cd '" + dir_.string() + "' && " + prefix + " && exec '" VKINTERP_CLI "' " + args + " >/dev/null 2>&1";
     const pid_t pid = ::fork();
     if (pid == 0) {
       ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
