@@ -28,6 +28,9 @@ struct npy_array {
 // The same for any number of dimensions (at least one).
 npy_array read_npy_array(const std::filesystem::path& path);
 
+// A 1-dimensional float64 (or float32) array kept in double, such as sample parameters.
+std::vector<double> read_npy_doubles(const std::filesystem::path& path);
+
 // A 1-dimensional little-endian int64 (or int32) array, such as the offsets of a ragged batch.
 std::vector<std::int64_t> read_npy_indices(const std::filesystem::path& path);
 

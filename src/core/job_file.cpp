@@ -295,6 +295,7 @@ const std::vector<field_rule>& field_rules() {
       {"closed", {}},
       {"samples_per_segment", {}},
       {"at", {}},
+      {"at_npy", {}},
       {"arc_length_samples", {}},
       {"end", {t::cardinal, t::bspline, t::natural, t::kochanek_bartels, t::monotone, t::matrix}},
       {"end_tangents", {t::cardinal, t::natural, t::kochanek_bartels, t::monotone}},
@@ -464,14 +465,22 @@ std::vector<curve> read_curves(const json& j, std::size_t index, const input_fol
     if (!j.contains("end")) c.end = end_condition::tangents;
   }
 
-  const int sampling = j.contains("samples_per_segment") + j.contains("at") + j.contains("arc_length_samples");
-  if (sampling > 1) fail(index, "give one of \"samples_per_segment\", \"at\" and \"arc_length_samples\"");
+  const int sampling =
+      j.contains("samples_per_segment") + j.contains("at") + j.contains("at_npy") + j.contains("arc_length_samples");
+  if (sampling > 1) {
+    fail(index, "give one of \"samples_per_segment\", \"at\" (or \"at_npy\") and \"arc_length_samples\"");
+  }
   if (auto it = j.find("samples_per_segment"); it != j.end()) {
     c.samples_per_segment =
         static_cast<std::uint32_t>(read_count(*it, index, "samples_per_segment", 1, max_samples_per_segment));
   }
   if (auto it = j.find("arc_length_samples"); it != j.end()) {
     c.arc_length_samples = static_cast<std::uint32_t>(read_count(*it, index, "arc_length_samples", 2, 1u << 30));
+  }
+  if (auto it = j.find("at_npy"); it != j.end()) {
+    const std::filesystem::path path = input_path(*it, index, "at_npy", base_dir);
+    c.at = read_field_file(index, "at_npy", [&] { return read_npy_doubles(path); });
+    if (c.at.empty()) fail(index, "\"at_npy\" holds no parameters");
   }
   if (auto it = j.find("at"); it != j.end()) {
     if (!it->is_array() || it->empty()) fail(index, "\"at\" must be a non-empty array of parameters");

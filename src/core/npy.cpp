@@ -304,6 +304,24 @@ npy_array read_npy_array(const std::filesystem::path& path) {
   return read_floats(path, 0);
 }
 
+std::vector<double> read_npy_doubles(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  const std::function<input_error(const std::string&)> fail = [&](const std::string& why) {
+    return input_error(fmt::format("{}: {}", name, why));
+  };
+  opened_npy f = open_npy(path, false, 1, fail);
+  std::vector<double> out(f.count);
+  if (f.type == element::float64) {
+    f.in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(f.count * 8));
+  } else {
+    std::vector<float> narrow(f.count);
+    f.in.read(reinterpret_cast<char*>(narrow.data()), static_cast<std::streamsize>(f.count * 4));
+    std::copy(narrow.begin(), narrow.end(), out.begin());
+  }
+  if (!f.in) throw fail("read error");
+  return out;
+}
+
 std::vector<std::int64_t> read_npy_indices(const std::filesystem::path& path) {
   const std::string name = path.string();
   const std::function<input_error(const std::string&)> fail = [&](const std::string& why) {

@@ -249,7 +249,7 @@ INSTANTIATE_TEST_SUITE_P(
         bad_job{R"({"curves": [{"points": [[0], [1]], "at": []}]})",
                 "curve 0: \"at\" must be a non-empty array of parameters"},
         bad_job{R"({"curves": [{"points": [[0], [1]], "at": [0.5], "samples_per_segment": 4}]})",
-                "curve 0: give one of \"samples_per_segment\", \"at\" and \"arc_length_samples\""},
+                "curve 0: give one of \"samples_per_segment\", \"at\" (or \"at_npy\") and \"arc_length_samples\""},
         bad_job{R"({"curves": [{"points": [[0], [1]], "arc_length_samples": 1}]})",
                 "curve 0: \"arc_length_samples\" 1 is outside 2..1073741824"},
         bad_job{R"({"curves": [{"points": [[0], [1]], "end": "natural"}]})",
@@ -316,6 +316,28 @@ std::string int64_npy(const std::vector<std::int64_t>& v) {
   s += dict;
   s.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(std::int64_t));
   return s;
+}
+
+// "at_npy" gives the parameters in double, as inline "at" does; a batch shares them.
+TEST_F(JobFileWithFiles, ParametersFromAnNpyKeepTheirDoublePrecision) {
+  const std::vector<double> at = {0.5, 1.0000000001, 2.0};
+  std::string dict = "{'descr': '<f8', 'fortran_order': False, 'shape': (3,), }";
+  while ((10 + dict.size() + 1) % 64 != 0) dict += ' ';
+  dict += '\n';
+  std::string npy("\x93NUMPY\x01\x00", 8);
+  npy += static_cast<char>(dict.size());
+  npy += '\0';
+  npy += dict;
+  npy.append(reinterpret_cast<const char*>(at.data()), at.size() * sizeof(double));
+  write("at.npy", npy);
+  write("p.npy", npy_of({2, 3, 1}, {0, 1, 2, 3, 4, 5}));
+  write("job.json", R"({"curves": [{"points_npy": "p.npy", "at_npy": "at.npy"}]})");
+  const batch b = load_job(dir_ / "job.json");
+  ASSERT_EQ(b.curves.size(), 2u);
+  EXPECT_EQ(b.curves[0].at, at);
+  EXPECT_EQ(b.curves[1].at, at);
+  write("both.json", R"({"curves": [{"points_npy": "p.npy", "at_npy": "at.npy", "at": [1]}]})");
+  EXPECT_THROW(load_job(dir_ / "both.json"), input_error);
 }
 
 // One entry with a (curves, n, components) array is those curves, each with the entry's other
