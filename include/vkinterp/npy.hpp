@@ -36,7 +36,7 @@ std::vector<std::int64_t> read_npy_indices(const std::filesystem::path& path);
 
 // The header of a float32 C-order (rows, columns) array, padded as the format requires.
 std::string npy_header(std::uint64_t rows, std::uint64_t columns);
-// The same for any shape, such as (height, width, 4).
-std::string npy_header(const std::vector<std::uint64_t>& shape);
+// The same for any shape, such as (height, width, 4), and a dtype other than float32 ('<f2').
+std::string npy_header(const std::vector<std::uint64_t>& shape, const char* descr = "<f4");
 
 }  // namespace vkinterp

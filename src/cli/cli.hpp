@@ -58,7 +58,8 @@ struct eval_args {
   std::string job, out;
   std::string format;  // csv | npy; empty: from the extension of --out
   int derivatives = 0;
-  bool dense = false;  // a (curves, rows, components) .npy, derivatives in FILE.d1.npy and FILE.d2.npy
+  bool dense = false;             // a (curves, rows, components) .npy, derivatives in FILE.d1.npy and FILE.d2.npy
+  std::string dtype = "float32";  // of the dense arrays: float32 or float16
   std::uint64_t max_chunk_segments = 0;
   std::uint64_t memory_budget = 0;
 };

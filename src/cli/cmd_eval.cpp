@@ -30,6 +30,8 @@ int run_eval(const common_options& common, const eval_args& args) {
       throw input_error("--dense --derivatives writes more than one file: give --out FILE.npy, not -");
     }
     dense_rows(b);
+  } else if (args.dtype != "float32") {
+    throw input_error("--dtype float16 applies to --dense arrays");
   }
   if (to_stdout && format == table_format::npy && ::isatty(STDOUT_FILENO)) {
     throw input_error("--out - --format npy: standard output is a terminal; redirect it to a file or a pipe");
@@ -63,7 +65,7 @@ int run_eval(const common_options& common, const eval_args& args) {
     for (auto& f : extra) {
       arrays.push_back([file = f.get()](const void* data, std::size_t bytes) { file->write(data, bytes); });
     }
-    writer = make_dense_writer(b, args.derivatives, std::move(arrays));
+    writer = make_dense_writer(b, args.derivatives, std::move(arrays), args.dtype == "float16");
   } else {
     writer = make_table_writer(b, format, args.derivatives, out);
   }

@@ -253,6 +253,8 @@ int main(int argc, char** argv) {
   eval_cmd->add_flag("--dense", eval.dense,
                      "A .npy of shape (curves, rows, components), derivatives in FILE.d1.npy and FILE.d2.npy "
                      "(curves of one row count)");
+  eval_cmd->add_option("--dtype", eval.dtype, "With --dense: float32 (default) or float16, half the bytes")
+      ->check(CLI::IsMember({"float32", "float16"}));
   eval_cmd
       ->add_option("--max-chunk-segments", eval.max_chunk_segments,
                    "Cap on segments per chunk (0: device limits and memory budget decide)")

@@ -3,6 +3,7 @@
 #include "cli/cli.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <iterator>
@@ -177,33 +178,77 @@ class npy_writer final : public sample_sink {
 
 class dense_writer final : public sample_sink {
  public:
-  dense_writer(const batch& b, std::vector<byte_writer> out)
-      : components_(b.curves[0].components), write_(std::move(out)), buffer_(write_.size()) {
-    const std::string header = npy_header({b.curves.size(), dense_rows(b), components_});
+  dense_writer(const batch& b, std::vector<byte_writer> out, bool half)
+      : components_(b.curves[0].components),
+        rows_(dense_rows(b)),
+        half_(half),
+        write_(std::move(out)),
+        buffer_(write_.size()) {
+    const std::string header = npy_header({b.curves.size(), rows_, components_}, half ? "<f2" : "<f4");
     for (const byte_writer& w : write_) w(header.data(), header.size());
   }
 
-  void consume(std::uint64_t, std::uint64_t count, const sample_columns& c) override {
+  void consume(std::uint64_t first_row, std::uint64_t count, const sample_columns& c) override {
     const glm::vec4* columns[] = {c.position, c.derivative, c.second};
     for (std::size_t k = 0; k < write_.size(); ++k) {
       std::vector<float>& b = buffer_[k];
       for (std::uint64_t i = 0; i < count; ++i) {
         for (std::uint32_t j = 0; j < components_; ++j) b.push_back(columns[k][i][j]);
-        if (b.size() > (1u << 18)) flush(k);
+        if (b.size() > (1u << 18)) flush(k, first_row, i + 1);
       }
-      flush(k);
+      flush(k, first_row, count);
     }
   }
 
  private:
-  void flush(std::size_t k) {
-    write_[k](buffer_[k].data(), buffer_[k].size() * sizeof(float));
-    buffer_[k].clear();
+  // Writes the buffered values of array k; the last of them belong to row `first_row + upto - 1`.
+  void flush(std::size_t k, std::uint64_t first_row, std::uint64_t upto) {
+    std::vector<float>& b = buffer_[k];
+    if (!half_) {
+      write_[k](b.data(), b.size() * sizeof(float));
+    } else {
+      halves_.resize(b.size());
+      const std::uint64_t first = first_row + upto - b.size() / components_;
+      for (std::size_t i = 0; i < b.size(); ++i) {
+        if (!to_half(b[i], halves_[i])) {
+          const std::uint64_t row = first + i / components_;
+          throw input_error(fmt::format("--dtype float16: curve {}, row {}{}: {} is beyond float16's range (65504)",
+                                        row / rows_, row % rows_,
+                                        k == 0   ? ""
+                                        : k == 1 ? ", d/du"
+                                                 : ", d2/du2",
+                                        b[i]));
+        }
+      }
+      write_[k](halves_.data(), halves_.size() * sizeof(std::uint16_t));
+    }
+    b.clear();
+  }
+
+  // IEEE 754 binary16 of v, rounded to nearest (ties to even); false beyond its largest finite
+  // value (65504, and what rounds to it).
+  static bool to_half(float v, std::uint16_t& out) {
+    const auto bits = std::bit_cast<std::uint32_t>(v);
+    const auto sign = static_cast<std::uint16_t>((bits >> 16) & 0x8000u);
+    const std::uint32_t magnitude = bits & 0x7fffffffu;
+    if (magnitude >= 0x477ff000u) return false;  // 65520 and up round to infinity; NaN too
+    if (magnitude < 0x38800000u) {               // below 2^-14: a subnormal half, steps of 2^-24
+      out = static_cast<std::uint16_t>(sign | static_cast<std::uint16_t>(std::nearbyint(std::fabs(v) * 16777216.0f)));
+      return true;
+    }
+    std::uint32_t h = ((magnitude >> 23) - 112) << 10 | ((magnitude >> 13) & 0x3ffu);
+    const std::uint32_t rest = magnitude & 0x1fffu;
+    if (rest > 0x1000u || (rest == 0x1000u && (h & 1u))) ++h;  // a carry moves into the exponent
+    out = static_cast<std::uint16_t>(sign | h);
+    return true;
   }
 
   std::uint32_t components_;
+  std::uint64_t rows_;
+  bool half_;
   std::vector<byte_writer> write_;
   std::vector<std::vector<float>> buffer_;
+  std::vector<std::uint16_t> halves_;
 };
 
 }  // namespace
@@ -228,11 +273,12 @@ std::uint64_t dense_rows(const batch& b) {
   return rows;
 }
 
-std::unique_ptr<sample_sink> make_dense_writer(const batch& b, int derivatives, std::vector<byte_writer> out) {
+std::unique_ptr<sample_sink> make_dense_writer(const batch& b, int derivatives, std::vector<byte_writer> out,
+                                               bool float16) {
   if (out.size() != static_cast<std::size_t>(derivatives) + 1) {
     throw error("internal error: a dense output needs one writer per array");
   }
-  return std::make_unique<dense_writer>(b, std::move(out));
+  return std::make_unique<dense_writer>(b, std::move(out), float16);
 }
 
 std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format format, int derivatives, byte_writer out) {

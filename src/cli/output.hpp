@@ -41,8 +41,11 @@ std::unique_ptr<sample_sink> make_table_writer(const batch& b, table_format form
 std::uint64_t dense_rows(const batch& b);
 
 // Streams evaluation rows as dense .npy arrays of shape (curves, rows, components): positions to
-// `out[0]`, d/du to `out[1]` and d2/du2 to `out[2]` where `derivatives` asks (docs/JOB_FORMAT.md).
-std::unique_ptr<sample_sink> make_dense_writer(const batch& b, int derivatives, std::vector<byte_writer> out);
+// `out[0]`, d/du to `out[1]` and d2/du2 to `out[2]` where `derivatives` asks (docs/JOB_FORMAT.md),
+// in float32, or with `float16` in IEEE half precision rounded to nearest (a value beyond
+// 65504 throws input_error naming the curve, the row and the array).
+std::unique_ptr<sample_sink> make_dense_writer(const batch& b, int derivatives, std::vector<byte_writer> out,
+                                               bool float16 = false);
 
 // Reports the rows done on one line of `out` (a terminal; null: nothing), at most five times a
 // second: the fraction, the count, the rate and the time left. finish() replaces it with the

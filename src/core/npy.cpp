@@ -353,11 +353,11 @@ std::string npy_header(std::uint64_t rows, std::uint64_t columns) {
   return npy_header({rows, columns});
 }
 
-std::string npy_header(const std::vector<std::uint64_t>& shape) {
+std::string npy_header(const std::vector<std::uint64_t>& shape, const char* descr) {
   std::string dims;
   for (std::size_t i = 0; i < shape.size(); ++i) dims += fmt::format("{}{}", i ? ", " : "", shape[i]);
   if (shape.size() == 1) dims += ",";
-  std::string dict = fmt::format("{{'descr': '<f4', 'fortran_order': False, 'shape': ({}), }}", dims);
+  std::string dict = fmt::format("{{'descr': '{}', 'fortran_order': False, 'shape': ({}), }}", descr, dims);
   // Magic (6) + version (2) + length (2) + dict + padding + '\n' is a multiple of 64.
   const std::size_t unpadded = 10 + dict.size() + 1;
   dict.append((64 - unpadded % 64) % 64, ' ');

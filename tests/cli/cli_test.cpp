@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -415,6 +416,49 @@ TEST_F(Cli, EvalWritesDenseArraysOfABatch) {
   EXPECT_EQ(piped.status, 1);
   EXPECT_NE(piped.output.find("--dense --derivatives writes more than one file"), std::string::npos) << piped.output;
   expect_only({"p.npy", "job.json", "table.npy", "dense.npy", "dense.d1.npy", "ragged.json"});
+}
+
+// IEEE binary16 bits to double, by the definition (sign, 5-bit exponent biased by 15, 10 bits).
+double from_half(std::uint16_t h) {
+  const int exponent = (h >> 10) & 0x1f, fraction = h & 0x3ff;
+  const double magnitude = exponent == 0 ? std::ldexp(fraction, -24) : std::ldexp(1024 + fraction, exponent - 25);
+  return (h & 0x8000) ? -magnitude : magnitude;
+}
+
+// --dtype float16 halves the dense arrays' bytes: each value is the float16 nearest the float32
+// one (no neighbour is nearer); a value beyond float16's range is refused, naming where it is.
+TEST_F(Cli, DenseArraysInHalfPrecisionAreTheNearestHalves) {
+  write("job.json", R"({"curves": [{"points": [[0, 0.001], [1, -3], [200.5, 1e-6], [7, 6000]]},
+                                   {"points": [[1, 1], [2, 0.25], [3, -1], [4, 5]]}]})");
+  ASSERT_EQ(run("eval --job job.json --out f32.npy --dense --derivatives 1 -q").status, 0);
+  const result r = run("eval --job job.json --out f16.npy --dense --derivatives 1 --dtype float16 -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const std::string suffix : {"", ".d1"}) {
+    const std::string half = read("f16" + suffix + ".npy");
+    EXPECT_NE(half.find("'descr': '<f2'"), std::string::npos);
+    EXPECT_NE(half.find("'shape': (2, 49, 2)"), std::string::npos);
+    const npy_array single = read_npy_array(dir_ / ("f32" + suffix + ".npy"));
+    const std::size_t data = half.size() - single.values.size() * 2;
+    ASSERT_EQ(data % 64, 0u);  // the header's padded length
+    for (std::size_t i = 0; i < single.values.size(); ++i) {
+      std::uint16_t h = 0;
+      std::memcpy(&h, half.data() + data + 2 * i, 2);
+      const double x = single.values[i], got = from_half(h), error = std::fabs(got - x);
+      if ((h & 0x7fff) != 0x7bff) {
+        EXPECT_LE(error, std::fabs(from_half(static_cast<std::uint16_t>(h + 1)) - x)) << i;
+      }
+      if ((h & 0x7fff) != 0) {
+        EXPECT_LE(error, std::fabs(from_half(static_cast<std::uint16_t>(h - 1)) - x)) << i;
+      }
+    }
+  }
+  write("big.json", R"({"curves": [{"points": [[0], [1e5]]}]})");
+  const result big = run("eval --job big.json --out big.npy --dense --dtype float16");
+  EXPECT_EQ(big.status, 1);
+  EXPECT_NE(big.output.find("--dtype float16: curve 0, row "), std::string::npos) << big.output;
+  EXPECT_NE(big.output.find("is beyond float16's range (65504)"), std::string::npos) << big.output;
+  EXPECT_EQ(run("eval --job job.json --out t.npy --dtype float16").status, 1);
+  expect_only({"job.json", "f32.npy", "f32.d1.npy", "f16.npy", "f16.d1.npy", "big.json"});
 }
 
 // A job of 1-component and 3-component curves: two panels with ticks, a note on the projection,
