@@ -359,9 +359,11 @@ int main(int argc, char** argv) {
   upscale_cmd->add_option("--in", upscale.in, "Input picture (PNG)")->required();
   CLI::Option* upscale_scale =
       upscale_cmd->add_option("--scale", upscale.scale, "Factor, e.g. 4, or one per axis: 2x3 (at least 1)")
-          ->check(scale_text);
+          ->check(scale_text)
+          ->type_name("F|FXxFY");
   CLI::Option* upscale_size =
-      upscale_cmd->add_option("--size", upscale.size, "Or the output's size: WIDTHxHEIGHT (at least the input's)");
+      upscale_cmd->add_option("--size", upscale.size, "Or the output's size: WIDTHxHEIGHT (at least the input's)")
+          ->type_name("WxH");
   upscale_scale->excludes(upscale_size);
   upscale_cmd->add_option("--method", upscale.method, "artifact-free (default), cubic, linear or nearest");
   upscale_cmd->add_option("--space", upscale.space, "srgb, linear (default) or oklab");
