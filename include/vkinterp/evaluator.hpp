@@ -110,6 +110,8 @@ class evaluator {
   samples evaluate_valid(const batch& b, const eval_options& options);
   std::vector<arc_length> arc_lengths_valid(const batch& b);
   detail::prepared_inputs prepare(const batch& b, const eval_options& options);
+  // Per curve of `b`: a natural curve's solved tangents, empty for the others.
+  std::vector<std::vector<float>> natural_tangents(const batch& b, const eval_options& options);
   // The tables of curves `which`; out of memory, an error naming the curve and the bytes.
   std::vector<detail::arc_table> arc_tables(const batch& b, const std::vector<std::size_t>& which,
                                             const std::vector<std::vector<float>>& natural_tangents,

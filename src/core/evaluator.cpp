@@ -136,18 +136,26 @@ std::vector<detail::arc_table> evaluator::arc_tables_unchecked(const batch& b, c
   return tables;
 }
 
-detail::prepared_inputs evaluator::prepare(const batch& b, const eval_options& options) {
-  detail::prepared_inputs p;
-  std::vector<std::size_t> natural, by_length;
+std::vector<std::vector<float>> evaluator::natural_tangents(const batch& b, const eval_options& options) {
+  std::vector<std::size_t> natural;
   for (std::size_t i = 0; i < b.curves.size(); ++i) {
     if (b.curves[i].type == curve_type::natural) natural.push_back(i);
-    if (b.curves[i].arc_length_samples > 0) by_length.push_back(i);
   }
-  p.natural_tangents.resize(b.curves.size());
+  std::vector<std::vector<float>> tangents(b.curves.size());
   if (!natural.empty()) {
     auto solved = solve_natural(b, natural, options);
-    for (std::size_t i = 0; i < natural.size(); ++i) p.natural_tangents[natural[i]] = std::move(solved[i]);
+    for (std::size_t i = 0; i < natural.size(); ++i) tangents[natural[i]] = std::move(solved[i]);
   }
+  return tangents;
+}
+
+detail::prepared_inputs evaluator::prepare(const batch& b, const eval_options& options) {
+  detail::prepared_inputs p;
+  std::vector<std::size_t> by_length;
+  for (std::size_t i = 0; i < b.curves.size(); ++i) {
+    if (b.curves[i].arc_length_samples > 0) by_length.push_back(i);
+  }
+  p.natural_tangents = natural_tangents(b, options);
   p.at.resize(b.curves.size());
   for (std::size_t i = 0; i < b.curves.size(); ++i) {
     for (double s : b.curves[i].at) p.at[i].push_back(detail::split_parameter(s, b.curves[i].segment_count()));
@@ -172,18 +180,12 @@ std::vector<arc_length> evaluator::arc_lengths(const validated_batch& b) {
 std::vector<arc_length> evaluator::arc_lengths_valid(const batch& b) {
   const one_call once(busy_, "arc_lengths");  // before the lock: a second call fails, not waits
   const std::unique_lock<std::mutex> lock = entry_lock();
-  std::vector<std::size_t> all(b.curves.size()), natural;
-  for (std::size_t i = 0; i < b.curves.size(); ++i) {
-    all[i] = i;
-    if (b.curves[i].type == curve_type::natural) natural.push_back(i);
-  }
-  std::vector<std::vector<float>> tangents(b.curves.size());
-  if (!natural.empty()) {
-    auto solved = solve_natural(b, natural, {});
-    for (std::size_t i = 0; i < natural.size(); ++i) tangents[natural[i]] = std::move(solved[i]);
-  }
+  std::vector<std::size_t> all(b.curves.size());
+  for (std::size_t i = 0; i < b.curves.size(); ++i) all[i] = i;
   std::vector<arc_length> out;
-  for (const detail::arc_table& t : arc_tables(b, all, tangents, {})) out.push_back({t.length, t.error_bound});
+  for (const detail::arc_table& t : arc_tables(b, all, natural_tangents(b, {}), {})) {
+    out.push_back({t.length, t.error_bound});
+  }
   return out;
 }
 
@@ -192,9 +194,7 @@ std::vector<double> evaluator::parameters_at_lengths(const curve& c, const std::
   validate(b);
   const one_call once(busy_, "parameters_at_lengths");
   const std::unique_lock<std::mutex> lock = entry_lock();
-  std::vector<std::vector<float>> tangents(1);
-  if (c.type == curve_type::natural) tangents[0] = std::move(solve_natural(b, {0}, {})[0]);
-  const std::vector<detail::arc_table> tables = arc_tables(b, {0}, tangents, {});
+  const std::vector<detail::arc_table> tables = arc_tables(b, {0}, natural_tangents(b, {}), {});
   const detail::arc_table& t = tables[0];
   const detail::arc_placer placer(c, t, 2);
   std::vector<double> out;
