@@ -75,6 +75,7 @@ add_library(vkinterp
   src/colour/colour.cpp
   src/colour/image_engine.cpp
   src/colour/stop_table.cpp
+  src/core/abscissae.cpp
   src/core/agreement.cpp
   src/core/arc_length.cpp
   src/core/error.cpp

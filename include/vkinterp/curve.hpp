@@ -36,11 +36,23 @@ inline constexpr const family_traits& traits(curve_type t) noexcept {
 
 // What an open curve does at its ends.
 enum class end_condition : std::uint8_t {
-  automatic,  // the family's default: natural for natural splines, reflect for the others
-  reflect,    // ghost neighbours P[-1] = 2 P[0] - P[1] and P[n] = 2 P[n-1] - P[n-2]
-  duplicate,  // ghost neighbours P[-1] = P[0] and P[n] = P[n-1]
-  tangents,   // the tangents at the first and the last point are given (end_tangents)
-  natural,    // natural spline: zero second derivative at both ends
+  automatic,   // the family's default: natural for natural splines, reflect for the others
+  reflect,     // ghost neighbours P[-1] = 2 P[0] - P[1] and P[n] = 2 P[n-1] - P[n-2]
+  duplicate,   // ghost neighbours P[-1] = P[0] and P[n] = P[n-1]
+  tangents,    // the tangents at the first and the last point are given (end_tangents)
+  natural,     // natural spline: zero second derivative at both ends
+  not_a_knot,  // natural spline: the third derivative continuous at the second and the last
+               // but one point (SciPy's CubicSpline default)
+};
+
+// What a query at an abscissa outside [x[0], x[n-1]] takes (at_x).
+enum class extrapolation : std::uint8_t {
+  automatic,  // error for open curves, periodic for closed ones
+  error,      // refused: the message names the curve and the value
+  clamp,      // the nearest end's value, derivatives 0
+  linear,     // the end's value and slope continued
+  cubic,      // the end interval's polynomial continued (SciPy's extrapolate=True)
+  periodic,   // wrapped into [x[0], x[0] + period)
 };
 
 // Largest accepted samples_per_segment.
@@ -73,15 +85,34 @@ struct curve {
   std::vector<double> at;
   std::uint32_t arc_length_samples = 0;
 
+  // Abscissae: strictly increasing, one per point. With them the curve is a function of x:
+  // segment j spans [x[j], x[j+1]], tangents (hermite, end_tangents) are dy/dx, and the
+  // derivatives are d/dx and d2/dx2. A closed curve's last segment, from the last point back to
+  // the first, ends at x[0] + period (above x[n-1]; the job file also takes n + 1 abscissae).
+  // Curves that use abscissae without giving them (pchip, akima, makima, a not-a-knot natural
+  // spline, at_x alone) take x[i] = i, and period n.
+  std::vector<double> x;
+  double period = 0;
+  // Samples at abscissae, in any order: one row each, the interval found by a search.
+  std::vector<double> at_x;
+  extrapolation extrapolate = extrapolation::automatic;
+
   std::uint64_t point_count() const noexcept { return components ? points.size() / components : 0; }
   std::uint64_t segment_count() const noexcept {
     const auto n = point_count();
     return n < 2 ? 0 : closed ? n : n - 1;
   }
-  bool explicit_samples() const noexcept { return !at.empty() || arc_length_samples > 0; }
+  bool explicit_samples() const noexcept { return !at.empty() || !at_x.empty() || arc_length_samples > 0; }
+  // Whether the curve is a function of abscissae (given, or x[i] = i): every family evaluated
+  // with them goes through the slopes of detail::abscissa_slopes and the hermite_x kernels.
+  bool uses_abscissae() const noexcept {
+    return !x.empty() || !at_x.empty() || type == curve_type::pchip || type == curve_type::akima ||
+           type == curve_type::makima || end == end_condition::not_a_knot;
+  }
   // Rows this curve produces: segments * S + 1 by default, else one per requested sample.
   std::uint64_t sample_count() const noexcept {
     if (!at.empty()) return at.size();
+    if (!at_x.empty()) return at_x.size();
     if (arc_length_samples > 0) return arc_length_samples;
     return segment_count() * samples_per_segment + 1;
   }
@@ -98,6 +129,10 @@ bool parse_curve_type(std::string_view name, curve_type& out) noexcept;
 // Every family's name in table order, joined: "linear, cardinal, ..., monotone or matrix".
 std::string curve_type_names(std::string_view last = " or ");
 bool parse_end_condition(std::string_view name, end_condition& out) noexcept;
+std::string_view to_string(extrapolation e) noexcept;
+bool parse_extrapolation(std::string_view name, extrapolation& out) noexcept;
+// `e`, with automatic resolved: periodic for closed curves, error for open ones.
+extrapolation effective_extrapolation(const curve& c) noexcept;
 
 // The end conditions family `t` accepts besides automatic, the first being its default.
 std::vector<end_condition> end_conditions_for(curve_type t);

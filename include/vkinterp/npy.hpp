@@ -31,6 +31,14 @@ npy_array read_npy_array(const std::filesystem::path& path);
 // A 1-dimensional float64 (or float32) array kept in double, such as sample parameters.
 std::vector<double> read_npy_doubles(const std::filesystem::path& path);
 
+// A float64 (or float32) array of up to `max_rank` dimensions kept in double, such as
+// abscissae: (n,) or (curves, n).
+struct npy_doubles {
+  std::vector<std::uint64_t> shape;
+  std::vector<double> values;  // C order
+};
+npy_doubles read_npy_double_array(const std::filesystem::path& path, std::size_t max_rank = 2);
+
 // A 1-dimensional little-endian int64 (or int32) array, such as the offsets of a ragged batch.
 std::vector<std::int64_t> read_npy_indices(const std::filesystem::path& path);
 

@@ -23,13 +23,14 @@
 #define VKI_BINDING_POINTS 2      // vec4 per point
 #define VKI_BINDING_POINT_DATA 3  // tangents, or (t, c, b, 0) per point
 #define VKI_BINDING_PARAMS 4      // matrix rows, given end tangents
-#define VKI_BINDING_AT 5          // explicit samples: (segment, bits of u)
-// ...and the results, one vec4 a row: position, d/du, d2/du2 (natural.comp: the solved tangents
-// and its scratch in the first two).
-#define VKI_BINDING_POSITION 6
-#define VKI_BINDING_FIRST 7
-#define VKI_BINDING_SECOND 8
-#define VKI_CURVE_BINDINGS 9
+#define VKI_BINDING_AT 5          // explicit samples: (segment, bits of u), or (0, bits of x)
+#define VKI_BINDING_ABSCISSAE 6   // one float per point, indexed like the points: its x
+// ...and the results, one vec4 a row: position, d/du, d2/du2 (d/dx, d2/dx2 for curves with
+// abscissae; natural.comp: the solved tangents and its scratch in the first two).
+#define VKI_BINDING_POSITION 7
+#define VKI_BINDING_FIRST 8
+#define VKI_BINDING_SECOND 9
+#define VKI_CURVE_BINDINGS 10
 
 // Specialization constants of every curve kernel.
 #define VKI_CONSTANT_LOCAL_SIZE 0  // invocations a work group
@@ -54,6 +55,8 @@
 #define VKI_VARIANT_KNOTS 1u        // cardinal: any other exponent
 #define VKI_VARIANT_CENTRIPETAL 2u  // cardinal: 0.5
 #define VKI_VARIANT_CHORDAL 3u      // cardinal: 1
+#define VKI_VARIANT_LINEAR 1u       // hermite_x: straight segments
+#define VKI_VARIANT_SEARCH 2u       // hermite_x: explicit samples at x, the interval searched
 #define VKI_VARIANT_END_TANGENTS 4u
 #define VKI_VARIANT_GROUPED 8u
 
@@ -67,7 +70,14 @@
 // The flags of a curve record (the last word of its second texel).
 #define VKI_CURVE_FLAG_START_TANGENT 1u
 #define VKI_CURVE_FLAG_END_TANGENT 2u
-#define VKI_CURVE_FLAG_CLOSED 4u  // natural.comp: solve the cyclic system
+#define VKI_CURVE_FLAG_CLOSED 4u   // natural.comp: solve the cyclic system
+#define VKI_CURVE_FLAG_BOUNDED 8u  // hermite_x.comp: positions kept within their segment's points
+
+// hermite_x.comp: what a query outside [x[0], x[n-1]] takes (the second word of the curve
+// record's second texel; vkinterp::extrapolation). Periodic queries are wrapped on the host.
+#define VKI_EXTRAPOLATE_CLAMP 0u   // the nearest end's value; derivatives 0
+#define VKI_EXTRAPOLATE_LINEAR 1u  // the end's value and slope continued
+#define VKI_EXTRAPOLATE_CUBIC 2u   // the end interval's polynomial continued
 
 // Push constants: this dispatch's section of the table, and the row of each output binding that
 // holds the chunk's first sample (non-zero only where a storage buffer's descriptor offset was

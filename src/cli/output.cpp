@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "core/abscissae.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/npy.hpp"
 
@@ -67,7 +68,14 @@ namespace {
 
 constexpr char component_name[] = "xyzw";
 
-// Walks the rows of a batch in order, knowing which curve, segment and u each one has.
+// Whether the rows of `b` carry x in place of (segment, u): when any curve uses abscissae.
+bool abscissa_rows(const batch& b) {
+  return std::any_of(b.curves.begin(), b.curves.end(), [](const curve& c) { return c.uses_abscissae(); });
+}
+
+// Walks the rows of a batch in order, knowing which curve, segment and u each one has, and its
+// x: the query of an at_x row, x[j] + u (x[j+1] - x[j]) on a curve with abscissae (in double),
+// and s = segment + u on a curve without.
 class row_cursor {
  public:
   explicit row_cursor(const batch& b) : batch_(b) {}
@@ -76,6 +84,7 @@ class row_cursor {
     std::uint64_t segment;
     float u;
     std::uint32_t components;
+    double x;
   };
   // `given` is the row's explicit parameter, or null for rows sampled S per segment.
   row next(const sample_parameter* given) {
@@ -85,26 +94,45 @@ class row_cursor {
       row_ = 0;
       c = &batch_.curves[curve_];
     }
+    if (row_ == 0) x_ = c->uses_abscissae() ? detail::abscissae(*c) : std::vector<double>{};
     ++row_;
-    if (given) return {curve_, given->segment, given->u, c->components};
-    const sample_position p = locate_sample(row_ - 1, c->samples_per_segment, c->segment_count());
-    return {curve_, p.segment, sample_u(p.k, c->samples_per_segment), c->components};
+    if (!c->at_x.empty()) return {curve_, 0, 0.0f, c->components, c->at_x[row_ - 1]};
+    row r{curve_, 0, 0.0f, c->components, 0.0};
+    if (given) {
+      r.segment = given->segment, r.u = given->u;
+    } else {
+      const sample_position p = locate_sample(row_ - 1, c->samples_per_segment, c->segment_count());
+      r.segment = p.segment, r.u = sample_u(p.k, c->samples_per_segment);
+    }
+    const double u = r.u;
+    r.x = x_.empty() ? static_cast<double>(r.segment) + u
+                     : (u == 1.0 ? x_[r.segment + 1] : x_[r.segment] + u * (x_[r.segment + 1] - x_[r.segment]));
+    return r;
   }
 
  private:
   const batch& batch_;
   std::size_t curve_ = 0;
   std::uint64_t row_ = 0;
+  std::vector<double> x_;  // the current curve's abscissae, where it has them
 };
 
 class csv_writer final : public sample_sink {
  public:
-  csv_writer(const batch& b, int derivatives, byte_writer out) : cursor_(b), write_(std::move(out)) {
+  csv_writer(const batch& b, int derivatives, byte_writer out)
+      : cursor_(b), write_(std::move(out)), x_(abscissa_rows(b)) {
     for (const curve& c : b.curves) width_ = std::max(width_, c.components);
-    std::string header = "curve,segment,u";
+    std::string header = x_ ? "curve,x" : "curve,segment,u";
     for (const char* prefix : {"", "d", "dd"}) {
       if ((prefix[0] == 'd' && derivatives < 1) || (prefix[0] == 'd' && prefix[1] == 'd' && derivatives < 2)) break;
-      for (std::uint32_t k = 0; k < width_; ++k) header += fmt::format(",{}{}", prefix, component_name[k]);
+      for (std::uint32_t k = 0; k < width_; ++k) {
+        // Functions of x have values y (y0, y1, ... with several components).
+        if (x_) {
+          header += width_ == 1 ? fmt::format(",{}y", prefix) : fmt::format(",{}y{}", prefix, k);
+        } else {
+          header += fmt::format(",{}{}", prefix, component_name[k]);
+        }
+      }
     }
     header += '\n';
     write_(header.data(), header.size());
@@ -114,7 +142,11 @@ class csv_writer final : public sample_sink {
     auto out = std::back_inserter(buffer_);
     for (std::uint64_t i = 0; i < count; ++i) {
       const auto r = cursor_.next(c.parameters ? c.parameters + i : nullptr);
-      fmt::format_to(out, "{},{},{}", r.curve, r.segment, r.u);
+      if (x_) {
+        fmt::format_to(out, "{},{}", r.curve, r.x);
+      } else {
+        fmt::format_to(out, "{},{},{}", r.curve, r.segment, r.u);
+      }
       write_values(out, c.position[i], r.components);
       if (c.derivative) write_values(out, c.derivative[i], r.components);
       if (c.second) write_values(out, c.second[i], r.components);
@@ -137,6 +169,7 @@ class csv_writer final : public sample_sink {
 
   row_cursor cursor_;
   byte_writer write_;
+  bool x_;
   std::uint32_t width_ = 1;
   std::string buffer_;
 };
@@ -144,8 +177,9 @@ class csv_writer final : public sample_sink {
 class npy_writer final : public sample_sink {
  public:
   npy_writer(const batch& b, int derivatives, byte_writer out)
-      : cursor_(b), components_(b.curves[0].components), write_(std::move(out)) {
-    const std::string header = npy_header(batch_layout(b).total_samples(), 3 + components_ * (1 + derivatives));
+      : cursor_(b), components_(b.curves[0].components), write_(std::move(out)), x_(abscissa_rows(b)) {
+    const std::string header =
+        npy_header(batch_layout(b).total_samples(), (x_ ? 2 : 3) + components_ * (1 + derivatives));
     write_(header.data(), header.size());
   }
 
@@ -153,8 +187,12 @@ class npy_writer final : public sample_sink {
     for (std::uint64_t i = 0; i < count; ++i) {
       const auto r = cursor_.next(c.parameters ? c.parameters + i : nullptr);
       buffer_.push_back(static_cast<float>(r.curve));
-      buffer_.push_back(static_cast<float>(r.segment));
-      buffer_.push_back(r.u);
+      if (x_) {
+        buffer_.push_back(static_cast<float>(r.x));
+      } else {
+        buffer_.push_back(static_cast<float>(r.segment));
+        buffer_.push_back(r.u);
+      }
       for (const glm::vec4* column : {c.position, c.derivative, c.second}) {
         if (!column) continue;
         for (std::uint32_t k = 0; k < components_; ++k) buffer_.push_back(column[i][k]);
@@ -173,6 +211,7 @@ class npy_writer final : public sample_sink {
   row_cursor cursor_;
   std::uint32_t components_;
   byte_writer write_;
+  bool x_;
   std::vector<float> buffer_;
 };
 

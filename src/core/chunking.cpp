@@ -19,6 +19,11 @@
 namespace vkinterp::detail {
 
 kernel_id kernel_for(const curve& c) noexcept {
+  if (c.uses_abscissae()) {
+    const bool search = !c.at_x.empty();
+    if (c.type == curve_type::linear) return search ? kernel_id::linear_x_search : kernel_id::linear_x;
+    return search ? kernel_id::hermite_x_search : kernel_id::hermite_x;
+  }
   switch (c.type) {
     case curve_type::linear:
       return kernel_id::linear;
@@ -38,8 +43,12 @@ kernel_id kernel_for(const curve& c) noexcept {
       return kernel_id::kochanek_bartels;
     case curve_type::monotone:
       return kernel_id::monotone;
+    case curve_type::pchip:  // these use abscissae (above)
+    case curve_type::akima:
+    case curve_type::makima:
+      break;
   }
-  return kernel_id::cardinal;
+  return kernel_id::hermite_x;
 }
 
 std::uint64_t param_count(const curve& c) noexcept {
@@ -75,7 +84,7 @@ std::vector<run> split_runs(const batch& b) {
 namespace {
 
 // Bytes per element of the packed arrays (the GPU's buffers have the same sizes).
-constexpr std::uint64_t entry_bytes = 16, parameter_bytes = 8, curve_bytes = 2 * 16 + 4 * 16, point_bytes = 2 * 16;
+constexpr std::uint64_t entry_bytes = 16, parameter_bytes = 8, curve_bytes = 2 * 16 + 4 * 16, point_bytes = 2 * 16 + 4;
 
 }  // namespace
 
@@ -211,15 +220,40 @@ glm::vec4 extended_point(const curve& c, std::int64_t i) {
   return 2.0f * e - load(c.points, c.components, i < 0 ? 1 : n - 2);
 }
 
-// Whether the kernels read per-point data for this family.
-bool has_point_data(curve_type t) {
-  return t == curve_type::hermite || t == curve_type::natural || t == curve_type::kochanek_bartels;
+// Whether the kernels read per-point data for this curve.
+bool has_point_data(const curve& c) {
+  if (c.uses_abscissae()) return c.type != curve_type::linear;  // the slopes
+  return c.type == curve_type::hermite || c.type == curve_type::natural || c.type == curve_type::kochanek_bartels;
+}
+
+// Monotone and PCHIP curves with abscissae stay within each segment's two points in exact
+// arithmetic (unless given end tangents); the kernel clamps away the rounding that could leave
+// by an ULP.
+std::uint32_t bounded_flag(const curve& c) {
+  const bool bounded = (c.type == curve_type::monotone && effective_end(c.type, c.end) != end_condition::tangents) ||
+                       c.type == curve_type::pchip;
+  return c.uses_abscissae() && bounded ? wire::curve_flag_bounded : 0u;
+}
+
+// The curve record's second word: the knot exponent's bits, or for curves with abscissae how
+// a query outside them is evaluated (periodic queries arrive wrapped; errors were refused).
+std::uint32_t exponent_word(const curve& c) {
+  if (!c.uses_abscissae()) return std::bit_cast<std::uint32_t>(c.exponent);
+  switch (effective_extrapolation(c)) {
+    case extrapolation::linear:
+      return wire::extrapolate_linear;
+    case extrapolation::cubic:
+      return wire::extrapolate_cubic;
+    default:
+      return wire::extrapolate_clamp;
+  }
 }
 
 // Per-point data of point i, wrapped like the points; ghosts take their end point's.
 glm::vec4 extended_data(const curve& c, const prepared_inputs& prepared, std::size_t ci, std::int64_t i) {
   const auto n = static_cast<std::int64_t>(c.point_count());
   const auto j = static_cast<std::uint64_t>(c.closed ? (i % n + n) % n : std::clamp<std::int64_t>(i, 0, n - 1));
+  if (c.uses_abscissae()) return load(prepared.slopes[ci], c.components, j);
   switch (c.type) {
     case curve_type::hermite:
       return load(c.tangents, c.components, j);
@@ -235,6 +269,7 @@ glm::vec4 extended_data(const curve& c, const prepared_inputs& prepared, std::si
 // The per-point data array of a curve that has one, and its floats per point.
 std::pair<const float*, std::uint32_t> point_data_source(const curve& c, const prepared_inputs& prepared,
                                                          std::size_t ci) {
+  if (c.uses_abscissae()) return {prepared.slopes[ci].data(), c.components};
   switch (c.type) {
     case curve_type::hermite:
       return {c.tangents.data(), c.components};
@@ -434,9 +469,8 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
     out.curves[2 * lc] = glm::uvec4(next[k], static_cast<std::uint32_t>(pt), static_cast<std::uint32_t>(row),
                                     static_cast<std::uint32_t>(q));
     const auto tension = std::bit_cast<std::uint32_t>(cv.tension);
-    out.curves[2 * lc + 1] =
-        glm::uvec4(tension, std::bit_cast<std::uint32_t>(cv.exponent), static_cast<std::uint32_t>(segments),
-                   end_tangents ? flag_start_tangent | flag_end_tangent : 0u);
+    out.curves[2 * lc + 1] = glm::uvec4(tension, exponent_word(cv), static_cast<std::uint32_t>(segments),
+                                        (end_tangents ? flag_start_tangent | flag_end_tangent : 0u) | bounded_flag(cv));
 
     // The points the entries read: a window of segments, or the whole curve for explicit samples.
     std::uint64_t jb = ib, je = ie;
@@ -490,7 +524,14 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
       }
       out.points[pt++] = extended_point(cv, i);
     }
-    if (has_point_data(cv.type)) {
+    if (out.abscissae && cv.uses_abscissae()) {
+      // x[first..last]: kernels with abscissae read no neighbours, and a closed curve's x holds
+      // its closing abscissa x[n].
+      const std::vector<double>& x = prepared.x[ci];
+      float* to = out.abscissae + (pt - static_cast<std::uint64_t>(last - first + 1));
+      for (std::int64_t i = first; i <= last; ++i) *to++ = static_cast<float>(x[static_cast<std::size_t>(i)]);
+    }
+    if (has_point_data(cv)) {
       std::uint64_t at = pt - static_cast<std::uint64_t>(last - first + 1);
       const auto [data, stride] = point_data_source(cv, prepared, ci);
       for (std::int64_t i = first; i <= last; ++i) {

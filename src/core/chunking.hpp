@@ -156,6 +156,9 @@ class chunk_planner {
 // at once: a curve may ask for a billion). A curve with no table takes its rows from `at`.
 struct prepared_inputs {
   std::vector<std::vector<float>> natural_tangents;
+  // Curves that use abscissae: their x (closed curves one more) and slopes dy/dx.
+  std::vector<std::vector<double>> x;
+  std::vector<std::vector<float>> slopes;
   std::vector<std::vector<sample_parameter>> at;
   std::vector<arc_table> arc;
 };
@@ -174,6 +177,7 @@ struct packed_chunk {
   glm::vec4* points = nullptr;
   glm::vec4* point_data = nullptr;
   glm::vec4* params = nullptr;
+  float* abscissae = nullptr;        // indexed like points
   sample_parameter* rows = nullptr;  // explicit mode, where not null: each row's (segment, u), in row order
 };
 

@@ -16,7 +16,8 @@ namespace {
 
 constexpr char component_name[] = "xyzw";
 
-constexpr std::string_view end_names[] = {"automatic", "reflect", "duplicate", "tangents", "natural"};
+constexpr std::string_view end_names[] = {"automatic", "reflect", "duplicate", "tangents", "natural", "not-a-knot"};
+constexpr std::string_view extrapolation_names[] = {"automatic", "error", "clamp", "linear", "cubic", "periodic"};
 
 const char* nan_or_inf(float v) {
   return std::isnan(v) ? "NaN" : "infinite";
@@ -90,7 +91,101 @@ void check_magnitudes(const curve& c, std::uint64_t index, double p, double tang
   }
 }
 
+// The rules of docs/JOB_FORMAT.md for "x", "period", "at_x" and "extrapolate".
+void validate_abscissae(const curve& c, std::uint64_t index) {
+  if (c.end == end_condition::not_a_knot && c.closed) fail(index, "a closed curve has no ends for \"not-a-knot\"");
+  if (!c.uses_abscissae()) {
+    if (c.extrapolate != extrapolation::automatic) fail(index, "\"extrapolate\" applies to samples at \"at_x\"");
+    if (c.period != 0) fail(index, "\"period\" applies to closed curves with \"x\"");
+    return;
+  }
+  switch (c.type) {
+    case curve_type::bspline:
+    case curve_type::kochanek_bartels:
+    case curve_type::matrix:
+      fail(index, fmt::format("{} curves take no abscissae (\"x\", \"at_x\"); the families that do: linear, "
+                              "hermite, natural, monotone, pchip, akima, makima and cardinal",
+                              to_string(c.type)));
+    default:
+      break;
+  }
+  if (c.type == curve_type::cardinal && c.exponent != 0.0f) {
+    fail(index, "\"x\" gives a cardinal curve its knots; drop \"exponent\" (or \"parameterization\")");
+  }
+  const std::uint64_t n = c.point_count();
+  if (!c.x.empty()) {
+    if (c.x.size() != n) fail(index, fmt::format("\"x\" has {} values for {} points", c.x.size(), n));
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+      if (!std::isfinite(c.x[i]))
+        fail(index, fmt::format("\"x\"[{}] is {}", i, std::isnan(c.x[i]) ? "NaN" : "infinite"));
+      if (i > 0 && !(c.x[i] > c.x[i - 1])) {
+        fail(index, fmt::format("\"x\"[{}] = {} does not rise above \"x\"[{}] = {}: abscissae must be strictly "
+                                "increasing",
+                                i, c.x[i], i - 1, c.x[i - 1]));
+      }
+    }
+    // float32 keeps every interval: the kernels divide by x[j+1] - x[j] in float32.
+    for (std::size_t i = 1; i < c.x.size(); ++i) {
+      if (!(static_cast<float>(c.x[i]) > static_cast<float>(c.x[i - 1]))) {
+        fail(index, fmt::format("\"x\"[{}] = {} and \"x\"[{}] = {} are one float32 value; the kernels need every "
+                                "interval above float32's resolution there",
+                                i - 1, c.x[i - 1], i, c.x[i]));
+      }
+    }
+  }
+  if (c.closed) {
+    if (c.x.empty()) {
+      if (c.period != 0 && c.period != static_cast<double>(n)) {
+        fail(index, "\"period\" needs \"x\" (without it the abscissae are 0..n-1 and the period n)");
+      }
+    } else if (!(std::isfinite(c.period) && c.x.front() + c.period > c.x.back() &&
+                 static_cast<float>(c.x.front() + c.period) > static_cast<float>(c.x.back()))) {
+      fail(index, fmt::format("closed curve with \"x\": \"period\" {} must take x[0] = {} past x[{}] = {} (or give "
+                              "{} abscissae, the last closing the loop)",
+                              c.period, c.x.front(), n - 1, c.x.back(), n + 1));
+    }
+  } else if (c.period != 0) {
+    fail(index, "\"period\" applies to closed curves");
+  }
+  const double lo = c.x.empty() ? 0.0 : c.x.front();
+  const double hi = c.closed ? lo + (c.x.empty() ? static_cast<double>(n) : c.period)
+                             : (c.x.empty() ? static_cast<double>(n - 1) : c.x.back());
+  const bool refuse = effective_extrapolation(c) == extrapolation::error;
+  for (std::size_t i = 0; i < c.at_x.size(); ++i) {
+    const double v = c.at_x[i];
+    if (!std::isfinite(v)) fail(index, fmt::format("\"at_x\"[{}] is {}", i, std::isnan(v) ? "NaN" : "infinite"));
+    if (refuse && !(v >= lo && v <= hi)) {
+      fail(index, fmt::format("\"at_x\"[{}] = {} is outside [{}, {}]; give \"extrapolate\": \"clamp\", "
+                              "\"linear\", \"cubic\" or \"periodic\" to evaluate there",
+                              i, v, lo, hi));
+    }
+    if (std::fabs(v) > 1e30) fail(index, fmt::format("\"at_x\"[{}] = {} does not fit float32's range", i, v));
+  }
+  if (!c.at_x.empty() && (!c.at.empty() || c.arc_length_samples > 0)) {
+    fail(index, "give one of \"at\", \"at_x\" and \"arc_length_samples\"");
+  }
+}
+
 }  // namespace
+
+std::string_view to_string(extrapolation e) noexcept {
+  return extrapolation_names[static_cast<int>(e)];
+}
+
+bool parse_extrapolation(std::string_view name, extrapolation& out) noexcept {
+  for (std::size_t i = 0; i < std::size(extrapolation_names); ++i) {
+    if (extrapolation_names[i] == name) {
+      out = static_cast<extrapolation>(i);
+      return true;
+    }
+  }
+  return false;
+}
+
+extrapolation effective_extrapolation(const curve& c) noexcept {
+  if (c.extrapolate != extrapolation::automatic) return c.extrapolate;
+  return c.closed ? extrapolation::periodic : extrapolation::error;
+}
 
 std::vector<end_condition> end_conditions_for(curve_type t) {
   switch (t) {
@@ -102,9 +197,12 @@ std::vector<end_condition> end_conditions_for(curve_type t) {
     case curve_type::matrix:
       return {end_condition::reflect, end_condition::duplicate};
     case curve_type::natural:
-      return {end_condition::natural, end_condition::tangents};
+      return {end_condition::natural, end_condition::tangents, end_condition::not_a_knot};
     case curve_type::linear:
     case curve_type::hermite:
+    case curve_type::pchip:  // these three have end rules of their own
+    case curve_type::akima:
+    case curve_type::makima:
       break;
   }
   return {};  // these families read no neighbours
@@ -197,6 +295,7 @@ void validate(const curve& c, std::uint64_t index) {
       fail(index, fmt::format("\"at\"[{}] = {} is outside [0, {}]", i, c.at[i], c.segment_count()));
     }
   }
+  validate_abscissae(c, index);
 }
 
 std::string_view to_string(curve_type t) noexcept {

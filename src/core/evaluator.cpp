@@ -5,8 +5,10 @@
 
 #include <fmt/format.h>
 
+#include "core/abscissae.hpp"
 #include "core/arc_length.hpp"
 #include "core/chunking.hpp"
+#include "core/evaluator_support.hpp"
 #include "vkinterp/error.hpp"
 
 namespace vkinterp {
@@ -117,16 +119,36 @@ std::vector<detail::arc_table> evaluator::arc_tables_unchecked(const batch& b, c
   detail::prepared_inputs inputs;
   for (std::size_t i : which) {
     curve c = detail::moved_to_origin(b.curves[i]);  // derivative errors of the curve's size
+    // A curve with abscissae keeps them (x[i] = i where it had none); its kernels give d/dx,
+    // which is d/du over each segment's width.
+    const bool x_curve = c.uses_abscissae();
+    if (x_curve && c.x.empty()) {
+      c.x = detail::abscissae(c);
+      if (c.closed) c.x.pop_back(), c.period = static_cast<double>(c.point_count());
+    }
     c.at.clear();
+    c.at_x.clear();
+    c.extrapolate = extrapolation::automatic;
     inputs.at.push_back(detail::arc_length_nodes(c));  // explicit rows, with no table to place them
     c.arc_length_samples = static_cast<std::uint32_t>(inputs.at.back().size());
-    inputs.natural_tangents.push_back(c.type == curve_type::natural ? natural_tangents[i] : std::vector<float>{});
+    inputs.natural_tangents.push_back(c.type == curve_type::natural && !x_curve ? natural_tangents[i]
+                                                                                : std::vector<float>{});
+    inputs.x.push_back(x_curve ? detail::abscissae(c) : std::vector<double>{});
+    inputs.slopes.push_back(x_curve ? detail::abscissa_slopes(c, i) : std::vector<float>{});
     nodes.curves.push_back(std::move(c));
   }
   derivative_sink speeds(batch_layout(nodes).total_samples());
   eval_options o = options;
   o.derivatives = 1;
   run(nodes, inputs, o, speeds);
+  for (std::size_t k = 0, row = 0; k < nodes.curves.size(); row += nodes.curves[k].sample_count(), ++k) {
+    const std::vector<double>& x = inputs.x[k];
+    if (x.empty()) continue;
+    for (std::size_t r = 0; r < inputs.at[k].size(); ++r) {
+      const std::uint32_t j = inputs.at[k][r].segment;
+      speeds.out[row + r] *= static_cast<float>(x[j + 1] - x[j]);
+    }
+  }
   std::vector<detail::arc_table> tables;
   std::uint64_t row = 0;
   for (const curve& c : nodes.curves) {
@@ -139,7 +161,7 @@ std::vector<detail::arc_table> evaluator::arc_tables_unchecked(const batch& b, c
 std::vector<std::vector<float>> evaluator::natural_tangents(const batch& b, const eval_options& options) {
   std::vector<std::size_t> natural;
   for (std::size_t i = 0; i < b.curves.size(); ++i) {
-    if (b.curves[i].type == curve_type::natural) natural.push_back(i);
+    if (b.curves[i].type == curve_type::natural && !b.curves[i].uses_abscissae()) natural.push_back(i);
   }
   std::vector<std::vector<float>> tangents(b.curves.size());
   if (!natural.empty()) {
@@ -157,8 +179,17 @@ detail::prepared_inputs evaluator::prepare(const batch& b, const eval_options& o
   }
   p.natural_tangents = natural_tangents(b, options);
   p.at.resize(b.curves.size());
+  p.x.resize(b.curves.size());
+  p.slopes.resize(b.curves.size());
   for (std::size_t i = 0; i < b.curves.size(); ++i) {
-    for (double s : b.curves[i].at) p.at[i].push_back(detail::split_parameter(s, b.curves[i].segment_count()));
+    const curve& c = b.curves[i];
+    for (double s : c.at) p.at[i].push_back(detail::split_parameter(s, c.segment_count()));
+    if (!c.uses_abscissae()) continue;
+    detail::throw_if_cancelled(options);
+    p.x[i] = detail::abscissae(c);
+    p.slopes[i] = detail::abscissa_slopes(c, i);
+    p.at[i].reserve(c.at_x.size());
+    for (double q : c.at_x) p.at[i].push_back({0, static_cast<float>(detail::wrapped_query(c, p.x[i], q))});
   }
   p.arc.resize(b.curves.size());
   if (!by_length.empty()) {

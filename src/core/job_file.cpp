@@ -158,6 +158,7 @@ struct entry_points {
   std::uint32_t components = 0;
   bool batch = false;
   std::vector<std::vector<float>> points, tangents;  // per curve; tangents empty where none
+  std::vector<std::int64_t> offsets;                 // a ragged batch's
 };
 
 // Splits array `a` of field `field` into the curves of a batch (`offsets` empty: a 3-D array).
@@ -261,6 +262,7 @@ entry_points read_entry_points(const json& j, std::size_t index, const input_fol
     const std::filesystem::path path = input_path(j["offsets_npy"], index, "offsets_npy", folder);
     offsets = read_field_file(index, "offsets_npy", [&] { return read_npy_indices(path); });
     check_offsets(offsets, points.shape[0], index);
+    e.offsets = offsets;
   }
   e.points = split_batch(points, offsets, index, "points_npy", points_path, e.components);
   if (has_tangents) {
@@ -277,6 +279,63 @@ entry_points read_entry_points(const json& j, std::size_t index, const input_fol
     e.tangents = split_batch(t, offsets, index, "tangents_npy", path.string(), tc);
   }
   return e;
+}
+
+// The families that take abscissae (docs/FAMILIES.md).
+std::vector<curve_type> abscissa_families() {
+  using t = curve_type;
+  return {t::linear, t::cardinal, t::hermite, t::natural, t::monotone, t::pchip, t::akima, t::makima};
+}
+
+// "x" or "at_x" of an entry (inline, or FIELD_npy): one array shared by its `curves` curves, or
+// one per curve: (curves, m), or for "x_npy" of a ragged batch (points,) indexed like the
+// points. Empty where the entry gives neither.
+std::vector<std::vector<double>> read_abscissae(const json& j, std::size_t index, const input_folder& folder,
+                                                const std::string& field, std::size_t curves,
+                                                const std::vector<std::int64_t>& offsets) {
+  const std::string npy_field = field + "_npy";
+  const bool inline_given = j.contains(field), npy_given = j.contains(npy_field);
+  if (inline_given && npy_given) fail(index, fmt::format("give \"{}\" or \"{}\", not both", field, npy_field));
+  std::vector<std::vector<double>> out;
+  if (inline_given) {
+    const json& v = j[field];
+    if (!v.is_array() || v.empty()) fail(index, fmt::format("\"{}\" must be a non-empty array of numbers", field));
+    out.emplace_back();
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].is_number()) fail(index, fmt::format("\"{}\"[{}]: expected a number, got {}", field, i, kind(v[i])));
+      out.back().push_back(v[i].get<double>());
+    }
+    return out;
+  }
+  if (!npy_given) return out;
+  const std::filesystem::path path = input_path(j[npy_field], index, npy_field.c_str(), folder);
+  npy_doubles a = read_field_file(index, npy_field.c_str(), [&] { return read_npy_double_array(path, 2); });
+  if (a.values.empty()) fail(index, fmt::format("\"{}\": {} holds no values", npy_field, path.string()));
+  if (a.shape.size() == 1 && !offsets.empty() && field == "x") {
+    if (a.shape[0] != static_cast<std::uint64_t>(offsets.back())) {
+      fail(index, fmt::format("\"{}\": {} has {} values; a ragged batch's abscissae are one per point ({})", npy_field,
+                              path.string(), a.shape[0], offsets.back()));
+    }
+    for (std::size_t i = 0; i + 1 < offsets.size(); ++i) {
+      out.emplace_back(a.values.begin() + offsets[i], a.values.begin() + offsets[i + 1]);
+    }
+    return out;
+  }
+  if (a.shape.size() == 1) {
+    out.push_back(std::move(a.values));
+    return out;
+  }
+  if (a.shape[0] != curves) {
+    fail(index, fmt::format("\"{}\": {} has {} rows for {} curves (give (m,) to share one array, or one row a "
+                            "curve)",
+                            npy_field, path.string(), a.shape[0], curves));
+  }
+  const std::uint64_t m = a.shape[1];
+  for (std::uint64_t i = 0; i < curves; ++i) {
+    out.emplace_back(a.values.begin() + static_cast<std::ptrdiff_t>(i * m),
+                     a.values.begin() + static_cast<std::ptrdiff_t>((i + 1) * m));
+  }
+  return out;
 }
 
 // Which families a field applies to (an empty list: all of them).
@@ -297,6 +356,12 @@ const std::vector<field_rule>& field_rules() {
       {"at", {}},
       {"at_npy", {}},
       {"arc_length_samples", {}},
+      {"x", abscissa_families()},
+      {"x_npy", abscissa_families()},
+      {"period", abscissa_families()},
+      {"at_x", abscissa_families()},
+      {"at_x_npy", abscissa_families()},
+      {"extrapolate", abscissa_families()},
       {"end", {t::cardinal, t::bspline, t::natural, t::kochanek_bartels, t::monotone, t::matrix}},
       {"end_tangents", {t::cardinal, t::natural, t::kochanek_bartels, t::monotone}},
       {"tangents", {t::hermite}},
@@ -450,9 +515,12 @@ std::vector<curve> read_curves(const json& j, std::size_t index, const input_fol
   if (auto it = j.find("end"); it != j.end()) {
     if (!it->is_string()) fail(index, fmt::format("\"end\" must be a string, got {}", kind(*it)));
     const auto& e = it->get_ref<const std::string&>();
-    if (!parse_end_condition(e, c.end) || c.end == end_condition::automatic) {
-      fail(index,
-           fmt::format("unknown end \"{}\" (expected reflect, duplicate, tangents or natural)", detail::echo(e)));
+    if (e == "clamped") {
+      c.end = end_condition::tangents;  // SciPy's name
+    } else if (!parse_end_condition(e, c.end) || c.end == end_condition::automatic) {
+      fail(index, fmt::format("unknown end \"{}\" (expected reflect, duplicate, tangents (or clamped), natural or "
+                              "not-a-knot)",
+                              detail::echo(e)));
     }
   }
   if (auto it = j.find("end_tangents"); it != j.end()) {
@@ -465,11 +533,49 @@ std::vector<curve> read_curves(const json& j, std::size_t index, const input_fol
     if (!j.contains("end")) c.end = end_condition::tangents;
   }
 
-  const int sampling =
-      j.contains("samples_per_segment") + j.contains("at") + j.contains("at_npy") + j.contains("arc_length_samples");
+  const int sampling = j.contains("samples_per_segment") + j.contains("at") + j.contains("at_npy") +
+                       j.contains("at_x") + j.contains("at_x_npy") + j.contains("arc_length_samples");
   if (sampling > 1) {
-    fail(index, "give one of \"samples_per_segment\", \"at\" (or \"at_npy\") and \"arc_length_samples\"");
+    fail(index,
+         "give one of \"samples_per_segment\", \"at\" (or \"at_npy\"), \"at_x\" (or \"at_x_npy\") and "
+         "\"arc_length_samples\"");
   }
+  if (auto it = j.find("extrapolate"); it != j.end()) {
+    const std::string e = it->is_string() ? it->get<std::string>() : it->dump();
+    if (!parse_extrapolation(e, c.extrapolate) || c.extrapolate == extrapolation::automatic) {
+      fail(index, fmt::format("unknown extrapolate {} (expected error, clamp, linear, cubic or periodic)",
+                              detail::echo(it->dump())));
+    }
+    if (!j.contains("at_x") && !j.contains("at_x_npy")) fail(index, "\"extrapolate\" applies to \"at_x\" samples");
+  }
+  double period = 0;
+  if (auto it = j.find("period"); it != j.end()) {
+    if (!it->is_number()) fail(index, fmt::format("\"period\" must be a number, got {}", kind(*it)));
+    period = it->get<double>();
+    if (!c.closed) fail(index, "\"period\" applies to closed curves (\"closed\": true)");
+  }
+  const std::vector<std::vector<double>> xs =
+      read_abscissae(j, index, base_dir, "x", given.points.size(), given.offsets);
+  const std::vector<std::vector<double>> queries =
+      read_abscissae(j, index, base_dir, "at_x", given.points.size(), given.offsets);
+  // Curve k of the entry takes its row of x and at_x (or the shared one); a closed curve's
+  // n + 1 abscissae give its period.
+  const auto take_abscissae = [&](curve& cv, std::size_t k) {
+    if (!xs.empty()) {
+      cv.x = xs.size() == 1 ? xs[0] : xs[k];
+      if (cv.closed && cv.x.size() == cv.point_count() + 1) {
+        if (period != 0) fail(index + k, "give \"period\" or n + 1 abscissae, not both");
+        cv.period = cv.x.back() - cv.x.front();
+        cv.x.pop_back();
+      } else {
+        cv.period = period;
+      }
+    } else if (period != 0) {
+      fail(index + k, "\"period\" needs \"x\"");
+    }
+    if (!queries.empty()) cv.at_x = queries.size() == 1 ? queries[0] : queries[k];
+  };
+  take_abscissae(c, 0);
   if (auto it = j.find("samples_per_segment"); it != j.end()) {
     c.samples_per_segment =
         static_cast<std::uint32_t>(read_count(*it, index, "samples_per_segment", 1, max_samples_per_segment));
@@ -497,6 +603,7 @@ std::vector<curve> read_curves(const json& j, std::size_t index, const input_fol
   for (std::size_t k = 1; k < given.points.size(); ++k) {
     curve next = out.front();  // the shared fields; its points and tangents replaced
     next.points = std::move(given.points[k]);
+    take_abscissae(next, k);
     if (!given.tangents.empty()) next.tangents = std::move(given.tangents[k]);
     if (next.type == curve_type::kochanek_bartels) {  // one (tension, continuity, bias) for all points
       const std::array<float, 3> tcb = {next.tcb[0], next.tcb[1], next.tcb[2]};

@@ -305,12 +305,19 @@ npy_array read_npy_array(const std::filesystem::path& path) {
 }
 
 std::vector<double> read_npy_doubles(const std::filesystem::path& path) {
+  return read_npy_double_array(path, 1).values;
+}
+
+npy_doubles read_npy_double_array(const std::filesystem::path& path, std::size_t max_rank) {
   const std::string name = path.string();
   const std::function<input_error(const std::string&)> fail = [&](const std::string& why) {
     return input_error(fmt::format("{}: {}", name, why));
   };
-  opened_npy f = open_npy(path, false, 1, fail);
-  std::vector<double> out(f.count);
+  opened_npy f = open_npy(path, false, max_rank, fail);
+  npy_doubles result;
+  result.shape = f.dict.shape;
+  std::vector<double>& out = result.values;
+  out.resize(f.count);
   if (f.type == element::float64) {
     f.in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(f.count * 8));
   } else {
@@ -319,7 +326,7 @@ std::vector<double> read_npy_doubles(const std::filesystem::path& path) {
     std::copy(narrow.begin(), narrow.end(), out.begin());
   }
   if (!f.in) throw fail("read error");
-  return out;
+  return result;
 }
 
 std::vector<std::int64_t> read_npy_indices(const std::filesystem::path& path) {

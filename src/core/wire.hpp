@@ -19,14 +19,15 @@ enum binding : std::uint32_t {
   point_data = VKI_BINDING_POINT_DATA,
   params = VKI_BINDING_PARAMS,
   at = VKI_BINDING_AT,
+  abscissae = VKI_BINDING_ABSCISSAE,
   position = VKI_BINDING_POSITION,
   first = VKI_BINDING_FIRST,
   second = VKI_BINDING_SECOND,
 };
 inline constexpr std::uint32_t curve_bindings = VKI_CURVE_BINDINGS;
-static_assert(table == 0 && curves == 1 && points == 2 && point_data == 3 && params == 4 && at == 5 && position == 6 &&
-                  first == 7 && second == 8 && curve_bindings == 9,
-              "the engine indexes its bindings 0..8 in this order, outputs last");
+static_assert(table == 0 && curves == 1 && points == 2 && point_data == 3 && params == 4 && at == 5 && abscissae == 6 &&
+                  position == 7 && first == 8 && second == 9 && curve_bindings == 10,
+              "the engine indexes its bindings 0..9 in this order, outputs last");
 
 inline constexpr std::uint32_t constant_local_size = VKI_CONSTANT_LOCAL_SIZE;
 inline constexpr std::uint32_t constant_s = VKI_CONSTANT_S;
@@ -46,6 +47,8 @@ inline constexpr std::uint32_t variant_uniform = VKI_VARIANT_UNIFORM;
 inline constexpr std::uint32_t variant_knots = VKI_VARIANT_KNOTS;
 inline constexpr std::uint32_t variant_centripetal = VKI_VARIANT_CENTRIPETAL;
 inline constexpr std::uint32_t variant_chordal = VKI_VARIANT_CHORDAL;
+inline constexpr std::uint32_t variant_linear = VKI_VARIANT_LINEAR;
+inline constexpr std::uint32_t variant_search = VKI_VARIANT_SEARCH;
 inline constexpr std::uint32_t variant_end_tangents = VKI_VARIANT_END_TANGENTS;
 inline constexpr std::uint32_t variant_grouped = VKI_VARIANT_GROUPED;
 
@@ -58,6 +61,10 @@ inline constexpr std::uint32_t entry_curve_mask = VKI_ENTRY_CURVE_MASK;
 inline constexpr std::uint32_t curve_flag_start_tangent = VKI_CURVE_FLAG_START_TANGENT;
 inline constexpr std::uint32_t curve_flag_end_tangent = VKI_CURVE_FLAG_END_TANGENT;
 inline constexpr std::uint32_t curve_flag_closed = VKI_CURVE_FLAG_CLOSED;
+inline constexpr std::uint32_t curve_flag_bounded = VKI_CURVE_FLAG_BOUNDED;
+inline constexpr std::uint32_t extrapolate_clamp = VKI_EXTRAPOLATE_CLAMP;
+inline constexpr std::uint32_t extrapolate_linear = VKI_EXTRAPOLATE_LINEAR;
+inline constexpr std::uint32_t extrapolate_cubic = VKI_EXTRAPOLATE_CUBIC;
 
 struct chunk_constants {
   VKI_CHUNK_CONSTANTS

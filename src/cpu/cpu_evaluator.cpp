@@ -73,6 +73,7 @@ class cpu_evaluator final : public evaluator {
       curves_.resize(2 * cap.curves);
       points_.resize(cap.points);
       point_data_.resize(cap.points);
+      abscissae_.resize(cap.points);
       params_.resize(4 * cap.curves);
       position_.resize(direct ? 0 : cap.samples);
       first_.resize(!direct && d >= 1 ? cap.samples : 0);
@@ -85,10 +86,10 @@ class cpu_evaluator final : public evaluator {
         // Explicit rows carry their parameters; the table order is by kernel, so packing also
         // gives them in row order.
         if (r.explicit_samples()) row_parameters_.resize(c.samples);
-        const detail::kernel_ranges ranges =
-            detail::pack_chunk(b, prepared, r, c,
-                               {table_.data(), at_.data(), curves_.data(), points_.data(), point_data_.data(),
-                                params_.data(), r.explicit_samples() ? row_parameters_.data() : nullptr});
+        const detail::kernel_ranges ranges = detail::pack_chunk(
+            b, prepared, r, c,
+            {table_.data(), at_.data(), curves_.data(), points_.data(), point_data_.data(), params_.data(),
+             abscissae_.data(), r.explicit_samples() ? row_parameters_.data() : nullptr});
         const detail::cpu::chunk_output out =
             direct ? detail::cpu::chunk_output{dest.position + c.first_row,
                                                d >= 1 ? dest.derivative + c.first_row : nullptr,
@@ -104,6 +105,7 @@ class cpu_evaluator final : public evaluator {
           in.points = points_.data();
           in.point_data = point_data_.data();
           in.params = params_.data();
+          in.abscissae = abscissae_.data();
           in.table_begin = ranges.begin[k];
           in.table_count = ranges.end[k] - ranges.begin[k];
           in.samples_per_segment = r.samples_per_segment;
@@ -123,6 +125,7 @@ class cpu_evaluator final : public evaluator {
   std::vector<sample_parameter> at_, row_parameters_;
   std::vector<glm::uvec4> curves_;
   std::vector<glm::vec4> points_, point_data_, params_, position_, first_, second_;
+  std::vector<float> abscissae_;
 };
 
 }  // namespace

@@ -31,6 +31,7 @@ struct chunk_view {
   const glm::vec4* points = nullptr;
   const glm::vec4* point_data = nullptr;
   const glm::vec4* params = nullptr;
+  const float* abscissae = nullptr;
   std::uint32_t table_begin = 0;
   std::uint32_t table_count = 0;
   std::uint32_t samples_per_segment = 1;  // S; 0 in explicit mode

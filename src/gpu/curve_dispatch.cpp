@@ -47,6 +47,7 @@ std::vector<vulkan_evaluator::run_plan> vulkan_evaluator::plan_runs(const batch&
     p.sizes.elements[b_curves] = 2 * p.cap.curves;
     p.sizes.elements[b_points] = p.cap.points;
     p.sizes.elements[b_point_data] = p.cap.points;
+    p.sizes.elements[b_abscissae] = p.cap.points;
     p.sizes.elements[b_params] = 4 * p.cap.curves;
     p.sizes.elements[b_position] = p.cap.samples;
     p.sizes.elements[b_first] = d >= 1 ? p.cap.samples : 1;
@@ -97,6 +98,7 @@ void vulkan_evaluator::evaluate_runs(const batch& b, const detail::prepared_inpu
                               static_cast<glm::vec4*>(s.buffers[b_points].storage.mapped),
                               static_cast<glm::vec4*>(s.buffers[b_point_data].storage.mapped),
                               static_cast<glm::vec4*>(s.buffers[b_params].storage.mapped),
+                              static_cast<float*>(s.buffers[b_abscissae].storage.mapped),
                               r.explicit_samples() ? s.row_parameters.data() : nullptr},
                              group_size(r, blocks, c));
       flush_inputs(s);

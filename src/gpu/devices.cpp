@@ -102,6 +102,7 @@ device_info probe_device(const vk_dispatch& vk, VkPhysicalDevice device, std::ui
 
   const bool formats =
       has_buffer_feature(vk, device, VK_FORMAT_R32_UINT, VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT) &&
+      has_buffer_feature(vk, device, VK_FORMAT_R32_SFLOAT, VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT) &&
       has_buffer_feature(vk, device, VK_FORMAT_R32G32_UINT, VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT) &&
       has_buffer_feature(vk, device, VK_FORMAT_R32G32B32A32_UINT, VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT) &&
       has_buffer_feature(vk, device, VK_FORMAT_R32G32B32A32_SFLOAT,

@@ -33,10 +33,10 @@ struct job_plan {
     std::uint32_t blocks = 1;
     std::uint32_t group = 0;  // segments per group record (detail::pack_chunk)
     chunk c;
-    kernel_ranges ranges;                // set by packing
-    VkDeviceSize at[9] = {};             // byte offset of each binding in its region
-    std::uint64_t elements[9] = {};      // texels of each binding (at least 1)
-    std::vector<sample_parameter> rows;  // explicit chunks: (segment, u) of each row
+    kernel_ranges ranges;                               // set by packing
+    VkDeviceSize at[wire::curve_bindings] = {};         // byte offset of each binding in its region
+    std::uint64_t elements[wire::curve_bindings] = {};  // texels of each binding (at least 1)
+    std::vector<sample_parameter> rows;                 // explicit chunks: (segment, u) of each row
   };
   std::vector<chunk_layout> chunks;
   VkDeviceSize input_bytes = 0, output_bytes = 0;

@@ -125,6 +125,8 @@ VkFormat vulkan_evaluator::format_of(std::uint32_t b) {
       return VK_FORMAT_R32G32B32A32_UINT;
     case b_at:
       return VK_FORMAT_R32G32_UINT;
+    case b_abscissae:
+      return VK_FORMAT_R32_SFLOAT;
     default:
       return VK_FORMAT_R32G32B32A32_SFLOAT;
   }

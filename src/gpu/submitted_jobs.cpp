@@ -39,6 +39,7 @@ detail::job_plan vulkan_evaluator::plan_job(const batch& b, const eval_options& 
       elements[b_curves] = 2 * c.curves;
       elements[b_points] = c.points;
       elements[b_point_data] = c.points;
+      elements[b_abscissae] = c.points;
       elements[b_params] = c.params;
       elements[b_position] = c.samples;
       elements[b_first] = d >= 1 ? c.samples : 1;
@@ -68,13 +69,13 @@ void vulkan_evaluator::pack_job(const batch& b, const detail::prepared_inputs& p
   for (detail::job_plan::chunk_layout& l : plan.chunks) {
     auto at = [&](std::uint32_t k) { return inputs + l.at[k]; };
     if (l.r.explicit_samples()) l.rows.resize(l.c.samples);  // packing gives them in row order
-    l.ranges =
-        detail::pack_chunk(b, prepared, l.r, l.c,
-                           {reinterpret_cast<glm::uvec4*>(at(b_table)), reinterpret_cast<sample_parameter*>(at(b_at)),
-                            reinterpret_cast<glm::uvec4*>(at(b_curves)), reinterpret_cast<glm::vec4*>(at(b_points)),
-                            reinterpret_cast<glm::vec4*>(at(b_point_data)), reinterpret_cast<glm::vec4*>(at(b_params)),
-                            l.r.explicit_samples() ? l.rows.data() : nullptr},
-                           l.group);
+    l.ranges = detail::pack_chunk(
+        b, prepared, l.r, l.c,
+        {reinterpret_cast<glm::uvec4*>(at(b_table)), reinterpret_cast<sample_parameter*>(at(b_at)),
+         reinterpret_cast<glm::uvec4*>(at(b_curves)), reinterpret_cast<glm::vec4*>(at(b_points)),
+         reinterpret_cast<glm::vec4*>(at(b_point_data)), reinterpret_cast<glm::vec4*>(at(b_params)),
+         reinterpret_cast<float*>(at(b_abscissae)), l.r.explicit_samples() ? l.rows.data() : nullptr},
+        l.group);
   }
 }
 

@@ -39,8 +39,8 @@ namespace vkinterp::gpu {
 using detail::check;
 using detail::kernel_id;
 
-// Bindings of the curve kernels (shaders/common/wire.h): 0-5 read as uniform texel buffers,
-// 6-8 written as storage texel buffers or storage buffers.
+// Bindings of the curve kernels (shaders/common/wire.h): 0-6 read as uniform texel buffers,
+// 7-9 written as storage texel buffers or storage buffers.
 enum binding : std::uint32_t {
   b_table = detail::wire::table,
   b_curves = detail::wire::curves,
@@ -48,6 +48,7 @@ enum binding : std::uint32_t {
   b_point_data = detail::wire::point_data,
   b_params = detail::wire::params,
   b_at = detail::wire::at,
+  b_abscissae = detail::wire::abscissae,
   b_position = detail::wire::position,
   b_first = detail::wire::first,
   b_second = detail::wire::second,
@@ -267,7 +268,7 @@ class vulkan_evaluator final : public gpu_evaluator {
   binding_descriptor own_descriptor(const slot& s, std::uint32_t b) const;
 
   static VkFormat format_of(std::uint32_t b);
-  static std::uint64_t element_size(std::uint32_t b) { return b == b_at ? 8 : 16; }
+  static std::uint64_t element_size(std::uint32_t b) { return b == b_at ? 8 : b == b_abscissae ? 4 : 16; }
   gpu_buffer make_buffer(std::uint32_t b, std::uint64_t elements);
   // Grows the slot's buffers to `sizes`; every binding keeps at least one element so that its
   // descriptor stays valid. The slot must be idle.

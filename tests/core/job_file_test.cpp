@@ -163,10 +163,10 @@ INSTANTIATE_TEST_SUITE_P(
         bad_job{R"({"curves": [{"points": [[0], [1]], "colour": 1}]})", "curve 0: unknown field \"colour\""},
         bad_job{R"({"curves": [{"type": "spline", "points": [[0], [1]]}]})",
                 "curve 0: unknown type \"spline\" (did you mean \"bspline\"? expected linear, cardinal, hermite, "
-                "bspline, natural, kochanek-bartels, monotone or matrix)"},
+                "bspline, natural, kochanek-bartels, monotone, matrix, pchip, akima or makima)"},
         bad_job{R"({"curves": [{"type": "catmull", "points": [[0], [1]]}]})",
                 "curve 0: unknown type \"catmull\" (expected linear, cardinal, hermite, bspline, natural, "
-                "kochanek-bartels, monotone or matrix)"},
+                "kochanek-bartels, monotone, matrix, pchip, akima or makima)"},
         bad_job{R"({"curves": [{"parametrization": "centripetal", "points": [[0], [1]]}]})",
                 "curve 0: unknown field \"parametrization\"; did you mean \"parameterization\"?"},
         bad_job{R"({"points": [[0], [1]]})",
@@ -199,7 +199,8 @@ INSTANTIATE_TEST_SUITE_P(
         bad_job{R"({"curves": [{"points": [[0], [1]], "tension": "high"}]})",
                 "curve 0: \"tension\": expected a number, got a string"},
         bad_job{R"({"curves": [{"points": [[0], [1]], "end": "wrap"}]})",
-                "curve 0: unknown end \"wrap\" (expected reflect, duplicate, tangents or natural)"},
+                "curve 0: unknown end \"wrap\" (expected reflect, duplicate, tangents (or clamped), natural or "
+                "not-a-knot)"},
         bad_job{R"({"curves": [{"type": "hermite", "points": [[0], [1]]}]})",
                 "curve 0: hermite curve needs \"tangents\" (or \"tangents_npy\"), one per point"},
         bad_job{R"({"curves": [{"type": "hermite", "points": [[0], [1]], "tangents": [[0]]}]})",
@@ -249,7 +250,35 @@ INSTANTIATE_TEST_SUITE_P(
         bad_job{R"({"curves": [{"points": [[0], [1]], "at": []}]})",
                 "curve 0: \"at\" must be a non-empty array of parameters"},
         bad_job{R"({"curves": [{"points": [[0], [1]], "at": [0.5], "samples_per_segment": 4}]})",
-                "curve 0: give one of \"samples_per_segment\", \"at\" (or \"at_npy\") and \"arc_length_samples\""},
+                "curve 0: give one of \"samples_per_segment\", \"at\" (or \"at_npy\"), \"at_x\" (or \"at_x_npy\") and "
+                "\"arc_length_samples\""},
+        // Abscissae (docs/JOB_FORMAT.md, "Abscissae and queries at x").
+        bad_job{R"({"curves": [{"type": "pchip", "points": [[0], [1], [2]], "x": [0, 2, 1]}]})",
+                "curve 0: \"x\"[2] = 1 does not rise above \"x\"[1] = 2: abscissae must be strictly increasing"},
+        bad_job{R"({"curves": [{"type": "pchip", "points": [[0], [1], [2]], "x": [0, 1]}]})",
+                "curve 0: \"x\" has 2 values for 3 points"},
+        bad_job{R"({"curves": [{"type": "bspline", "points": [[0], [1], [2]], "x": [0, 1, 2]}]})",
+                "curve 0: \"x\" applies only to linear, cardinal, hermite, natural, monotone, pchip, akima and makima "
+                "curves"},
+        bad_job{R"({"curves": [{"type": "natural", "points": [[0], [1], [2]], "x": [0, 1, 2], "at_x": [0.5, 2.5]}]})",
+                "curve 0: \"at_x\"[1] = 2.5 is outside [0, 2]; give \"extrapolate\": \"clamp\", \"linear\", "
+                "\"cubic\" or \"periodic\" to evaluate there"},
+        bad_job{R"({"curves": [{"type": "akima", "points": [[0], [1], [2]], "at_x": [1], "extrapolate": "mirror"}]})",
+                "curve 0: unknown extrapolate \"mirror\" (expected error, clamp, linear, cubic or periodic)"},
+        bad_job{R"({"curves": [{"type": "akima", "points": [[0], [1], [2]], "extrapolate": "cubic"}]})",
+                "curve 0: \"extrapolate\" applies to \"at_x\" samples"},
+        bad_job{R"({"curves": [{"type": "natural", "closed": true, "points": [[0], [1], [2]], "x": [0, 1, 2]}]})",
+                "curve 0: closed curve with \"x\": \"period\" 0 must take x[0] = 0 past x[2] = 2 (or give 4 "
+                "abscissae, the last closing the loop)"},
+        bad_job{R"({"curves": [{"type": "natural", "points": [[0], [1], [2]], "x": [0, 1, 2], "period": 3}]})",
+                "curve 0: \"period\" applies to closed curves (\"closed\": true)"},
+        bad_job{R"({"curves": [{"points": [[0], [1], [2]], "x": [0, 1, 2], "exponent": 0.5}]})",
+                "curve 0: \"x\" gives a cardinal curve its knots; drop \"exponent\" (or \"parameterization\")"},
+        bad_job{R"({"curves": [{"type": "pchip", "points": [[0], [1]], "x": [0, 1], "at_x": [0.5], "at": [0.5]}]})",
+                "curve 0: give one of \"samples_per_segment\", \"at\" (or \"at_npy\"), \"at_x\" (or \"at_x_npy\") and "
+                "\"arc_length_samples\""},
+        bad_job{R"({"curves": [{"type": "natural", "closed": true, "points": [[0], [1], [2]], "end": "not-a-knot"}]})",
+                "curve 0: a closed curve has no ends for \"not-a-knot\""},
         bad_job{R"({"curves": [{"points": [[0], [1]], "arc_length_samples": 1}]})",
                 "curve 0: \"arc_length_samples\" 1 is outside 2..1073741824"},
         bad_job{R"({"curves": [{"points": [[0], [1]], "end": "natural"}]})",

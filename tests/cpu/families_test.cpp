@@ -76,7 +76,7 @@ jumps joint_jumps(const curve& c) {
 }
 
 curve unit_curve(curve_type type, std::uint32_t seed, bool closed = false) {
-  batch_shape s = every_family(1);
+  batch_shape s = every_family(1, false);
   s.types = {type};
   s.min_points = 8;
   s.max_points = 12;
@@ -177,6 +177,7 @@ TEST(BSpline, ApproximatesButReflectedEndsMeetTheEndPoints) {
 
 TEST(Natural, HasZeroCurvatureAtNaturalEndsAndTheGivenTangentsWhenClamped) {
   curve c = unit_curve(curve_type::natural, 5);
+  c.end = end_condition::natural;
   c.samples_per_segment = 3;
   const samples s = evaluate(*make_cpu_evaluator(), batch{{c}}, 2);
   for (std::uint32_t k = 0; k < c.components; ++k) {
@@ -230,6 +231,7 @@ TEST(Monotone, NeverLeavesTheRangeOfTheNeighbouringPoints) {
     shape.types = {curve_type::monotone};
     shape.end_tangent_fraction = 0;
     shape.at_fraction = 0.3;
+    shape.at_x_fraction = 0;  // extrapolated rows leave the range
     const batch b = random_batch(seed, shape);
     expect_within_segment_ranges(b, evaluate(*make_cpu_evaluator(), b, 0), "seed " + std::to_string(seed));
   }

@@ -85,8 +85,14 @@ TEST(Sampling, ExplicitParametersComeOutInTheirOrderAndMatchRegularSamples) {
 
 // Arc length from `from` to (j, u) of the reference curve by adaptive Simpson in double.
 double reference_length(const curve& c, std::uint64_t j_end, double u_end) {
-  const std::vector<dvec4> natural = c.type == curve_type::natural ? natural_tangents(c) : std::vector<dvec4>{};
+  const bool x_curve = c.uses_abscissae();
+  const std::vector<dvec4> natural =
+      c.type == curve_type::natural && !x_curve ? natural_tangents(c) : std::vector<dvec4>{};
+  const std::vector<double> x = x_curve ? reference_abscissae(c) : std::vector<double>{};
+  const std::vector<dvec4> slopes = x_curve ? reference_slope_vectors(c, x) : std::vector<dvec4>{};
+  // |dF/du|: a curve with abscissae gives d/dx, over a segment of width x[j+1] - x[j].
   auto speed = [&](std::uint64_t j, double u) {
+    if (x_curve) return norm(abscissa_segment(c, x, slopes, j, u).derivative) * (x[j + 1] - x[j]);
     return norm(evaluate_segment(c, natural, static_cast<std::int64_t>(j), u).derivative);
   };
   std::function<double(std::uint64_t, double, double, double, double, double, double, int)> simpson =

@@ -30,7 +30,7 @@ TEST_P(FamilyGpu, AgreesWithTheCpuReferenceAndTheDoubleReference) {
   ASSERT_EQ(e->output(), std::get<1>(GetParam()));
   auto cpu = make_cpu_evaluator();
   for (std::uint32_t seed : {1u, 2u}) {
-    batch_shape shape = every_family(40);
+    batch_shape shape = every_family(40, true);
     shape.types = {type};
     const batch b = random_batch(500 + seed * 10 + static_cast<std::uint32_t>(type), shape);
     for (std::uint64_t chunk : {0ull, 3ull}) {
@@ -65,7 +65,7 @@ class MixedGpu : public gpu_test {};
 
 TEST_F(MixedGpu, EveryFamilyInOneBatchThroughTinyChunksAndBudgets) {
   auto e = gpu();
-  batch b = random_batch(600, every_family(120));
+  batch b = random_batch(600, every_family(120, true));
   eval_options o;
   o.derivatives = 2;
   const samples c = make_cpu_evaluator()->evaluate(b, o);

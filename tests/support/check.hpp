@@ -38,6 +38,28 @@ inline double input_scale(const curve& c) {
   return std::max(s, t);
 }
 
+// For curves with abscissae, how much d/dx and d2/dx2 magnify the errors of d/du: 1 / h and
+// 1 / h^2 for the narrowest interval h (below 1).
+inline double abscissa_magnification(const curve& c) {
+  if (c.x.empty()) return 1;
+  double h = 1;
+  for (std::size_t i = 1; i < c.x.size(); ++i) h = std::min(h, c.x[i] - c.x[i - 1]);
+  return 1 / h;
+}
+
+// For a query at q beyond the ends of a curve that continues its end cubic, how much the cubic
+// in u = (q - x[j]) / h magnifies the rounding of its coefficients: (1 + t)^3 for t intervals
+// beyond the end.
+inline double extrapolation_magnification(const curve& c, double q) {
+  if (c.at_x.empty() || c.extrapolate != extrapolation::cubic) return 1;
+  const std::vector<double> x = reference_abscissae(c);
+  const std::size_t n = x.size();
+  double t = 0;
+  if (q < x.front()) t = (x.front() - q) / (x[1] - x[0]);
+  if (q > x.back()) t = (q - x.back()) / (x[n - 1] - x[n - 2]);
+  return (1 + t) * (1 + t) * (1 + t);
+}
+
 // Spacing of float32 just above |x|.
 inline double spacing(double x) {
   const float f = static_cast<float>(std::fabs(x));
@@ -47,6 +69,7 @@ inline double spacing(double x) {
 
 struct deviation {
   double position_ulps = 0, derivative_ulps = 0, second_ulps = 0;
+  std::size_t worst_row = 0;  // of the largest position deviation
   bool within_budget() const {
     return position_ulps <= position_budget && derivative_ulps <= derivative_budget && second_ulps <= second_budget;
   }
@@ -65,7 +88,10 @@ inline deviation deviation_from_reference(const batch& b, const samples& s, bool
   const bool second = !s.second.empty();
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const curve& c = b.curves[rows[r].curve];
-    const double ulp = spacing(input_scale(c));
+    // A query extrapolated beyond the ends has values of its own size.
+    double scale = input_scale(c);
+    for (std::uint32_t k = 0; k < c.components; ++k) scale = std::max(scale, std::fabs(rows[r].position[k]));
+    const double ulp = spacing(scale) * extrapolation_magnification(c, rows[r].u), g = abscissa_magnification(c);
     for (std::uint32_t k = 0; k < 4; ++k) {
       if (k >= c.components) {
         EXPECT_EQ(s.position[r][k], 0.0f) << "row " << r << ": unused component " << k;
@@ -74,11 +100,14 @@ inline deviation deviation_from_reference(const batch& b, const samples& s, bool
         }
         continue;
       }
-      d.position_ulps = std::max(d.position_ulps, std::fabs(s.position[r][k] - rows[r].position[k]) / ulp);
+      const double p = std::fabs(s.position[r][k] - rows[r].position[k]) / ulp;
+      if (p > d.position_ulps) d.position_ulps = p, d.worst_row = r;
       if (derivatives) {
-        d.derivative_ulps = std::max(d.derivative_ulps, std::fabs(s.derivative[r][k] - rows[r].derivative[k]) / ulp);
+        d.derivative_ulps =
+            std::max(d.derivative_ulps, std::fabs(s.derivative[r][k] - rows[r].derivative[k]) / (ulp * g));
       }
-      if (second) d.second_ulps = std::max(d.second_ulps, std::fabs(s.second[r][k] - rows[r].second[k]) / ulp);
+      if (second)
+        d.second_ulps = std::max(d.second_ulps, std::fabs(s.second[r][k] - rows[r].second[k]) / (ulp * g * g));
     }
   }
   return d;

@@ -23,14 +23,28 @@ inline samples evaluate(evaluator& e, const batch& b, int derivatives) {
   return e.evaluate(b, o);
 }
 
+// What a curve is, for a failure message.
+inline std::string describe(const curve& c) {
+  std::string out = std::string(to_string(c.type)) + (c.closed ? " closed" : " open") + ", end " +
+                    std::string(to_string(c.end)) + ", " + std::to_string(c.point_count()) + " points, " +
+                    std::to_string(c.components) + " components";
+  if (!c.x.empty()) out += ", x from " + std::to_string(c.x.front()) + " period " + std::to_string(c.period);
+  if (!c.at_x.empty())
+    out += ", " + std::to_string(c.at_x.size()) + " at_x, extrapolate " + std::string(to_string(c.extrapolate));
+  if (!c.at.empty()) out += ", " + std::to_string(c.at.size()) + " at";
+  return out;
+}
+
 // Every family evaluated on `e` stays within the budgets of the double reference.
 inline void expect_matches_reference(evaluator& e, curve_type type, std::uint32_t seed, std::size_t curves = 30) {
-  batch_shape shape = every_family(curves);
+  batch_shape shape = every_family(curves, true);
   shape.types = {type};
   const batch b = random_batch(seed, shape);
   const samples s = evaluate(e, b, 2);
   const deviation d = deviation_from_reference(b, s, true);
-  EXPECT_LE(d.position_ulps, position_budget) << to_string(type) << " seed " << seed;
+  EXPECT_LE(d.position_ulps, position_budget) << to_string(type) << " seed " << seed << ": row " << d.worst_row
+                                              << " of curve " << batch_layout(b).curve_of_sample(d.worst_row) << ": "
+                                              << describe(b.curves[batch_layout(b).curve_of_sample(d.worst_row)]);
   EXPECT_LE(d.derivative_ulps, derivative_budget) << to_string(type) << " seed " << seed;
   EXPECT_LE(d.second_ulps, second_budget) << to_string(type) << " seed " << seed;
 }

@@ -2,6 +2,8 @@
 // Random batches with fixed seeds: ragged lengths, 1 to 4 components, every family, closed and
 // open curves with their end conditions, knot exponents, end tangents and explicit parameters.
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "vkinterp/batch.hpp"
@@ -21,7 +23,23 @@ struct batch_shape {
   bool exponents = false;  // cardinal knot exponents other than 0
   double end_tangent_fraction = 0;
   float scale = 100.0f;
+  // Curves of the families that take abscissae given uneven x (multiples of 1/16, spacings 0.5
+  // to 2, so that float32 holds them and their differences exactly), and sampled at x
+  // (multiples of 1/1024, some beyond the ends, with every extrapolation).
+  double abscissa_fraction = 0;
+  double at_x_fraction = 0;
 };
+
+inline bool takes_abscissae(curve_type t) {
+  switch (t) {
+    case curve_type::bspline:
+    case curve_type::kochanek_bartels:
+    case curve_type::matrix:
+      return false;
+    default:
+      return true;
+  }
+}
 
 inline batch random_batch(std::uint32_t seed, const batch_shape& shape = {}) {
   std::mt19937 rng(seed);
@@ -65,7 +83,11 @@ inline batch random_batch(std::uint32_t seed, const batch_shape& shape = {}) {
       default:
         break;
     }
-    const auto ends = end_conditions_for(c.type);
+    auto ends = end_conditions_for(c.type);
+    // not-a-knot makes a natural curve one with abscissae (x[i] = i): only where asked for.
+    if (shape.abscissa_fraction == 0 && shape.at_x_fraction == 0) {
+      ends.erase(std::remove(ends.begin(), ends.end(), end_condition::not_a_knot), ends.end());
+    }
     if (!c.closed && !ends.empty()) {
       const bool wants_tangents = unit(rng) < shape.end_tangent_fraction;
       if (wants_tangents && std::find(ends.begin(), ends.end(), end_condition::tangents) != ends.end()) {
@@ -77,7 +99,32 @@ inline batch random_batch(std::uint32_t seed, const batch_shape& shape = {}) {
         if (c.end == end_condition::tangents) c.end = ends.front();
       }
     }
-    if (unit(rng) < shape.at_fraction) {
+    const bool abscissae_allowed = takes_abscissae(c.type) && !(c.type == curve_type::cardinal && c.exponent != 0.0f);
+    if (abscissae_allowed && unit(rng) < shape.abscissa_fraction) {
+      std::uniform_int_distribution<int> step(8, 32), start(-64, 64);
+      double x = start(rng) / 16.0;
+      for (std::size_t k = 0; k < n; ++k, x += step(rng) / 16.0) c.x.push_back(x);
+      if (c.closed) c.period = c.x.back() - c.x.front() + step(rng) / 16.0;
+    }
+    if (abscissae_allowed && unit(rng) < shape.at_x_fraction) {
+      const double lo = c.x.empty() ? 0.0 : c.x.front();
+      const double hi =
+          c.closed ? lo + (c.x.empty() ? double(n) : c.period) : (c.x.empty() ? double(n - 1) : c.x.back());
+      const extrapolation modes[] = {extrapolation::automatic, extrapolation::clamp, extrapolation::linear,
+                                     extrapolation::cubic, extrapolation::periodic};
+      c.extrapolate = modes[std::uniform_int_distribution<int>(0, 4)(rng)];
+      const bool outside = effective_extrapolation(c) != extrapolation::error;
+      const double margin = outside ? 0.25 * (hi - lo) : 0.0;
+      std::uniform_real_distribution<double> q(lo - margin, hi + margin);
+      const int count = std::uniform_int_distribution<int>(1, 40)(rng);
+      for (int k = 0; k < count; ++k) c.at_x.push_back(std::round(q(rng) * 1024.0) / 1024.0);
+      if (!outside) {
+        for (double& v : c.at_x) v = std::clamp(v, lo, hi);
+      }
+      c.at_x.push_back(lo);
+      c.at_x.push_back(hi);
+      if (!c.x.empty()) c.at_x.push_back(c.x[n / 2]);  // a knot
+    } else if (unit(rng) < shape.at_fraction) {
       std::uniform_real_distribution<double> s(0.0, static_cast<double>(c.segment_count()));
       const int count = std::uniform_int_distribution<int>(1, 40)(rng);
       for (int k = 0; k < count; ++k) c.at.push_back(s(rng));
@@ -101,9 +148,11 @@ inline std::vector<curve_type> all_families() {
   return families_where([](const family_traits&) { return true; });
 }
 
-// Every family, with closed curves, explicit parameters, knot exponents and end tangents.
-inline batch_shape every_family(std::size_t curves = 80) {
+// Every family, with closed curves, explicit parameters, knot exponents, end tangents, and
+// abscissae with samples at x where the family takes them (`abscissae`).
+inline batch_shape every_family(std::size_t curves = 80, bool abscissae = false) {
   batch_shape s;
+  if (abscissae) s.abscissa_fraction = 0.3, s.at_x_fraction = 0.25;
   s.curves = curves;
   s.types = all_families();
   s.closed_fraction = 0.25;

@@ -1,0 +1,25 @@
+#pragma once
+// Curves as functions of abscissae (docs/MATH.md section 14): the slopes dy/dx every family
+// takes at its points, computed once per curve in double precision on the host and rounded to
+// float32, which the hermite_x kernels (shaders/hermite_x.comp, src/cpu/hermite_x.cpp) then
+// evaluate on both back ends.
+
+#include <cstdint>
+#include <vector>
+
+#include "vkinterp/curve.hpp"
+
+namespace vkinterp::detail {
+
+// The abscissae of `c`: its x, or 0..n-1; a closed curve has one more, x[0] + period.
+std::vector<double> abscissae(const curve& c);
+
+// dy/dx at each point of `c` (point_count() * components floats, point after point). Throws
+// input_error naming curve `index` when a slope does not fit float32.
+std::vector<float> abscissa_slopes(const curve& c, std::uint64_t index);
+
+// The query of an at_x sample as the kernels take it: wrapped into [x[0], x[0] + period) where
+// the curve extrapolates periodically (in double, before the rounding to float32).
+double wrapped_query(const curve& c, const std::vector<double>& x, double q);
+
+}  // namespace vkinterp::detail
