@@ -15,7 +15,8 @@ packages="build-essential cmake ninja-build pkg-config git
   glslang-tools spirv-tools libglm-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libpng-dev libfreetype-dev fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev libboost-math-dev imagemagick
-  clang-format clang libclang-rt-14-dev llvm"
+  clang-format clang libclang-rt-14-dev llvm
+  python3-numpy python3-scipy"
 
 # The packages whose versions decide what the GPU tests see, printed under CI.
 vulkan_stack="mesa-vulkan-drivers libvulkan1 libvulkan-dev vulkan-validationlayers glslang-tools

@@ -88,7 +88,7 @@ void search_sample(segment_ref s) {
   vec4 m0 = LINEAR ? vec4(0.0) : texelFetch(point_data, p);
   vec4 m1 = LINEAR ? vec4(0.0) : texelFetch(point_data, p + 1);
   precise float h = x1 - x0;
-  bool below = q < x0, above = q > x1;
+  bool below = q<x0, above = q> x1;
   if (mode != VKI_EXTRAPOLATE_CUBIC && (below || above)) {
     precise vec4 chord = (p1 - p0) / h;
     vec4 end = above ? p1 : p0;

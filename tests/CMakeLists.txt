@@ -94,6 +94,12 @@ endif()
 # The shaders take every binding and constant id from shaders/common/wire.h.
 add_test(NAME wire COMMAND sh ${PROJECT_SOURCE_DIR}/cmake/check_wire.sh)
 
+# The families with abscissae against SciPy and numpy (Debian's, which cmake/setup.sh installs):
+# seeded batches on uneven x, on the CPU reference and on the device under the validation layer.
+add_test(NAME scipy.AbscissaFamiliesAgreeWithScipy
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scipy/scipy_agreement.py $<TARGET_FILE:vkinterp_cli> --gpu)
+set_tests_properties(scipy.AbscissaFamiliesAgreeWithScipy PROPERTIES TIMEOUT 900)
+
 # Formatting drift fails the suite.
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)

@@ -32,6 +32,15 @@ inline double input_scale(const curve& c) {
     for (float m : c.matrix) sum += std::fabs(double(m));
     t = sum * s;
   }
+  if (c.uses_abscissae() && c.type != curve_type::linear) {
+    // The Hermite tangents the kernels combine: slope times interval.
+    const std::vector<double> x = reference_abscissae(c);
+    const std::vector<dvec4> d = reference_slope_vectors(c, x);
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const double h = std::max(i > 0 ? x[i] - x[i - 1] : 0.0, i + 1 < x.size() ? x[i + 1] - x[i] : 0.0);
+      for (double v : d[i]) t = std::max(t, std::fabs(v) * h);
+    }
+  }
   for (std::size_t i = 0; i + 2 < c.tcb.size(); i += 3) {
     t = std::max(t, std::fabs(1.0 - c.tcb[i]) * (1.0 + std::fabs(c.tcb[i + 2])) * (1.0 + std::fabs(c.tcb[i + 1])) * s);
   }

@@ -100,13 +100,13 @@ inline batch random_batch(std::uint32_t seed, const batch_shape& shape = {}) {
       }
     }
     const bool abscissae_allowed = takes_abscissae(c.type) && !(c.type == curve_type::cardinal && c.exponent != 0.0f);
-    if (abscissae_allowed && unit(rng) < shape.abscissa_fraction) {
+    if (shape.abscissa_fraction > 0 && abscissae_allowed && unit(rng) < shape.abscissa_fraction) {
       std::uniform_int_distribution<int> step(8, 32), start(-64, 64);
       double x = start(rng) / 16.0;
       for (std::size_t k = 0; k < n; ++k, x += step(rng) / 16.0) c.x.push_back(x);
       if (c.closed) c.period = c.x.back() - c.x.front() + step(rng) / 16.0;
     }
-    if (abscissae_allowed && unit(rng) < shape.at_x_fraction) {
+    if (shape.at_x_fraction > 0 && abscissae_allowed && unit(rng) < shape.at_x_fraction) {
       const double lo = c.x.empty() ? 0.0 : c.x.front();
       const double hi =
           c.closed ? lo + (c.x.empty() ? double(n) : c.period) : (c.x.empty() ? double(n - 1) : c.x.back());
