@@ -418,6 +418,48 @@ TEST_F(JobFileWithFiles, OffsetsSplitARaggedBatch) {
   for (std::size_t p = 0; p < 4; ++p) EXPECT_EQ(b.curves[3].tcb[3 * p + 2], 0.25f) << p;
 }
 
+// A float64 .npy of any shape, as numpy writes it.
+std::string float64_npy(const std::vector<std::uint64_t>& shape, const std::vector<double>& v) {
+  std::string s = npy_header(shape, "<f8");
+  s.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+  return s;
+}
+
+// Abscissae and queries of a batch: shared (n,) and (m,), one row a curve, or for a ragged
+// batch one abscissa a point; float64 kept in double; n + 1 abscissae close a loop.
+TEST_F(JobFileWithFiles, AbscissaeAndQueriesComeInTheBatchShapes) {
+  write("p.npy", npy_of({2, 3, 1}, {0, 1, 2, 3, 4, 5}));
+  write("xs.npy", float64_npy({3}, {0.1, 0.25, 1.0}));
+  write("xc.npy", float64_npy({2, 3}, {0, 1, 2, 10, 11, 13}));
+  write("q.npy", float64_npy({2, 2}, {0.5, 0.125, 10.5, 12.0}));
+  write("r.npy", npy_of({7, 1}, {0, 1, 2, 3, 4, 5, 6}));
+  write("o.npy", int64_npy({0, 3, 7}));
+  write("xr.npy", float64_npy({7}, {0, 1, 2, 5, 6, 7, 9}));
+  write("job.json", R"({"curves": [
+      {"type": "pchip", "points_npy": "p.npy", "x_npy": "xs.npy", "at_x": [0.2]},
+      {"type": "natural", "points_npy": "p.npy", "x_npy": "xc.npy", "at_x_npy": "q.npy"},
+      {"type": "akima", "points_npy": "r.npy", "offsets_npy": "o.npy", "x_npy": "xr.npy"},
+      {"type": "natural", "closed": true, "points": [[0], [1], [2]], "x": [0, 1, 2, 3.5]}]})");
+  const batch b = load_job(dir_ / "job.json");
+  ASSERT_EQ(b.curves.size(), 7u);
+  EXPECT_EQ(b.curves[0].x, (std::vector<double>{0.1, 0.25, 1.0}));
+  EXPECT_EQ(b.curves[1].x, b.curves[0].x);
+  EXPECT_EQ(b.curves[1].at_x, (std::vector<double>{0.2}));
+  EXPECT_EQ(b.curves[3].x, (std::vector<double>{10, 11, 13}));
+  EXPECT_EQ(b.curves[3].at_x, (std::vector<double>{10.5, 12.0}));
+  EXPECT_EQ(b.curves[4].x, (std::vector<double>{0, 1, 2}));
+  EXPECT_EQ(b.curves[5].x, (std::vector<double>{5, 6, 7, 9}));
+  EXPECT_EQ(b.curves[6].x, (std::vector<double>{0, 1, 2}));
+  EXPECT_EQ(b.curves[6].period, 3.5);
+  write("bad.json", R"({"curves": [{"type": "natural", "points_npy": "p.npy", "x_npy": "xr.npy"}]})");
+  try {
+    load_job(dir_ / "bad.json");
+    FAIL() << "7 abscissae for curves of 3 points were accepted";
+  } catch (const input_error& e) {
+    EXPECT_NE(std::string(e.what()).find("curve 0: \"x\" has 7 values for 3 points"), std::string::npos) << e.what();
+  }
+}
+
 // What a batch cannot be, each named by its curve and field; nothing is read past the error.
 TEST_F(JobFileWithFiles, BadBatchesNameTheCurveAndTheField) {
   write("p.npy", npy_of({7, 2}, std::vector<float>(14, 1.0f)));
