@@ -131,15 +131,22 @@ def steffen_slopes(x, y):
     return t
 
 
-def makima_slopes(x, y):
-    """Modified Akima as SciPy 1.13 Akima1DInterpolator(method='makima'), on SciPy 1.10's array
-    layout: m holds the n-1 chord slopes and two linearly extrapolated ones on each side."""
+def extended_chords(x, y):
+    """SciPy 1.10 Akima1DInterpolator's layout: the n-1 chord slopes and two linearly
+    extrapolated ones on each side."""
     m = np.empty((x.size + 3,) + y.shape[1:])
     m[2:-2] = np.diff(y, axis=0) / np.diff(x)[:, None]
     m[1] = 2.0 * m[2] - m[3]
     m[0] = 2.0 * m[1] - m[2]
     m[-2] = 2.0 * m[-3] - m[-4]
     m[-1] = 2.0 * m[-2] - m[-3]
+    return m
+
+
+def makima_slopes(x, y):
+    """Modified Akima as SciPy 1.13 Akima1DInterpolator(method='makima'), on SciPy 1.10's array
+    layout: m holds the n-1 chord slopes and two linearly extrapolated ones on each side."""
+    m = extended_chords(x, y)
     t = 0.5 * (m[3:] + m[:-3])
     dm = np.abs(np.diff(m, axis=0))
     pm = np.abs(m[1:] + m[:-1])
@@ -155,12 +162,7 @@ def makima_slopes(x, y):
 
 def akima_fill_left_slopes(x, y, t):
     """Mutation only: SciPy's Akima slopes t, but the left chord where they are undefined."""
-    m = np.empty((x.size + 3,) + y.shape[1:])
-    m[2:-2] = np.diff(y, axis=0) / np.diff(x)[:, None]
-    m[1] = 2.0 * m[2] - m[3]
-    m[0] = 2.0 * m[1] - m[2]
-    m[-2] = 2.0 * m[-3] - m[-4]
-    m[-1] = 2.0 * m[-2] - m[-3]
+    m = extended_chords(x, y)
     dm = np.abs(np.diff(m, axis=0))
     f12 = dm[2:] + dm[:-2]
     fill = ~(f12 > 1e-9 * np.max(f12))
