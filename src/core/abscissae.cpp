@@ -269,12 +269,14 @@ double wrapped_query(const curve& c, const std::vector<double>& x, double q) {
   return lo + r;
 }
 
+bool computes_slopes(const curve& c) noexcept {
+  return c.uses_abscissae() && c.type != curve_type::linear && c.type != curve_type::hermite;
+}
+
 std::vector<float> abscissa_slopes(const curve& c, std::uint64_t index) {
   const std::uint32_t k_count = c.components;
   const std::size_t n = c.point_count();
   std::vector<float> out(n * k_count, 0.0f);
-  if (c.type == curve_type::linear) return out;  // the linear kernels read no slopes
-  if (c.type == curve_type::hermite) return c.tangents;
   const end_condition end = effective_end(c.type, c.end);
 
   series v;
@@ -320,7 +322,7 @@ std::vector<float> abscissa_slopes(const curve& c, std::uint64_t index) {
         d = cardinal_slopes(v, c.tension, end, e0, e1);
         break;
       default:
-        throw error(fmt::format("internal error: curve {}: {} curves take no abscissae", index, to_string(c.type)));
+        throw error(fmt::format("internal error: curve {}: {} curves compute no slopes", index, to_string(c.type)));
     }
     for (std::size_t i = 0; i < n; ++i) out[i * k_count + k] = static_cast<float>(d[i]);
   }

@@ -14,8 +14,12 @@ namespace vkinterp::detail {
 // The abscissae of `c`: its x, or 0..n-1; a closed curve has one more, x[0] + period.
 std::vector<double> abscissae(const curve& c);
 
-// dy/dx at each point of `c` (point_count() * components floats, point after point). Throws
-// input_error naming curve `index` when a slope does not fit float32.
+// Whether `c` uses abscissae with slopes of its family's computing: every family but linear
+// (straight segments, no slopes) and hermite (its tangents are the slopes, read from the curve).
+bool computes_slopes(const curve& c) noexcept;
+
+// dy/dx at each point of `c`, where computes_slopes(c) (point_count() * components floats,
+// point after point). Throws input_error naming curve `index` when a slope does not fit float32.
 std::vector<float> abscissa_slopes(const curve& c, std::uint64_t index);
 
 // The query of an at_x sample as the kernels take it: wrapped into [x[0], x[0] + period) where

@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "core/abscissae.hpp"
 #include "core/evaluator_support.hpp"
 #include "vkinterp/error.hpp"
 
@@ -253,7 +254,7 @@ std::uint32_t exponent_word(const curve& c) {
 glm::vec4 extended_data(const curve& c, const prepared_inputs& prepared, std::size_t ci, std::int64_t i) {
   const auto n = static_cast<std::int64_t>(c.point_count());
   const auto j = static_cast<std::uint64_t>(c.closed ? (i % n + n) % n : std::clamp<std::int64_t>(i, 0, n - 1));
-  if (c.uses_abscissae()) return load(prepared.slopes[ci], c.components, j);
+  if (computes_slopes(c)) return load(prepared.slopes[ci], c.components, j);
   switch (c.type) {
     case curve_type::hermite:
       return load(c.tangents, c.components, j);
@@ -269,7 +270,7 @@ glm::vec4 extended_data(const curve& c, const prepared_inputs& prepared, std::si
 // The per-point data array of a curve that has one, and its floats per point.
 std::pair<const float*, std::uint32_t> point_data_source(const curve& c, const prepared_inputs& prepared,
                                                          std::size_t ci) {
-  if (c.uses_abscissae()) return {prepared.slopes[ci].data(), c.components};
+  if (computes_slopes(c)) return {prepared.slopes[ci].data(), c.components};
   switch (c.type) {
     case curve_type::hermite:
       return {c.tangents.data(), c.components};

@@ -156,7 +156,8 @@ class chunk_planner {
 // at once: a curve may ask for a billion). A curve with no table takes its rows from `at`.
 struct prepared_inputs {
   std::vector<std::vector<float>> natural_tangents;
-  // Curves that use abscissae: their x (closed curves one more) and slopes dy/dx.
+  // Curves that use abscissae: their x (closed curves one more) and, where the family computes
+  // them (detail::computes_slopes), their slopes dy/dx.
   std::vector<std::vector<double>> x;
   std::vector<std::vector<float>> slopes;
   std::vector<std::vector<sample_parameter>> at;

@@ -134,7 +134,7 @@ std::vector<detail::arc_table> evaluator::arc_tables_unchecked(const batch& b, c
     inputs.natural_tangents.push_back(c.type == curve_type::natural && !x_curve ? natural_tangents[i]
                                                                                 : std::vector<float>{});
     inputs.x.push_back(x_curve ? detail::abscissae(c) : std::vector<double>{});
-    inputs.slopes.push_back(x_curve ? detail::abscissa_slopes(c, i) : std::vector<float>{});
+    inputs.slopes.push_back(detail::computes_slopes(c) ? detail::abscissa_slopes(c, i) : std::vector<float>{});
     nodes.curves.push_back(std::move(c));
   }
   derivative_sink speeds(batch_layout(nodes).total_samples());
@@ -187,7 +187,7 @@ detail::prepared_inputs evaluator::prepare(const batch& b, const eval_options& o
     if (!c.uses_abscissae()) continue;
     detail::throw_if_cancelled(options);
     p.x[i] = detail::abscissae(c);
-    p.slopes[i] = detail::abscissa_slopes(c, i);
+    if (detail::computes_slopes(c)) p.slopes[i] = detail::abscissa_slopes(c, i);
     p.at[i].reserve(c.at_x.size());
     for (double q : c.at_x) p.at[i].push_back({0, static_cast<float>(detail::wrapped_query(c, p.x[i], q))});
   }
