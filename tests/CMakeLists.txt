@@ -96,8 +96,16 @@ add_test(NAME wire COMMAND sh ${PROJECT_SOURCE_DIR}/cmake/check_wire.sh)
 
 # The families with abscissae against SciPy and numpy (Debian's, which cmake/setup.sh installs):
 # seeded batches on uneven x, on the CPU reference and on the device under the validation layer.
+# Under the sanitizers on the CPU reference only: the device's paths are the conformance
+# suites' there, and lavapipe under ASan would add a minute and a half to CI.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  set(scipy_devices "")
+else()
+  set(scipy_devices --gpu)
+endif()
 add_test(NAME scipy.AbscissaFamiliesAgreeWithScipy
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scipy/scipy_agreement.py $<TARGET_FILE:vkinterp_cli> --gpu)
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scipy/scipy_agreement.py $<TARGET_FILE:vkinterp_cli>
+                 ${scipy_devices})
 set_tests_properties(scipy.AbscissaFamiliesAgreeWithScipy PROPERTIES TIMEOUT 900)
 
 # Formatting drift fails the suite.
