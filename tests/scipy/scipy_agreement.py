@@ -12,7 +12,8 @@ a job file into a temporary folder, runs
 
     vkinterp --device cpu eval --job JOB --out OUT.npy --dense --derivatives 2
 
-(and the same with --device auto when --gpu is given), loads OUT.npy, OUT.d1.npy, OUT.d2.npy
+(and with --gpu the same with --device auto, under the validation layer, for the first two
+cases of each family and every closed one; --gpu-all for all of them), loads OUT.npy, OUT.d1.npy, OUT.d2.npy
 and compares value, d/dx and d2/dx2 at every query against the expectation computed in
 float64 by SciPy (CubicSpline, CubicHermiteSpline, PchipInterpolator, Akima1DInterpolator,
 PPoly) and numpy (numpy.interp; the slopes of cardinal, monotone and makima, which SciPy 1.10
@@ -622,7 +623,11 @@ def fmt3(w):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
     ap.add_argument("tool", help="path of the vkinterp binary")
-    ap.add_argument("--gpu", action="store_true", help="also run every case with --device auto")
+    ap.add_argument("--gpu", action="store_true",
+                    help="also run with --device auto: the first two cases of each family and every closed one "
+                         "(the device agrees with the CPU reference bit for bit in the conformance suites; this "
+                         "checks the command line's path there)")
+    ap.add_argument("--gpu-all", action="store_true", help="with --gpu, run every case on the device")
     ap.add_argument("--seed", type=int, default=20240611)
     ap.add_argument("--only", default="", help="run only the cases whose name holds this")
     ap.add_argument("--keep", default="", help="write the case folders here and keep them")
@@ -650,16 +655,22 @@ def main():
     try:
         for dev in devices:
             failures += refusal_check(tool, dev, base)
+        seen = {}
         for i, c in enumerate(build_cases()):
             name = case_name(c)
             if args.only and args.only not in name:
                 continue
+            fam = c["family"] + ("-" + c["opts"]["end"] if "end" in c["opts"] else "") + \
+                ("-closed" if c["opts"].get("closed") else "")
+            seen[fam] = seen.get(fam, 0) + 1
+            on_device = args.gpu_all or seen[fam] <= 2 or c["opts"].get("closed")
+            case_devices = [dev for dev in devices if dev == "cpu" or on_device]
             folder = os.path.join(base, f"case{i:03d}")
             os.makedirs(folder, exist_ok=True)
             d = make_data(c, args.seed)
             job, entry = write_job(c, d, folder)
             expect = expectations(c, d)
-            for dev in devices:
+            for dev in case_devices:
                 out = os.path.join(folder, f"out-{dev}.npy")
                 r, cmd = run_tool(tool, dev, job, out)
                 label = f"{name} [{dev}]"
@@ -678,8 +689,6 @@ def main():
                     continue
                 worst, fl = compare_case(d, expect, np.stack(arrs), label)
                 failures += fl
-                fam = c["family"] + ("-" + c["opts"]["end"] if "end" in c["opts"] else "") + \
-                    ("-closed" if c["opts"].get("closed") else "")
                 fw = family_worst.setdefault((fam, dev), np.zeros((2, 3)))
                 family_worst[(fam, dev)] = np.maximum(fw, worst)
                 status = "ok" if not fl else "FAIL"
