@@ -55,7 +55,7 @@ batch catmull_rom_3d(std::uint64_t segments, std::uint32_t S, curve_type type = 
     c.components = 3;
     c.samples_per_segment = S;
     c.points.resize(n * 3);
-    for (float& v : c.points) v = coord(rng);
+    for (float& v : c.points.own()) v = coord(rng);
     segments -= n - 1;
     b.curves.push_back(std::move(c));
   }
@@ -360,6 +360,83 @@ void run(benchmark::State& state, evaluator& e, std::uint32_t S, int derivatives
     state.counters["kernel_items_per_second"] =
         benchmark::Counter(static_cast<double>(state.iterations() * rows) / device_seconds);
   }
+}
+
+// --- Series at abscissae: SciPy's use (natural_x_1d, pchip_x_1d) ---
+
+// `curves` series of 1,000 values at one array of uneven abscissae (steps drawn in [0.5, 1.5)),
+// each evaluated at the same 1,000 uneven query points inside the range (sorted, as a user's
+// times are): CubicSpline(x, y, axis=1)(xq) in SciPy's terms, a 1-D y of shape (curves, 1000).
+// The curves borrow the shared x and queries (vkinterp::values), as a numpy caller's would; the
+// values are each curve's own. Each pass is construction (the slopes) and evaluation.
+struct abscissa_series {
+  std::shared_ptr<const std::vector<double>> x, queries;
+  std::vector<float> y;
+};
+
+abscissa_series abscissa_data(std::uint64_t curves, std::uint32_t n, std::uint32_t queries) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> step(0.5, 1.5), unit(0.0, 1.0);
+  std::uniform_real_distribution<float> value(-10.0f, 10.0f);
+  std::vector<double> x(n), q(queries);
+  for (std::uint32_t i = 1; i < n; ++i) x[i] = x[i - 1] + step(rng);
+  for (double& v : q) v = x.back() * unit(rng);
+  std::sort(q.begin(), q.end());
+  abscissa_series d;
+  d.x = std::make_shared<const std::vector<double>>(std::move(x));
+  d.queries = std::make_shared<const std::vector<double>>(std::move(q));
+  d.y.resize(curves * n);
+  for (float& v : d.y) v = value(rng);
+  return d;
+}
+
+batch abscissa_batch(const abscissa_series& d, curve_type type) {
+  const std::size_t n = d.x->size();
+  batch b;
+  for (std::size_t k = 0; k < d.y.size() / n; ++k) {
+    curve c;
+    c.type = type;
+    c.components = 1;
+    c.points = values<float>::borrow(d.y.data() + k * n, n);
+    c.x = values<double>::borrow(d.x->data(), n, d.x);
+    c.at_x = values<double>::borrow(d.queries->data(), d.queries->size(), d.queries);
+    b.curves.push_back(std::move(c));
+  }
+  return b;
+}
+
+void run_abscissae(benchmark::State& state, evaluator& e, curve_type type) {
+  const abscissa_series d = abscissa_data(static_cast<std::uint64_t>(state.range(0)), 1000, 1000);
+  const validated_batch b(abscissa_batch(d, type));
+  const std::uint64_t rows = batch_layout(b).total_samples();
+  buffer_sink sink(rows, false);
+  e.evaluate(b, {}, sink);  // warm
+  double device_seconds = 0;
+  for (auto _ : state) {
+    e.evaluate(b, {}, sink);
+    device_seconds += e.last_stats().device_seconds;
+    benchmark::DoNotOptimize(sink.position_.data());
+  }
+  set_rates(state, rows, 0);
+  if (device_seconds > 0) {
+    state.counters["kernel_items_per_second"] =
+        benchmark::Counter(static_cast<double>(state.iterations() * rows) / device_seconds);
+  }
+}
+
+void run_abscissae_parallel(benchmark::State& state, cpu_parallel& e, curve_type type) {
+  const abscissa_series d = abscissa_data(static_cast<std::uint64_t>(state.range(0)), 1000, 1000);
+  const validated_batch b(abscissa_batch(d, type));
+  const std::uint64_t rows = batch_layout(b).total_samples();
+  std::vector<glm::vec4> position(rows);
+  const cpu_parallel::plan plan = e.split(b);
+  e.evaluate(plan, {}, position.data(), nullptr);  // warm
+  for (auto _ : state) {
+    e.evaluate(plan, {}, position.data(), nullptr);
+    benchmark::DoNotOptimize(position.data());
+  }
+  set_rates(state, rows, 0);
+  state.counters["threads"] = e.threads();
 }
 
 // --- Record mode: the kernels on buffers an application keeps in device memory ---
@@ -849,6 +926,21 @@ void register_all() {
             n + "/" + other_name, [other = other, w = w](benchmark::State& s) { run(s, *other, 8, 0, w); }, million_x8);
       }
     }
+  }
+  // 10,000 series of 1,000 values at uneven x, each at 1,000 uneven queries (bench/scipy_peer.py
+  // runs SciPy on the same shapes and these two workloads, and prints the ratios).
+  for (const auto& [name, type] :
+       {std::pair{"natural_x_1d", curve_type::natural}, std::pair{"pchip_x_1d", curve_type::pchip}}) {
+    const std::string n = name;
+    constexpr std::int64_t series = 10'000;
+    reg(
+        n + "/cpu_reference", [cpu, type = type](benchmark::State& s) { run_abscissae(s, *cpu, type); }, series);
+    reg(
+        n + "/cpu_parallel",
+        [parallel, type = type](benchmark::State& s) { run_abscissae_parallel(s, *parallel, type); }, series);
+    if (gpu)
+      reg(
+          n + "/gpu", [gpu, type = type](benchmark::State& s) { run_abscissae(s, *gpu, type); }, series);
   }
   // Record mode into device-local buffers, timed by the device, against its own copy bandwidth.
   if (gpu) {

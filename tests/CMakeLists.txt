@@ -6,6 +6,12 @@ target_include_directories(vkinterp_test_support INTERFACE ${CMAKE_CURRENT_SOURC
 target_link_libraries(vkinterp_test_support INTERFACE vkinterp::vkinterp vkinterp::jobs vkinterp_internal GTest::gtest
                                                      GTest::gtest_main vkinterp_executable)
 
+# The tests' own code is compiled for build time, the library for speed: under RelWithDebInfo
+# the test sources take -O1 and line tables (-g1), which halves their compile time; the library
+# and the tool they test keep the configuration's -O2 -g.
+add_library(vkinterp_test_flags INTERFACE)
+target_compile_options(vkinterp_test_flags INTERFACE "$<$<CONFIG:RelWithDebInfo>:-O1;-g1>")
+
 # CPU reference, job file, .npy and chunking: no Vulkan device needed.
 add_executable(vkinterp_cpu_tests
   cpu/cardinal_test.cpp
@@ -17,8 +23,9 @@ add_executable(vkinterp_cpu_tests
   core/chunking_test.cpp
   core/job_file_test.cpp
   core/npy_test.cpp
-  core/replan_test.cpp)
-target_link_libraries(vkinterp_cpu_tests PRIVATE vkinterp_test_support vkinterp_warnings)
+  core/replan_test.cpp
+  core/values_test.cpp)
+target_link_libraries(vkinterp_cpu_tests PRIVATE vkinterp_test_support vkinterp_test_flags vkinterp_warnings)
 gtest_discover_tests(vkinterp_cpu_tests TEST_PREFIX "cpu." DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # The Vulkan engine on the default device (lavapipe here), validation layer on.
@@ -34,7 +41,7 @@ add_executable(vkinterp_gpu_tests
   gpu/embedding_test.cpp
   gpu/pipeline_cache_test.cpp)
 target_link_libraries(vkinterp_gpu_tests PRIVATE vkinterp::vkinterp vkinterp_internal GTest::gtest GTest::gtest_main
-                                                 vkinterp_warnings vkinterp_executable)
+                                                 vkinterp_test_flags vkinterp_warnings vkinterp_executable)
 # The engine tests reach into the context's internals.
 target_include_directories(vkinterp_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(vkinterp_gpu_tests TEST_PREFIX "gpu." DISCOVERY_TIMEOUT 60)
@@ -43,7 +50,7 @@ gtest_discover_tests(vkinterp_gpu_tests TEST_PREFIX "gpu." DISCOVERY_TIMEOUT 60)
 if(TARGET vkinterp_cli)
   add_executable(vkinterp_cli_tests cli/cli_test.cpp cli/colour_cli_test.cpp cli/option_errors_test.cpp)
   target_link_libraries(vkinterp_cli_tests PRIVATE vkinterp_test_support vkinterp_raster nlohmann_json::nlohmann_json
-                                                   vkinterp_warnings)
+                                                   vkinterp_test_flags vkinterp_warnings)
   target_compile_definitions(vkinterp_cli_tests PRIVATE VKINTERP_CLI="$<TARGET_FILE:vkinterp_cli>"
                                                      VKINTERP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(vkinterp_cli_tests vkinterp_cli)
@@ -51,7 +58,8 @@ if(TARGET vkinterp_cli)
 
   # PNG reading and writing, text drawing and the progress line, without running the tool.
   add_executable(vkinterp_raster_tests cli/raster_test.cpp cli/progress_test.cpp)
-  target_link_libraries(vkinterp_raster_tests PRIVATE vkinterp_raster vkinterp_test_support vkinterp_warnings)
+  target_link_libraries(vkinterp_raster_tests PRIVATE vkinterp_raster vkinterp_test_support vkinterp_test_flags
+                                                    vkinterp_warnings)
   gtest_discover_tests(vkinterp_raster_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "vkinterp/values.hpp"
+
 namespace vkinterp {
 
 // The spline family of a curve, one per row of vkinterp/families.def (docs/FAMILIES.md; the
@@ -62,8 +64,8 @@ struct curve {
   curve_type type = curve_type::cardinal;
   // Floats per point, 1 to 4; points and tangents hold point_count() * components values.
   std::uint32_t components = 3;
-  std::vector<float> points;
-  std::vector<float> tangents;  // hermite only: one tangent (dP/du) per point
+  values<float> points;
+  values<float> tangents;  // hermite only: one tangent (dP/du) per point
   // A closed curve has a segment from the last point back to the first; neighbours wrap around.
   bool closed = false;
   // cardinal: the lecture's tension a; tangents are scaled by 2a, so 0.5 is Catmull-Rom. The
@@ -82,7 +84,7 @@ struct curve {
   // Sampling, one of: S samples per segment (the default), explicit global parameters
   // s = segment + u in [0, segments], or N samples equally spaced along the curve.
   std::uint32_t samples_per_segment = 16;
-  std::vector<double> at;
+  values<double> at;
   std::uint32_t arc_length_samples = 0;
 
   // Abscissae: strictly increasing, one per point. With them the curve is a function of x:
@@ -91,10 +93,10 @@ struct curve {
   // the first, ends at x[0] + period (above x[n-1]; the job file also takes n + 1 abscissae).
   // Curves that use abscissae without giving them (pchip, akima, makima, a not-a-knot natural
   // spline, at_x alone) take x[i] = i, and period n.
-  std::vector<double> x;
+  values<double> x;
   double period = 0;
   // Samples at abscissae, in any order: one row each, the interval found by a search.
-  std::vector<double> at_x;
+  values<double> at_x;
   extrapolation extrapolate = extrapolation::automatic;
 
   std::uint64_t point_count() const noexcept { return components ? points.size() / components : 0; }

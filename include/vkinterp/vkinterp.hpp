@@ -20,4 +20,5 @@
 #include "vkinterp/image.hpp"
 #include "vkinterp/replan.hpp"
 #include "vkinterp/samples.hpp"
+#include "vkinterp/values.hpp"
 #include "vkinterp/version.hpp"

@@ -52,7 +52,7 @@ batch random_batch(std::uint64_t segments, std::uint32_t S, std::uint64_t seed) 
         for (std::uint64_t i = 0; i < n; ++i) {
           const std::uint64_t lo = i == 0 ? 0 : i - 1, hi = i + 1 == n ? n - 1 : i + 1;
           const float f = jitter(rng) * 0.5f;
-          for (int k = 0; k < 3; ++k) c.tangents[i * 3 + k] = f * (c.points[hi * 3 + k] - c.points[lo * 3 + k]);
+          for (int k = 0; k < 3; ++k) c.tangents.own()[i * 3 + k] = f * (c.points[hi * 3 + k] - c.points[lo * 3 + k]);
         }
         break;
       case curve_type::cardinal:

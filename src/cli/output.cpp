@@ -94,7 +94,7 @@ class row_cursor {
       row_ = 0;
       c = &batch_.curves[curve_];
     }
-    if (row_ == 0) x_ = c->uses_abscissae() ? detail::abscissae(*c) : std::vector<double>{};
+    if (row_ == 0) x_ = c->uses_abscissae() ? detail::abscissae(*c) : values<double>{};
     ++row_;
     if (!c->at_x.empty()) return {curve_, 0, 0.0f, c->components, c->at_x[row_ - 1]};
     row r{curve_, 0, 0.0f, c->components, 0.0};
@@ -114,7 +114,7 @@ class row_cursor {
   const batch& batch_;
   std::size_t curve_ = 0;
   std::uint64_t row_ = 0;
-  std::vector<double> x_;  // the current curve's abscissae, where it has them
+  values<double> x_;  // the current curve's abscissae, where it has them
 };
 
 class csv_writer final : public sample_sink {

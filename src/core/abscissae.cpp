@@ -19,7 +19,8 @@ double sign(double v) {
 // One component of a curve: values y[0..n-1] at x[0..n-1] (closed: y[n] = y[0] at x[n]), the
 // chords' slopes s[j] over h[j] = x[j+1] - x[j], j over the segments.
 struct series {
-  std::vector<double> x, y, h, s;
+  values<double> x;
+  std::vector<double> y, h, s;
   bool closed = false;
   std::size_t n = 0;  // points
   std::size_t segments() const { return h.size(); }
@@ -31,94 +32,6 @@ struct series {
     return static_cast<std::size_t>((j % m + m) % m);
   }
 };
-
-// Solves the tridiagonal system a[i] m[i-1] + b[i] m[i] + c[i] m[i+1] = r[i] (Thomas; the
-// systems here are diagonally dominant or, for not-a-knot, eliminate with positive pivots).
-std::vector<double> solve_tridiagonal(std::vector<double> a, std::vector<double> b, std::vector<double> c,
-                                      std::vector<double> r) {
-  const std::size_t n = b.size();
-  for (std::size_t i = 1; i < n; ++i) {
-    const double w = a[i] / b[i - 1];
-    b[i] -= w * c[i - 1];
-    r[i] -= w * r[i - 1];
-  }
-  std::vector<double> m(n);
-  m[n - 1] = r[n - 1] / b[n - 1];
-  for (std::size_t i = n - 1; i-- > 0;) m[i] = (r[i] - c[i] * m[i + 1]) / b[i];
-  return m;
-}
-
-// The cyclic system: a[0] couples m[n-1] into row 0 and c[n-1] m[0] into row n-1
-// (Sherman-Morrison on the Thomas solve).
-std::vector<double> solve_cyclic(const std::vector<double>& a, const std::vector<double>& b,
-                                 const std::vector<double>& c, const std::vector<double>& r) {
-  const std::size_t n = b.size();
-  const double gamma = -b[0];
-  std::vector<double> bb = b;
-  bb[0] = b[0] - gamma;
-  bb[n - 1] = b[n - 1] - a[0] * c[n - 1] / gamma;
-  std::vector<double> a2 = a, c2 = c;
-  a2[0] = 0;
-  c2[n - 1] = 0;
-  const std::vector<double> x = solve_tridiagonal(a2, bb, c2, r);
-  std::vector<double> u(n, 0.0);
-  u[0] = gamma;
-  u[n - 1] = c[n - 1];
-  const std::vector<double> z = solve_tridiagonal(a2, bb, c2, u);
-  const double factor = (x[0] + a[0] * x[n - 1] / gamma) / (1.0 + z[0] + a[0] * z[n - 1] / gamma);
-  std::vector<double> m(n);
-  for (std::size_t i = 0; i < n; ++i) m[i] = x[i] - factor * z[i];
-  return m;
-}
-
-// The C2 cubic spline (SciPy's CubicSpline): h[i] m[i-1] + 2 (h[i-1] + h[i]) m[i] +
-// h[i-1] m[i+1] = 3 (h[i] s[i-1] + h[i-1] s[i]) at every inner point, with the curve's ends.
-std::vector<double> natural_slopes(const series& v, end_condition end, double start_slope, double end_slope) {
-  const std::size_t n = v.n;
-  std::vector<double> a(n, 0.0), b(n, 0.0), c(n, 0.0), r(n, 0.0);
-  auto inner = [&](std::size_t i) {
-    const auto k = static_cast<std::ptrdiff_t>(i);
-    const double h0 = v.width(k - 1), h1 = v.width(k);
-    a[i] = h1;
-    b[i] = 2 * (h0 + h1);
-    c[i] = h0;
-    r[i] = 3 * (h1 * v.slope(k - 1) + h0 * v.slope(k));
-  };
-  if (v.closed) {
-    for (std::size_t i = 0; i < n; ++i) inner(i);
-    return solve_cyclic(a, b, c, r);
-  }
-  const std::vector<double>& h = v.h;
-  const std::vector<double>& s = v.s;
-  if (n == 2 && end == end_condition::not_a_knot) return {s[0], s[0]};
-  if (n == 3 && end == end_condition::not_a_knot) {
-    // Both conditions are one: the parabola through the three points (as SciPy).
-    const double h0 = h[0], h1 = h[1];
-    // m0 + m1 = 2 s0, h1 m0 + 2 (h0 + h1) m1 + h0 m2 = 3 (h0 s1 + h1 s0), m1 + m2 = 2 s1.
-    const double m1 = (3 * (h0 * s[1] + h1 * s[0]) - 2 * h1 * s[0] - 2 * h0 * s[1]) / (2 * (h0 + h1) - h1 - h0);
-    return {2 * s[0] - m1, m1, 2 * s[1] - m1};
-  }
-  for (std::size_t i = 1; i + 1 < n; ++i) inner(i);
-  switch (end) {
-    case end_condition::tangents:
-      b[0] = 1, r[0] = start_slope;
-      b[n - 1] = 1, r[n - 1] = end_slope;
-      break;
-    case end_condition::not_a_knot: {
-      const double d0 = v.x[2] - v.x[0], d1 = v.x[n - 1] - v.x[n - 3];
-      b[0] = h[1], c[0] = d0;
-      r[0] = ((h[0] + 2 * d0) * h[1] * s[0] + h[0] * h[0] * s[1]) / d0;
-      a[n - 1] = d1, b[n - 1] = h[n - 3];
-      r[n - 1] = (h[n - 2] * h[n - 2] * s[n - 3] + (2 * d1 + h[n - 2]) * h[n - 3] * s[n - 2]) / d1;
-      break;
-    }
-    default:  // natural: zero second derivative at both ends
-      b[0] = 2, c[0] = 1, r[0] = 3 * s[0];
-      a[n - 1] = 1, b[n - 1] = 2, r[n - 1] = 3 * s[n - 2];
-      break;
-  }
-  return solve_tridiagonal(a, b, c, r);
-}
 
 // SciPy's PchipInterpolator: the weighted harmonic mean of the neighbouring chords (Fritsch and
 // Butland), zero where they differ in sign or one is flat; its three-point end rule.
@@ -250,9 +163,10 @@ std::vector<double> cardinal_slopes(const series& v, double tension, end_conditi
 
 }  // namespace
 
-std::vector<double> abscissae(const curve& c) {
+values<double> abscissae(const curve& c) {
   const std::uint64_t n = c.point_count();
-  std::vector<double> x = c.x;
+  if (!c.x.empty() && !c.closed) return values<double>::borrow(c.x.span());
+  std::vector<double> x = c.x.to_vector();
   if (x.empty()) {
     x.resize(n);
     for (std::uint64_t i = 0; i < n; ++i) x[i] = static_cast<double>(i);
@@ -261,7 +175,7 @@ std::vector<double> abscissae(const curve& c) {
   return x;
 }
 
-double wrapped_query(const curve& c, const std::vector<double>& x, double q) {
+double wrapped_query(const curve& c, std::span<const double> x, double q) {
   if (effective_extrapolation(c) != extrapolation::periodic) return q;
   const double lo = x.front(), period = x.back() - x.front();
   double r = std::fmod(q - lo, period);
@@ -300,9 +214,6 @@ std::vector<float> abscissa_slopes(const curve& c, std::uint64_t index) {
     const double e1 = c.end_tangents.empty() ? 0.0 : c.end_tangents[k_count + k];
     std::vector<double> d;
     switch (c.type) {
-      case curve_type::natural:
-        d = natural_slopes(v, end, e0, e1);
-        break;
       case curve_type::pchip:
         d = pchip_slopes(v);
         break;
@@ -330,15 +241,19 @@ std::vector<float> abscissa_slopes(const curve& c, std::uint64_t index) {
     const std::vector<double> d = akima_slopes(terms[k], 1e-9 * largest);
     for (std::size_t i = 0; i < n; ++i) out[i * k_count + k] = static_cast<float>(d[i]);
   }
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    if (!std::isfinite(out[i])) {
+  check_slopes(out, k_count, index);
+  return out;
+}
+
+void check_slopes(std::span<const float> slopes, std::uint32_t components, std::uint64_t index) {
+  for (std::size_t i = 0; i < slopes.size(); ++i) {
+    if (!std::isfinite(slopes[i])) {
       throw input_error(
           fmt::format("curve {}, point {}: its slope dy/dx does not fit float32 (the abscissae are too "
                       "close for the values' changes)",
-                      index, i / k_count));
+                      index, i / components));
     }
   }
-  return out;
 }
 
 }  // namespace vkinterp::detail

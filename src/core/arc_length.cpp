@@ -135,7 +135,8 @@ curve moved_to_origin(curve c) {
     }
   }
   const std::vector<float> origin(c.points.begin(), c.points.begin() + c.components);
-  for (std::size_t i = 0; i < c.points.size(); ++i) c.points[i] -= origin[i % c.components];
+  std::vector<float>& points = c.points.own();
+  for (std::size_t i = 0; i < points.size(); ++i) points[i] -= origin[i % c.components];
   return c;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <span>
 #include <utility>
 
 #if defined(__SSE2__)
@@ -205,7 +206,7 @@ bool chunk_planner::next_explicit(chunk& out) {
 
 namespace {
 
-glm::vec4 load(const std::vector<float>& values, std::uint32_t components, std::uint64_t i) {
+glm::vec4 load(std::span<const float> values, std::uint32_t components, std::uint64_t i) {
   glm::vec4 v(0.0f);
   for (std::uint32_t k = 0; k < components; ++k) v[k] = values[i * components + k];
   return v;
@@ -528,7 +529,7 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
     if (out.abscissae && cv.uses_abscissae()) {
       // x[first..last]: kernels with abscissae read no neighbours, and a closed curve's x holds
       // its closing abscissa x[n].
-      const std::vector<double>& x = prepared.x[ci];
+      const values<double>& x = prepared.x[ci];
       float* to = out.abscissae + (pt - static_cast<std::uint64_t>(last - first + 1));
       for (std::int64_t i = first; i <= last; ++i) *to++ = static_cast<float>(x[static_cast<std::size_t>(i)]);
     }

@@ -158,7 +158,7 @@ struct prepared_inputs {
   std::vector<std::vector<float>> natural_tangents;
   // Curves that use abscissae: their x (closed curves one more) and, where the family computes
   // them (detail::computes_slopes), their slopes dy/dx.
-  std::vector<std::vector<double>> x;
+  std::vector<values<double>> x;  // borrowing the curve's own x where they are the same
   std::vector<std::vector<float>> slopes;
   std::vector<std::vector<sample_parameter>> at;
   std::vector<arc_table> arc;

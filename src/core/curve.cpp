@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include <fmt/format.h>
 
@@ -28,8 +29,7 @@ const char* nan_or_inf(float v) {
 // sign cleared (detail::max_magnitude_bits): finite floats order like those bits, and NaN and
 // the infinities lie at or above 0x7f800000. validate() reads every point of
 // every job, and this is its one pass over them (a validated_batch is not read again).
-double checked_max_abs(const std::vector<float>& values, std::uint32_t components, std::uint64_t index,
-                       const char* what) {
+double checked_max_abs(std::span<const float> values, std::uint32_t components, std::uint64_t index, const char* what) {
   const std::uint32_t largest = detail::max_magnitude_bits(values.data(), values.size());
   if (largest < 0x7f800000u) return std::bit_cast<float>(largest);
   for (std::size_t j = 0; j < values.size(); ++j) {

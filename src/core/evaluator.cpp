@@ -123,7 +123,7 @@ std::vector<detail::arc_table> evaluator::arc_tables_unchecked(const batch& b, c
     // which is d/du over each segment's width.
     const bool x_curve = c.uses_abscissae();
     if (x_curve && c.x.empty()) {
-      c.x = detail::abscissae(c);
+      c.x = detail::abscissae(c).to_vector();
       if (c.closed) c.x.pop_back(), c.period = static_cast<double>(c.point_count());
     }
     c.at.clear();
@@ -131,10 +131,12 @@ std::vector<detail::arc_table> evaluator::arc_tables_unchecked(const batch& b, c
     c.extrapolate = extrapolation::automatic;
     inputs.at.push_back(detail::arc_length_nodes(c));  // explicit rows, with no table to place them
     c.arc_length_samples = static_cast<std::uint32_t>(inputs.at.back().size());
-    inputs.natural_tangents.push_back(c.type == curve_type::natural && !x_curve ? natural_tangents[i]
-                                                                                : std::vector<float>{});
-    inputs.x.push_back(x_curve ? detail::abscissae(c) : std::vector<double>{});
-    inputs.slopes.push_back(detail::computes_slopes(c) ? detail::abscissa_slopes(c, i) : std::vector<float>{});
+    const bool solved = c.type == curve_type::natural;  // tangents, or on abscissae slopes, solved once
+    inputs.natural_tangents.push_back(solved && !x_curve ? natural_tangents[i] : std::vector<float>{});
+    inputs.x.emplace_back(x_curve ? detail::abscissae(c).to_vector() : std::vector<double>{});  // c moves below
+    inputs.slopes.push_back(!detail::computes_slopes(c) ? std::vector<float>{}
+                            : solved                    ? natural_tangents[i]
+                                                        : detail::abscissa_slopes(c, i));
     nodes.curves.push_back(std::move(c));
   }
   derivative_sink speeds(batch_layout(nodes).total_samples());
@@ -142,7 +144,7 @@ std::vector<detail::arc_table> evaluator::arc_tables_unchecked(const batch& b, c
   o.derivatives = 1;
   run(nodes, inputs, o, speeds);
   for (std::size_t k = 0, row = 0; k < nodes.curves.size(); row += nodes.curves[k].sample_count(), ++k) {
-    const std::vector<double>& x = inputs.x[k];
+    const values<double>& x = inputs.x[k];
     if (x.empty()) continue;
     for (std::size_t r = 0; r < inputs.at[k].size(); ++r) {
       const std::uint32_t j = inputs.at[k][r].segment;
@@ -161,12 +163,16 @@ std::vector<detail::arc_table> evaluator::arc_tables_unchecked(const batch& b, c
 std::vector<std::vector<float>> evaluator::natural_tangents(const batch& b, const eval_options& options) {
   std::vector<std::size_t> natural;
   for (std::size_t i = 0; i < b.curves.size(); ++i) {
-    if (b.curves[i].type == curve_type::natural && !b.curves[i].uses_abscissae()) natural.push_back(i);
+    if (b.curves[i].type == curve_type::natural) natural.push_back(i);
   }
   std::vector<std::vector<float>> tangents(b.curves.size());
   if (!natural.empty()) {
     auto solved = solve_natural(b, natural, options);
-    for (std::size_t i = 0; i < natural.size(); ++i) tangents[natural[i]] = std::move(solved[i]);
+    for (std::size_t i = 0; i < natural.size(); ++i) {
+      const curve& c = b.curves[natural[i]];
+      if (c.uses_abscissae()) detail::check_slopes(solved[i], c.components, natural[i]);
+      tangents[natural[i]] = std::move(solved[i]);
+    }
   }
   return tangents;
 }
@@ -178,6 +184,11 @@ detail::prepared_inputs evaluator::prepare(const batch& b, const eval_options& o
     if (b.curves[i].arc_length_samples > 0) by_length.push_back(i);
   }
   p.natural_tangents = natural_tangents(b, options);
+  p.arc.resize(b.curves.size());
+  if (!by_length.empty()) {
+    auto tables = arc_tables(b, by_length, p.natural_tangents, options);
+    for (std::size_t k = 0; k < by_length.size(); ++k) p.arc[by_length[k]] = std::move(tables[k]);
+  }
   p.at.resize(b.curves.size());
   p.x.resize(b.curves.size());
   p.slopes.resize(b.curves.size());
@@ -187,14 +198,13 @@ detail::prepared_inputs evaluator::prepare(const batch& b, const eval_options& o
     if (!c.uses_abscissae()) continue;
     detail::throw_if_cancelled(options);
     p.x[i] = detail::abscissae(c);
-    if (detail::computes_slopes(c)) p.slopes[i] = detail::abscissa_slopes(c, i);
+    if (c.type == curve_type::natural) {
+      p.slopes[i] = std::move(p.natural_tangents[i]);  // solved on abscissae: the slopes
+    } else if (detail::computes_slopes(c)) {
+      p.slopes[i] = detail::abscissa_slopes(c, i);
+    }
     p.at[i].reserve(c.at_x.size());
     for (double q : c.at_x) p.at[i].push_back({0, static_cast<float>(detail::wrapped_query(c, p.x[i], q))});
-  }
-  p.arc.resize(b.curves.size());
-  if (!by_length.empty()) {
-    auto tables = arc_tables(b, by_length, p.natural_tangents, options);
-    for (std::size_t k = 0; k < by_length.size(); ++k) p.arc[by_length[k]] = std::move(tables[k]);
   }
   return p;
 }

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <span>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -157,30 +158,29 @@ std::vector<float> read_point_npy(const json& v, std::size_t curve, const char* 
 struct entry_points {
   std::uint32_t components = 0;
   bool batch = false;
-  std::vector<std::vector<float>> points, tangents;  // per curve; tangents empty where none
-  std::vector<std::int64_t> offsets;                 // a ragged batch's
+  std::vector<values<float>> points, tangents;  // per curve; tangents empty where none
+  std::vector<std::int64_t> offsets;            // a ragged batch's
 };
 
 // Splits array `a` of field `field` into the curves of a batch (`offsets` empty: a 3-D array).
-std::vector<std::vector<float>> split_batch(const npy_array& a, const std::vector<std::int64_t>& offsets,
-                                            std::size_t curve, const char* field, const std::string& path,
-                                            std::uint32_t& components) {
-  std::vector<std::vector<float>> out;
+// The curves borrow their slices of the one array read, which they keep alive.
+std::vector<values<float>> split_batch(npy_array a, const std::vector<std::int64_t>& offsets, std::size_t curve,
+                                       const char* field, const std::string& path, std::uint32_t& components) {
+  std::vector<values<float>> out;
   std::uint64_t k = 0;
+  const auto all = std::make_shared<const std::vector<float>>(std::move(a.values));
+  const auto slice = [&](std::uint64_t first, std::uint64_t last) {
+    out.push_back(values<float>::borrow(all->data() + first, last - first, all));
+  };
   if (offsets.empty()) {
     k = a.shape[2];
     const std::uint64_t n = a.shape[1];
     if (a.shape[0] == 0 || n == 0) fail(curve, fmt::format("\"{}\": {} holds no points", field, path));
-    for (std::uint64_t i = 0; i < a.shape[0]; ++i) {
-      const auto from = a.values.begin() + static_cast<std::ptrdiff_t>(i * n * k);
-      out.emplace_back(from, from + static_cast<std::ptrdiff_t>(n * k));
-    }
+    for (std::uint64_t i = 0; i < a.shape[0]; ++i) slice(i * n * k, (i + 1) * n * k);
   } else {
     k = a.shape.size() == 2 ? a.shape[1] : 1;
     for (std::size_t i = 0; i + 1 < offsets.size(); ++i) {
-      const auto from = a.values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::uint64_t>(offsets[i]) * k);
-      out.emplace_back(from,
-                       a.values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::uint64_t>(offsets[i + 1]) * k));
+      slice(static_cast<std::uint64_t>(offsets[i]) * k, static_cast<std::uint64_t>(offsets[i + 1]) * k);
     }
   }
   if (k < 1 || k > 4)
@@ -264,19 +264,20 @@ entry_points read_entry_points(const json& j, std::size_t index, const input_fol
     check_offsets(offsets, points.shape[0], index);
     e.offsets = offsets;
   }
-  e.points = split_batch(points, offsets, index, "points_npy", points_path, e.components);
+  const std::vector<std::uint64_t> points_shape = points.shape;
+  e.points = split_batch(std::move(points), offsets, index, "points_npy", points_path, e.components);
   if (has_tangents) {
     fail(index, "\"tangents\" cannot be shared by the curves of a batch; give \"tangents_npy\" in the points' shape");
   }
   if (has_tangents_npy) {
     const std::filesystem::path path = input_path(j["tangents_npy"], index, "tangents_npy", folder);
-    const npy_array t = read_field_file(index, "tangents_npy", [&] { return read_npy_array(path); });
-    if (t.shape != points.shape) {
+    npy_array t = read_field_file(index, "tangents_npy", [&] { return read_npy_array(path); });
+    if (t.shape != points_shape) {
       fail(index,
            fmt::format("\"tangents_npy\": {} has another shape than the points' {}", path.string(), points_path));
     }
     std::uint32_t tc = e.components;
-    e.tangents = split_batch(t, offsets, index, "tangents_npy", path.string(), tc);
+    e.tangents = split_batch(std::move(t), offsets, index, "tangents_npy", path.string(), tc);
   }
   return e;
 }
@@ -289,40 +290,46 @@ std::vector<curve_type> abscissa_families() {
 
 // "x" or "at_x" of an entry (inline, or FIELD_npy): one array shared by its `curves` curves, or
 // one per curve: (curves, m), or for "x_npy" of a ragged batch (points,) indexed like the
-// points. Empty where the entry gives neither.
-std::vector<std::vector<double>> read_abscissae(const json& j, std::size_t index, const input_folder& folder,
-                                                const std::string& field, std::size_t curves,
-                                                const std::vector<std::int64_t>& offsets) {
+// points. Empty where the entry gives neither. The curves borrow the one array read (a shared
+// array once for all of them), which they keep alive.
+std::vector<values<double>> read_abscissae(const json& j, std::size_t index, const input_folder& folder,
+                                           const std::string& field, std::size_t curves,
+                                           const std::vector<std::int64_t>& offsets) {
   const std::string npy_field = field + "_npy";
   const bool inline_given = j.contains(field), npy_given = j.contains(npy_field);
   if (inline_given && npy_given) fail(index, fmt::format("give \"{}\" or \"{}\", not both", field, npy_field));
-  std::vector<std::vector<double>> out;
+  std::vector<values<double>> out;
   if (inline_given) {
     const json& v = j[field];
     if (!v.is_array() || v.empty()) fail(index, fmt::format("\"{}\" must be a non-empty array of numbers", field));
-    out.emplace_back();
+    std::vector<double> given;
     for (std::size_t i = 0; i < v.size(); ++i) {
       if (!v[i].is_number()) fail(index, fmt::format("\"{}\"[{}]: expected a number, got {}", field, i, kind(v[i])));
-      out.back().push_back(v[i].get<double>());
+      given.push_back(v[i].get<double>());
     }
+    out.emplace_back(std::move(given));
     return out;
   }
   if (!npy_given) return out;
   const std::filesystem::path path = input_path(j[npy_field], index, npy_field.c_str(), folder);
   npy_doubles a = read_field_file(index, npy_field.c_str(), [&] { return read_npy_double_array(path, 2); });
   if (a.values.empty()) fail(index, fmt::format("\"{}\": {} holds no values", npy_field, path.string()));
+  const auto all = std::make_shared<const std::vector<double>>(std::move(a.values));
+  const auto slice = [&](std::uint64_t first, std::uint64_t last) {
+    out.push_back(values<double>::borrow(all->data() + first, last - first, all));
+  };
   if (a.shape.size() == 1 && !offsets.empty() && field == "x") {
     if (a.shape[0] != static_cast<std::uint64_t>(offsets.back())) {
       fail(index, fmt::format("\"{}\": {} has {} values; a ragged batch's abscissae are one per point ({})", npy_field,
                               path.string(), a.shape[0], offsets.back()));
     }
     for (std::size_t i = 0; i + 1 < offsets.size(); ++i) {
-      out.emplace_back(a.values.begin() + offsets[i], a.values.begin() + offsets[i + 1]);
+      slice(static_cast<std::uint64_t>(offsets[i]), static_cast<std::uint64_t>(offsets[i + 1]));
     }
     return out;
   }
   if (a.shape.size() == 1) {
-    out.push_back(std::move(a.values));
+    slice(0, all->size());
     return out;
   }
   if (a.shape[0] != curves) {
@@ -331,10 +338,7 @@ std::vector<std::vector<double>> read_abscissae(const json& j, std::size_t index
                             npy_field, path.string(), a.shape[0], curves));
   }
   const std::uint64_t m = a.shape[1];
-  for (std::uint64_t i = 0; i < curves; ++i) {
-    out.emplace_back(a.values.begin() + static_cast<std::ptrdiff_t>(i * m),
-                     a.values.begin() + static_cast<std::ptrdiff_t>((i + 1) * m));
-  }
+  for (std::uint64_t i = 0; i < curves; ++i) slice(i * m, (i + 1) * m);
   return out;
 }
 
@@ -554,9 +558,8 @@ std::vector<curve> read_curves(const json& j, std::size_t index, const input_fol
     period = it->get<double>();
     if (!c.closed) fail(index, "\"period\" applies to closed curves (\"closed\": true)");
   }
-  const std::vector<std::vector<double>> xs =
-      read_abscissae(j, index, base_dir, "x", given.points.size(), given.offsets);
-  const std::vector<std::vector<double>> queries =
+  const std::vector<values<double>> xs = read_abscissae(j, index, base_dir, "x", given.points.size(), given.offsets);
+  const std::vector<values<double>> queries =
       read_abscissae(j, index, base_dir, "at_x", given.points.size(), given.offsets);
   // Curve k of the entry takes its row of x and at_x (or the shared one); a closed curve's
   // n + 1 abscissae give its period.
@@ -566,7 +569,7 @@ std::vector<curve> read_curves(const json& j, std::size_t index, const input_fol
       if (cv.closed && cv.x.size() == cv.point_count() + 1) {
         if (period != 0) fail(index + k, "give \"period\" or n + 1 abscissae, not both");
         cv.period = cv.x.back() - cv.x.front();
-        cv.x.pop_back();
+        cv.x.keep_first(cv.x.size() - 1);
       } else {
         cv.period = period;
       }
@@ -585,7 +588,9 @@ std::vector<curve> read_curves(const json& j, std::size_t index, const input_fol
   }
   if (auto it = j.find("at_npy"); it != j.end()) {
     const std::filesystem::path path = input_path(*it, index, "at_npy", base_dir);
-    c.at = read_field_file(index, "at_npy", [&] { return read_npy_doubles(path); });
+    const auto at = std::make_shared<const std::vector<double>>(
+        read_field_file(index, "at_npy", [&] { return read_npy_doubles(path); }));
+    c.at = values<double>::borrow(at->data(), at->size(), at);  // one array for a batch's curves
     if (c.at.empty()) fail(index, "\"at_npy\" holds no parameters");
   }
   if (auto it = j.find("at"); it != j.end()) {
@@ -710,7 +715,7 @@ std::string number(Float v) {
   return text;
 }
 
-void append_floats(std::string& out, const std::vector<float>& v, std::uint32_t components) {
+void append_floats(std::string& out, std::span<const float> v, std::uint32_t components) {
   out += '[';
   for (std::size_t i = 0; i < v.size(); i += components) {
     out += i ? ", [" : "[";

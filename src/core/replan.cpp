@@ -83,12 +83,12 @@ curve replan(evaluator& e, const curve& old, const replan_request& request) {
     const float a = 0.5f;
     auto P = [&](std::uint64_t i, std::uint32_t k) { return next.points[i * n + k]; };
     next.tangents.resize(next.points.size());
-    for (std::uint32_t k = 0; k < n; ++k) next.tangents[k] = start[k];
+    for (std::uint32_t k = 0; k < n; ++k) next.tangents.own()[k] = start[k];
     for (std::uint64_t i = 1; i < count; ++i) {
       for (std::uint32_t k = 0; k < n; ++k) {
         // The neighbour after the last point is its reflection: 2 P[n-1] - P[n-2].
         const float after = i + 1 < count ? P(i + 1, k) : 2.0f * P(i, k) - P(i - 1, k);
-        next.tangents[i * n + k] = a * (after - P(i - 1, k));
+        next.tangents.own()[i * n + k] = a * (after - P(i - 1, k));
       }
     }
   }

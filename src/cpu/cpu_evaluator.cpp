@@ -1,8 +1,10 @@
 // The scalar CPU reference back end: the same chunking and packing as the GPU, then the CPU
 // twins of the shaders, one thread.
 #include <algorithm>
+#include <span>
 #include <vector>
 
+#include "core/abscissae.hpp"
 #include "core/chunking.hpp"
 #include "core/evaluator_support.hpp"
 #include "cpu/segment.hpp"
@@ -17,7 +19,7 @@ namespace {
 // stay near the caches.
 constexpr std::uint64_t cpu_chunk_budget = 8ull << 20;
 
-glm::vec4 load(const std::vector<float>& values, std::uint32_t components, std::uint64_t i) {
+glm::vec4 load(std::span<const float> values, std::uint32_t components, std::uint64_t i) {
   glm::vec4 v(0.0f);
   for (std::uint32_t k = 0; k < components; ++k) v[k] = values[i * components + k];
   return v;
@@ -32,6 +34,7 @@ class cpu_evaluator final : public evaluator {
                                                 const eval_options& options) override {
     std::vector<std::vector<float>> out;
     std::vector<glm::vec4> points, tangents, scratch;
+    std::vector<float> x;
     for (std::size_t ci : curves) {
       detail::throw_if_cancelled(options);
       const curve& c = b.curves[ci];
@@ -43,8 +46,17 @@ class cpu_evaluator final : public evaluator {
       glm::vec4 ends[2];
       const bool clamped = effective_end(c.type, c.end) == end_condition::tangents;
       if (clamped) ends[0] = load(c.end_tangents, c.components, 0), ends[1] = load(c.end_tangents, c.components, 1);
-      detail::cpu::natural_tangents(points.data(), static_cast<std::uint32_t>(n), c.closed, clamped ? ends : nullptr,
+      if (c.uses_abscissae()) {  // the slopes dy/dx, on x rounded as the kernels take it
+        const values<double> xd = detail::abscissae(c);
+        x.resize(xd.size());
+        for (std::size_t i = 0; i < xd.size(); ++i) x[i] = static_cast<float>(xd[i]);
+        detail::cpu::natural_slopes(points.data(), x.data(), static_cast<std::uint32_t>(n), c.closed,
+                                    effective_end(c.type, c.end) == end_condition::not_a_knot, clamped ? ends : nullptr,
                                     tangents.data(), scratch.data());
+      } else {
+        detail::cpu::natural_tangents(points.data(), static_cast<std::uint32_t>(n), c.closed, clamped ? ends : nullptr,
+                                      tangents.data(), scratch.data());
+      }
       std::vector<float> t(n * c.components);
       for (std::uint64_t i = 0; i < n; ++i) {
         for (std::uint32_t k = 0; k < c.components; ++k) t[i * c.components + k] = tangents[i][k];

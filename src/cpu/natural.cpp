@@ -58,4 +58,110 @@ void natural_tangents(const glm::vec4* points, std::uint32_t n, bool closed, con
   for (int i = 0; i <= last; ++i) tangents[i] = tangents[i] - factor * scratch[i].y;
 }
 
+// On abscissae: SciPy's CubicSpline system in the slopes (docs/MATH.md section 14), row i
+// a[i] s[i-1] + b[i] s[i] + c[i] s[i+1] = r[i], solved like the uniform one. x holds n floats
+// (a closed curve's n + 1).
+void natural_slopes(const glm::vec4* points, const float* x, std::uint32_t n, bool closed, bool not_a_knot,
+                    const glm::vec4* end_tangents, glm::vec4* slopes, glm::vec4* scratch) {
+  const int count = static_cast<int>(n), last = count - 1;
+  const int segments = closed ? count : count - 1;
+  auto width = [&](int j) {
+    const int k = j < 0 ? j + segments : j;
+    return x[k + 1] - x[k];
+  };
+  auto point = [&](int i) { return points[i < 0 ? i + count : (i >= count ? i - count : i)]; };
+  auto chord = [&](int j) {
+    const int k = j < 0 ? j + segments : j;
+    return (point(k + 1) - point(k)) / width(k);
+  };
+  if (!closed && not_a_knot && n <= 3) {  // a line (n = 2) or the parabola through three points
+    if (n == 2) {
+      slopes[0] = slopes[1] = chord(0);
+      return;
+    }
+    const float h0 = width(0), h1 = width(1);
+    const glm::vec4 s0 = chord(0), s1 = chord(1);
+    const glm::vec4 m = (h0 * s1 + h1 * s0) / (h0 + h1);
+    slopes[0] = 2.0f * s0 - m;
+    slopes[1] = m;
+    slopes[2] = 2.0f * s1 - m;
+    return;
+  }
+  struct row {
+    float a = 0.0f, b = 1.0f, c = 0.0f;
+    glm::vec4 r{0.0f};
+  };
+  auto equation = [&](int i) {
+    row e;
+    if (closed || (i > 0 && i < last)) {
+      const float h0 = width(i - 1), h1 = width(i);
+      e.a = h1;
+      e.b = 2.0f * (h0 + h1);
+      e.c = h0;
+      e.r = 3.0f * (h1 * chord(i - 1) + h0 * chord(i));
+    } else if (end_tangents) {
+      e.r = end_tangents[i == 0 ? 0 : 1];
+    } else if (not_a_knot && i == 0) {
+      const float h0 = width(0), h1 = width(1), d = x[2] - x[0];
+      e.b = h1;
+      e.c = d;
+      e.r = ((h0 + 2.0f * d) * h1 * chord(0) + h0 * h0 * chord(1)) / d;
+    } else if (not_a_knot) {
+      const float h0 = width(last - 2), h1 = width(last - 1), d = x[last] - x[last - 2];
+      e.a = d;
+      e.b = h0;
+      e.r = (h1 * h1 * chord(last - 2) + (2.0f * d + h1) * h0 * chord(last - 1)) / d;
+    } else if (i == 0) {
+      e.b = 2.0f;
+      e.c = 1.0f;
+      e.r = 3.0f * chord(0);
+    } else {
+      e.a = 1.0f;
+      e.b = 2.0f;
+      e.r = 3.0f * chord(last - 1);
+    }
+    return e;
+  };
+  // A closed curve's corners a[0] (row 0, on s[n-1]) and c[n-1] (row n-1, on s[0]) go to the
+  // Sherman-Morrison correction, u = (gamma, 0, ..., 0, c[n-1]).
+  const row first = equation(0), final_row = equation(last);
+  const float gamma = -first.b;
+  float cprev = 0.0f, zprev = 0.0f;
+  glm::vec4 dprev(0.0f);
+  for (int i = 0; i <= last; ++i) {
+    const row e = i == 0 ? first : i == last ? final_row : equation(i);
+    float lower = i == 0 ? 0.0f : e.a;
+    float upper = i == last ? 0.0f : e.c;
+    float diag = e.b;
+    float zrhs = 0.0f;
+    if (closed && i == 0) diag = e.b - gamma, zrhs = gamma;
+    if (closed && i == last) diag = e.b - first.a * e.c / gamma, zrhs = e.c;
+    const float m = diag - lower * cprev;
+    const float c = upper / m;
+    const glm::vec4 d = (e.r - lower * dprev) / m;
+    const float z = (zrhs - lower * zprev) / m;
+    scratch[i] = glm::vec4(c, z, 0.0f, 0.0f);
+    slopes[i] = d;
+    cprev = c;
+    dprev = d;
+    zprev = z;
+  }
+  glm::vec4 s = dprev;
+  float zs = zprev;
+  for (int i = last - 1; i >= 0; --i) {
+    const glm::vec4 sc = scratch[i];
+    const glm::vec4 si = slopes[i] - sc.x * s;
+    const float zi = sc.y - sc.x * zs;
+    slopes[i] = si;
+    if (closed) scratch[i] = glm::vec4(sc.x, zi, 0.0f, 0.0f);
+    s = si;
+    zs = zi;
+  }
+  if (!closed) return;
+  scratch[last] = glm::vec4(0.0f, zprev, 0.0f, 0.0f);
+  const glm::vec4 factor =
+      (slopes[0] + first.a * slopes[last] / gamma) / (1.0f + scratch[0].y + first.a * scratch[last].y / gamma);
+  for (int i = 0; i <= last; ++i) slopes[i] = slopes[i] - factor * scratch[i].y;
+}
+
 }  // namespace vkinterp::detail::cpu

@@ -203,4 +203,9 @@ inline constexpr kernel_fn kernels[kernel_count] = {
 void natural_tangents(const glm::vec4* points, std::uint32_t n, bool closed, const glm::vec4* end_tangents,
                       glm::vec4* tangents, glm::vec4* scratch);
 
+// The same on abscissae `x` (n floats, a closed curve's n + 1): the slopes dy/dx of SciPy's
+// CubicSpline with natural, clamped (end_tangents, dy/dx), not-a-knot or periodic ends.
+void natural_slopes(const glm::vec4* points, const float* x, std::uint32_t n, bool closed, bool not_a_knot,
+                    const glm::vec4* end_tangents, glm::vec4* slopes, glm::vec4* scratch);
+
 }  // namespace vkinterp::detail::cpu

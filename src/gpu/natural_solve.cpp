@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "core/abscissae.hpp"
 #include "core/evaluator_support.hpp"
 #include "gpu/vulkan_evaluator.hpp"
 #include "vkinterp/error.hpp"
@@ -31,9 +32,11 @@ std::vector<std::vector<float>> vulkan_evaluator::solve_natural_groups(const bat
   while (next < curves.size()) {
     detail::throw_if_cancelled(options);
     std::size_t end = next;
-    std::uint64_t points = 0;
+    std::uint64_t points = 0, abscissae = 0;
     while (end < curves.size() && points + b.curves[curves[end]].point_count() <= max_points) {
-      points += b.curves[curves[end]].point_count();
+      const curve& c = b.curves[curves[end]];
+      points += c.point_count();
+      if (c.uses_abscissae()) abscissae += c.point_count() + (c.closed ? 1 : 0);
       ++end;
     }
     if (end == next) {
@@ -48,20 +51,28 @@ std::vector<std::vector<float>> vulkan_evaluator::solve_natural_groups(const bat
     sizes.elements[b_points] = points;
     sizes.elements[b_position] = points;
     sizes.elements[b_first] = points;
+    sizes.elements[b_abscissae] = std::max<std::uint64_t>(abscissae, 1);
     ensure_capacity(s, sizes);
     auto* table = static_cast<glm::uvec4*>(s.buffers[b_curves].storage.mapped);
     auto* pts = static_cast<glm::vec4*>(s.buffers[b_points].storage.mapped);
     auto* params = static_cast<glm::vec4*>(s.buffers[b_params].storage.mapped);
-    std::uint32_t at = 0;
+    auto* xs = static_cast<float*>(s.buffers[b_abscissae].storage.mapped);
+    std::uint32_t at = 0, x_at = 0;
     for (std::size_t k = next; k < end; ++k) {
       const curve& c = b.curves[curves[k]];
       const auto n = static_cast<std::uint32_t>(c.point_count());
       const bool clamped = effective_end(c.type, c.end) == end_condition::tangents;
       const auto lc = static_cast<std::uint32_t>(k - next);
-      table[2 * lc] = glm::uvec4(0, at, 0, 2 * lc);
-      table[2 * lc + 1] = glm::uvec4(0, 0, n,
-                                     (clamped ? detail::flag_start_tangent | detail::flag_end_tangent : 0u) |
-                                         (c.closed ? detail::wire::curve_flag_closed : 0u));
+      std::uint32_t flags = (clamped ? detail::flag_start_tangent | detail::flag_end_tangent : 0u) |
+                            (c.closed ? detail::wire::curve_flag_closed : 0u);
+      table[2 * lc] = glm::uvec4(0, at, x_at, 2 * lc);
+      if (c.uses_abscissae()) {  // the slopes dy/dx, on x rounded as the kernels take it
+        flags |= detail::wire::curve_flag_abscissae;
+        if (effective_end(c.type, c.end) == end_condition::not_a_knot) flags |= detail::wire::curve_flag_not_a_knot;
+        const values<double> x = detail::abscissae(c);
+        for (const double v : x) xs[x_at++] = static_cast<float>(v);
+      }
+      table[2 * lc + 1] = glm::uvec4(0, 0, n, flags);
       detail::copy_points(c.points.data(), c.components, n, pts + at);
       if (clamped) {
         params[2 * lc] = load(c.end_tangents, c.components, 0);
@@ -94,7 +105,7 @@ std::vector<std::vector<float>> vulkan_evaluator::solve_natural_groups(const bat
   return out;
 }
 
-glm::vec4 vulkan_evaluator::load(const std::vector<float>& values, std::uint32_t components, std::uint64_t i) {
+glm::vec4 vulkan_evaluator::load(std::span<const float> values, std::uint32_t components, std::uint64_t i) {
   glm::vec4 v(0.0f);
   for (std::uint32_t k = 0; k < components; ++k) v[k] = values[i * components + k];
   return v;

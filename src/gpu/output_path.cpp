@@ -18,7 +18,7 @@ detail::output_binding measure_output(const std::shared_ptr<context>& ctx) {
     cv.samples_per_segment = 8;
     cv.points.resize(3 * 1025);
     for (std::size_t i = 0; i < cv.points.size(); ++i) {
-      cv.points[i] = static_cast<float>((i * 2654435761u + c) % 1000) * 0.01f;
+      cv.points.own()[i] = static_cast<float>((i * 2654435761u + c) % 1000) * 0.01f;
     }
     b.curves.push_back(std::move(cv));
   }

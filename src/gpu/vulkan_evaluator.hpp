@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -206,7 +207,7 @@ class vulkan_evaluator final : public gpu_evaluator {
 
   std::vector<std::vector<float>> solve_natural_groups(const batch& b, const std::vector<std::size_t>& curves,
                                                        const eval_options& options);
-  static glm::vec4 load(const std::vector<float>& values, std::uint32_t components, std::uint64_t i);
+  static glm::vec4 load(std::span<const float> values, std::uint32_t components, std::uint64_t i);
 
   // ---- submitted jobs (submitted_jobs.cpp) ----
 

@@ -451,6 +451,12 @@ TEST_F(JobFileWithFiles, AbscissaeAndQueriesComeInTheBatchShapes) {
   EXPECT_EQ(b.curves[5].x, (std::vector<double>{5, 6, 7, 9}));
   EXPECT_EQ(b.curves[6].x, (std::vector<double>{0, 1, 2}));
   EXPECT_EQ(b.curves[6].period, 3.5);
+  // The curves of a batch borrow their rows of the one array read, and a shared x is held once.
+  EXPECT_TRUE(b.curves[3].points.borrowed());
+  EXPECT_EQ(b.curves[3].points.data(), b.curves[2].points.data() + 3);
+  EXPECT_EQ(b.curves[5].points.data(), b.curves[4].points.data() + 3);
+  EXPECT_EQ(b.curves[0].x.data(), b.curves[1].x.data());
+  EXPECT_EQ(b.curves[3].x.data(), b.curves[2].x.data() + 3);
   write("bad.json", R"({"curves": [{"type": "natural", "points_npy": "p.npy", "x_npy": "xr.npy"}]})");
   try {
     load_job(dir_ / "bad.json");

@@ -34,7 +34,7 @@ TEST_P(Family, IsFiniteAndKeepsTheLayoutForCoincidentPoints) {
       for (std::uint32_t i = 0; i < n; ++i) {
         const std::uint32_t from = pattern == 0 ? 0 : pattern == 1 ? i / 2 * 2 : i / 3 * 3;
         for (std::uint32_t k = 0; k < c.components; ++k)
-          c.points[i * c.components + k] = c.points[from * c.components + k];
+          c.points.own()[i * c.components + k] = c.points[from * c.components + k];
       }
       b.curves.push_back(c);
     }

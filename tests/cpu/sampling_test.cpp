@@ -133,7 +133,7 @@ TEST(ArcLength, LengthsAreWithinTheirStatedBound) {
   for (const float offset : {0.0f, 1e4f, -3e5f, 1e6f}) {
     batch b = near;
     for (curve& c : b.curves) {
-      for (float& v : c.points) v += offset;
+      for (float& v : c.points.own()) v += offset;
     }
     const auto lengths = cpu->arc_lengths(b);
     ASSERT_EQ(lengths.size(), b.curves.size());
@@ -284,7 +284,7 @@ TEST(ValidatedBatch, IsMadeOnlyFromAValidBatchAndEvaluatesAsThePlainOne) {
   batch_shape shape = every_family(30);
   shape.at_fraction = 0.2;
   batch bad = random_batch(41, shape);
-  bad.curves[5].points[0] = std::numeric_limits<float>::quiet_NaN();
+  bad.curves[5].points.own()[0] = std::numeric_limits<float>::quiet_NaN();
   std::string expected;
   try {
     validate(bad);

@@ -56,7 +56,7 @@ std::vector<curve> curves_for(const edge_case& e) {
     c.samples_per_segment = 7;
     if (type == curve_type::hermite) {
       c.tangents.resize(c.points.size());
-      for (std::size_t i = 0; i < c.points.size(); ++i) c.tangents[i] = c.points[(i + 2) % c.points.size()];
+      for (std::size_t i = 0; i < c.points.size(); ++i) c.tangents.own()[i] = c.points[(i + 2) % c.points.size()];
     }
     if (type == curve_type::kochanek_bartels) c.tcb.assign(3 * c.point_count(), 0.25f);
     if (type == curve_type::matrix) {

@@ -130,7 +130,7 @@ TEST_F(Engine, ReusesOneEvaluatorAcrossDifferentJobs) {
 TEST_F(Engine, InvalidInputIsRejectedBeforeAnyWork) {
   auto e = gpu();
   batch b = random_batch(320, {.curves = 5, .min_components = 2});
-  b.curves[3].points[5] = std::numeric_limits<float>::quiet_NaN();
+  b.curves[3].points.own()[5] = std::numeric_limits<float>::quiet_NaN();
   recording_sink sink;
   try {
     e->evaluate(b, {}, sink);
@@ -167,22 +167,22 @@ TEST_F(Engine, BadValuesFailAsValidationDoesBeforeAnyRowIsWritten) {
     const char* datum;  // what the message must name, written here independently of validate()
   };
   const fault faults[] = {
-      {"a NaN point", [](batch& b) { b.curves[7].points[4] = nan; }, "curve 7, point "},
+      {"a NaN point", [](batch& b) { b.curves[7].points.own()[4] = nan; }, "curve 7, point "},
       {"an infinite point of a closed curve",
        [](batch& b) {
          b.curves[3].closed = true;
          b.curves[3].end = end_condition::automatic;
          b.curves[3].end_tangents.clear();
-         b.curves[3].points[1] = -inf;
+         b.curves[3].points.own()[1] = -inf;
        },
        "curve 3, point "},
-      {"points large enough to overflow", [](batch& b) { b.curves[9].points[2] = 1e37f; },
+      {"points large enough to overflow", [](batch& b) { b.curves[9].points.own()[2] = 1e37f; },
        "curve 9: its coordinates (up to 1e+37)"},
       {"a NaN tangent",
        [&](batch& b) {
          const std::size_t h = first_of(b, curve_type::hermite);
          ASSERT_LT(h, b.curves.size());
-         b.curves[h].tangents.back() = nan;
+         b.curves[h].tangents.own().back() = nan;
        },
        ", tangent "},
       {"a NaN end tangent",
@@ -197,13 +197,13 @@ TEST_F(Engine, BadValuesFailAsValidationDoesBeforeAnyRowIsWritten) {
        ", end tangent 0: coordinate "},
       {"a NaN point after a curve with a bad sample count",
        [](batch& b) {
-         b.curves[8].points[0] = nan;
+         b.curves[8].points.own()[0] = nan;
          b.curves[2].samples_per_segment = 0;
        },
        "curve 2: samples_per_segment 0"},
       {"a NaN point before a curve with a bad sample count",
        [](batch& b) {
-         b.curves[1].points[2] = nan;
+         b.curves[1].points.own()[2] = nan;
          b.curves[6].samples_per_segment = 0;
        },
        "curve 1, point "},

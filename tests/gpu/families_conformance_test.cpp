@@ -85,7 +85,7 @@ TEST_F(MixedGpu, CoincidentPointsGiveTheCpuResultsOnTheDevice) {
   batch b = random_batch(601, shape);
   for (curve& c : b.curves) {
     for (std::size_t i = c.components; i < c.points.size(); ++i) {
-      if ((i / c.components) % 2) c.points[i] = c.points[i - c.components];
+      if ((i / c.components) % 2) c.points.own()[i] = c.points[i - c.components];
     }
   }
   eval_options o;

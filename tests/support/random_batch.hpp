@@ -60,11 +60,11 @@ inline batch random_batch(std::uint32_t seed, const batch_shape& shape = {}) {
       c.type = shape.types[std::uniform_int_distribution<std::size_t>(0, shape.types.size() - 1)(rng)];
     }
     c.points.resize(n * c.components);
-    for (float& v : c.points) v = coord(rng);
+    for (float& v : c.points.own()) v = coord(rng);
     switch (c.type) {
       case curve_type::hermite:
         c.tangents.resize(c.points.size());
-        for (float& v : c.tangents) v = coord(rng);
+        for (float& v : c.tangents.own()) v = coord(rng);
         break;
       case curve_type::cardinal:
         c.tension = tension(rng);
@@ -119,7 +119,7 @@ inline batch random_batch(std::uint32_t seed, const batch_shape& shape = {}) {
       const int count = std::uniform_int_distribution<int>(1, 40)(rng);
       for (int k = 0; k < count; ++k) c.at_x.push_back(std::round(q(rng) * 1024.0) / 1024.0);
       if (!outside) {
-        for (double& v : c.at_x) v = std::clamp(v, lo, hi);
+        for (double& v : c.at_x.own()) v = std::clamp(v, lo, hi);
       }
       c.at_x.push_back(lo);
       c.at_x.push_back(hi);

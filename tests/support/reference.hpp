@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 #include "vkinterp/curve.hpp"
@@ -72,7 +73,7 @@ inline std::array<double, 4> hermite_power_second(double u) {
   return {12 * u - 6, 6 * u - 4, -12 * u + 6, 6 * u - 2};
 }
 
-inline dvec4 point(const curve& c, const std::vector<float>& v, std::int64_t i) {
+inline dvec4 point(const curve& c, std::span<const float> v, std::int64_t i) {
   dvec4 p{0, 0, 0, 0};
   for (std::uint32_t k = 0; k < c.components; ++k) p[k] = v[static_cast<std::size_t>(i) * c.components + k];
   return p;
@@ -204,7 +205,7 @@ inline double steffen(double before, double after) {
 // x of every point, and a closed curve's closing x[n].
 inline std::vector<double> reference_abscissae(const curve& c) {
   const auto n = static_cast<std::size_t>(c.point_count());
-  std::vector<double> x = c.x;
+  std::vector<double> x = c.x.to_vector();
   if (x.empty()) {
     for (std::size_t i = 0; i < n; ++i) x.push_back(double(i));
   }
