@@ -7,8 +7,9 @@ target_link_libraries(vkinterp_test_support INTERFACE vkinterp::vkinterp vkinter
                                                      GTest::gtest_main vkinterp_executable)
 
 # The tests' own code is compiled for build time, the library for speed: under RelWithDebInfo
-# the test sources take -O1 and line tables (-g1), which halves their compile time; the library
-# and the tool they test keep the configuration's -O2 -g.
+# the test sources take -O1 and line tables (-g1), which cuts a fifth of the default build; the
+# library and the tool they test keep the configuration's -O2 -g. (The sanitize preset keeps
+# its -O1 for the tests too: at -O0 their double references make the suite twice as slow.)
 add_library(vkinterp_test_flags INTERFACE)
 target_compile_options(vkinterp_test_flags INTERFACE "$<$<CONFIG:RelWithDebInfo>:-O1;-g1>")
 

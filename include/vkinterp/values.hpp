@@ -73,7 +73,6 @@ class values {
   const T& front() const noexcept { return data()[0]; }
   const T& back() const noexcept { return data()[size() - 1]; }
   std::span<const T> span() const noexcept { return {data(), size()}; }
-  operator std::span<const T>() const noexcept { return span(); }  // NOLINT: read anywhere a span is
   std::vector<T> to_vector() const { return {begin(), end()}; }
 
   // Writing: the curve's own values, as a vector (borrowed ones are copied first). Reading never

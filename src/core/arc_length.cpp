@@ -53,6 +53,14 @@ void adaptive(const std::array<double, 12>& d, std::uint32_t n, double a, double
   adaptive(d, n, m, b, right, tolerance / 2, depth + 1, out, pieces);
 }
 
+// An insertion sort for the few cuts of a segment (std::sort's small-range path trips GCC 12's
+// -Warray-bounds on arrays shorter than its threshold).
+void sort_few(double* first, double* last) {
+  for (double* i = first; i < last; ++i) {
+    for (double* j = i; j > first && *(j - 1) > *j; --j) std::swap(*(j - 1), *j);
+  }
+}
+
 // Where the speed has its minima on (0, 1): the sign changes from - to + of the cubic
 // (|F'|^2)' / 2 = F' . F'', found by bisection between the cubic's own turning points. There a
 // speed that touches zero has a kink, and one that nearly does a sharp dip; either may hide
@@ -84,7 +92,7 @@ int speed_minima(const std::array<double, 12>& d, std::uint32_t n, double* out) 
     if (r > 0 && r < 1) cuts[count++] = r;
   }
   cuts[count++] = 1;
-  std::sort(cuts + 1, cuts + count - 1);
+  sort_few(cuts + 1, cuts + count - 1);
   int found = 0;
   for (int i = 0; i + 1 < count; ++i) {
     double lo = cuts[i], hi = cuts[i + 1];
@@ -104,7 +112,7 @@ integral integrate(const std::array<double, 12>& d, std::uint32_t n, double tole
                    accepted_pieces* pieces = nullptr) {
   double cuts[8] = {0, 0.25, 0.5, 0.75, 1};
   int count = 5 + speed_minima(d, n, cuts + 5);
-  std::sort(cuts, cuts + count);
+  sort_few(cuts, cuts + count);
   integral out;
   for (int i = 0; i + 1 < count; ++i) {
     const double x0 = cuts[i], x1 = cuts[i + 1];
