@@ -16,8 +16,16 @@ struct artifact_report {
   std::array<double, 4> overshoot{};  // per channel (r, g, b, a), the most beyond the neighbours, sRGB-encoded units
   std::uint64_t clipped = 0;          // channel values the 8-bit output clips
   double max_slope_jump = 0;          // largest change of slope between neighbouring samples, per unit position
-  std::uint32_t flat_spots = 0;  // stops where a rising or falling colour stops rising (slope under 5% of its chords)
+  // Flat spots, per channel of the interpolation space (premultiplied, as interpolated): a channel
+  // that rises (or falls) through an interior stop, yet whose slope there is under 5% of the
+  // smaller of its two chords' slopes. flat_spots counts (stop, channel) pairs, flat_channels
+  // them per channel (OKLab: L, a, b, alpha; sRGB and linear: r, g, b, alpha).
+  std::uint32_t flat_spots = 0;
+  std::array<std::uint32_t, 4> flat_channels{};
   double max_hue_shift_degrees = 0;  // the most that clipping turns a colour's OKLCh hue
+  // artifact-free only: the most its colours' OKLCh hue differs from artifact-free-direction's at
+  // the same positions (the cost of limiting each channel alone), where both have a hue.
+  double hue_from_direction_degrees = 0;
   std::uint64_t samples = 0;
 };
 

@@ -19,15 +19,18 @@ enum class colour_space : std::uint8_t {
 };
 
 enum class colour_method : std::uint8_t {
-  linear,         // straight lines between stops: C0, slope jumps at every stop
-  cubic,          // Catmull-Rom through the stops: C1, overshoots
-  trigonometric,  // the cosine series through every stop: smooth, rings
-  smoothstep,     // 3u^2 - 2u^3 in each interval: C1, flat at every stop
-  cosine,         // (1 - cos(pi u)) / 2 in each interval: C1, flat at every stop
-  artifact_free,  // Ogniewski's limited tangents and two-piece cubic: C1, bounded, exact on ramps
-  monotone,       // Steffen per channel: C1, bounded
+  linear,                   // straight lines between stops: C0, slope jumps at every stop
+  cubic,                    // Catmull-Rom through the stops: C1, overshoots
+  trigonometric,            // the cosine series through every stop: smooth, rings
+  smoothstep,               // 3u^2 - 2u^3 in each interval: C1, flat at every stop
+  cosine,                   // (1 - cos(pi u)) / 2 in each interval: C1, flat at every stop
+  artifact_free,            // Ogniewski's two-piece cubic, tangents limited per channel: C1, bounded, exact on
+                            // ramps, flat only where a channel turns
+  monotone,                 // Steffen per channel: C1, bounded
+  artifact_free_direction,  // the same with one limit for all channels: the tangent keeps its
+                            // direction, and every channel is flat where any one turns
 };
-inline constexpr std::size_t colour_method_count = 7;
+inline constexpr std::size_t colour_method_count = 8;
 
 // A stop: a position in [0, 1] and an sRGB-encoded colour with straight (not premultiplied)
 // alpha. Channels may lie outside [0, 1].

@@ -12,6 +12,7 @@ const uint method_smoothstep = VKI_METHOD_SMOOTHSTEP;
 const uint method_cosine = VKI_METHOD_COSINE;
 const uint method_artifact_free = VKI_METHOD_ARTIFACT_FREE;
 const uint method_monotone = VKI_METHOD_MONOTONE;
+const uint method_artifact_free_direction = VKI_METHOD_ARTIFACT_FREE_DIRECTION;
 
 // sin(pi u / 2) for u in [0, 1], Taylor to x^11 (error below 6e-8), from basic operations.
 float sin_half_pi(float u) {
@@ -24,27 +25,30 @@ float sin_half_pi(float u) {
 }
 
 vec4 stop_colour(uint i) {
-  return stop_texel(3u * i);
+  return stop_texel(4u * i);
 }
 vec4 stop_tangent(uint i) {
-  return stop_texel(3u * i + 1u);
+  return stop_texel(4u * i + 1u);
 }
-vec2 stop_place(uint i) {
-  return stop_texel(3u * i + 2u).xy;
-}  // position, artifact-free scale
+float stop_place(uint i) {
+  return stop_texel(4u * i + 2u).x;
+}
+vec4 stop_scale(uint i) {
+  return stop_texel(4u * i + 3u);
+}  // the artifact-free tangent scale A of each channel
 
 vec4 colour_at(float t, uint n, uint coefficients, uint method) {
-  if (t <= stop_place(0u).x) return stop_colour(0u);
-  if (t >= stop_place(n - 1u).x) return stop_colour(n - 1u);
+  if (t <= stop_place(0u)) return stop_colour(0u);
+  if (t >= stop_place(n - 1u)) return stop_colour(n - 1u);
   if (method == method_trigonometric) {
     // sum a_k cos(k pi t), the cosines by the Chebyshev recurrence from cos(pi t) = 1 - 2 sin^2(pi t / 2).
     precise float sh = sin_half_pi(t);
     precise float x = 1.0 - 2.0 * sh * sh;
-    precise vec4 sum = stop_texel(3u * n) + stop_texel(3u * n + 1u) * x;
+    precise vec4 sum = stop_texel(4u * n) + stop_texel(4u * n + 1u) * x;
     precise float before = 1.0, current = x;
     for (uint k = 2u; k < coefficients; ++k) {
       precise float next = 2.0 * x * current - before;
-      sum = sum + stop_texel(3u * n + k) * next;
+      sum = sum + stop_texel(4u * n + k) * next;
       before = current;
       current = next;
     }
@@ -54,15 +58,15 @@ vec4 colour_at(float t, uint n, uint coefficients, uint method) {
   uint lo = 0u, hi = n - 1u;
   while (hi - lo > 1u) {
     uint mid = (lo + hi) / 2u;
-    if (stop_place(mid).x <= t) {
+    if (stop_place(mid) <= t) {
       lo = mid;
     } else {
       hi = mid;
     }
   }
-  vec2 a0 = stop_place(lo), a1 = stop_place(hi);
-  precise float h = a1.x - a0.x;
-  precise float u = (t - a0.x) / h;
+  float a0 = stop_place(lo), a1 = stop_place(hi);
+  precise float h = a1 - a0;
+  precise float u = (t - a0) / h;
   vec4 c0 = stop_colour(lo), c1 = stop_colour(hi);
   precise vec4 d = c1 - c0;
   if (method == method_linear) {
@@ -77,14 +81,16 @@ vec4 colour_at(float t, uint n, uint coefficients, uint method) {
   }
   precise vec4 m0 = stop_tangent(lo) * h;
   precise vec4 m1 = stop_tangent(hi) * h;
-  if (method == method_artifact_free) {
-    // Two cubics meeting at the middle of the interval (Ogniewski 2015), each from its nearer stop.
+  if (method == method_artifact_free || method == method_artifact_free_direction) {
+    // Two cubics meeting at the middle of the interval (Ogniewski 2015), each from its nearer
+    // stop, channel by channel: K = 1 + A_near - A_far of each.
+    vec4 A0 = stop_scale(lo), A1 = stop_scale(hi);
     bool first = u <= 0.5;
     precise float b = first ? u : 1.0 - u;
     precise vec4 base = first ? c0 : c1;
     precise vec4 D = first ? d : -d;
     precise vec4 m = first ? m0 : -m1;
-    precise float K = first ? 1.0 + a0.y - a1.y : 1.0 + a1.y - a0.y;
+    precise vec4 K = first ? 1.0 + A0 - A1 : 1.0 + A1 - A0;
     precise float q = 3.0 * b * b - 4.0 * b * b * b;
     precise vec4 r = base + m * b + (D - m) * (b * b) + (K * D - m) * q;
     return r;

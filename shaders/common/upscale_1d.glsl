@@ -1,28 +1,26 @@
 // One axis of an upscale: the value between samples c0 and c1 at u in [0, 1), from the four
 // samples around it at unit spacing. CPU twin: src/cpu/upscale.cpp.
 
-// Ogniewski's limited tangent scale at a sample between the chords d0 and d1 (docs/MATH.md
-// section 7): 0 where a channel turns, at most 1, flat channels abstain.
-float limited_scale(vec4 d0, vec4 d1) {
-  float scale = 1.0;
-  bool voted = false;
+// Ogniewski's limited tangent scale at a sample between the chords d0 and d1, per channel
+// (docs/MATH.md section 7): min(1, |d0| / sigma, |d1| / sigma) with sigma the central difference,
+// 0 where the channel turns or is flat on a side.
+vec4 limited_scales(vec4 d0, vec4 d1) {
+  vec4 scale = vec4(0.0);
   for (int k = 0; k < 4; ++k) {
-    if (d0[k] == 0.0 && d1[k] == 0.0) continue;
-    voted = true;
-    if (!((d0[k] > 0.0 && d1[k] > 0.0) || (d0[k] < 0.0 && d1[k] < 0.0))) return 0.0;
+    if (!((d0[k] > 0.0 && d1[k] > 0.0) || (d0[k] < 0.0 && d1[k] < 0.0))) continue;
     precise float central = abs((d0[k] + d1[k]) * 0.5);
     precise float a = min(abs(d0[k]) / central, abs(d1[k]) / central);
-    scale = min(scale, a);
+    scale[k] = min(1.0, a);
   }
-  return voted ? scale : 0.0;
+  return scale;
 }
 
 vec4 artifact_free_1d(vec4 cm1, vec4 c0, vec4 c1, vec4 c2, float u) {
   precise vec4 dm = c0 - cm1;
   precise vec4 d = c1 - c0;
   precise vec4 dp = c2 - c1;
-  float a0 = limited_scale(dm, d);
-  float a1 = limited_scale(d, dp);
+  vec4 a0 = limited_scales(dm, d);
+  vec4 a1 = limited_scales(d, dp);
   precise vec4 m0 = a0 * ((c1 - cm1) * 0.5);
   precise vec4 m1 = a1 * ((c2 - c0) * 0.5);
   bool first = u <= 0.5;
@@ -30,7 +28,7 @@ vec4 artifact_free_1d(vec4 cm1, vec4 c0, vec4 c1, vec4 c2, float u) {
   precise vec4 base = first ? c0 : c1;
   precise vec4 D = first ? d : -d;
   precise vec4 m = first ? m0 : -m1;
-  precise float K = first ? 1.0 + a0 - a1 : 1.0 + a1 - a0;
+  precise vec4 K = first ? 1.0 + a0 - a1 : 1.0 + a1 - a0;
   precise float q = 3.0 * b * b - 4.0 * b * b * b;
   precise vec4 r = base + m * b + (D - m) * (b * b) + (K * D - m) * q;
   return r;

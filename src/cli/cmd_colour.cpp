@@ -1,4 +1,5 @@
 // vkinterp gradient, upscale, compare and analyze: the colour half (docs/COLOUR.md).
+#include <array>
 #include <charconv>
 #include <cmath>
 
@@ -82,7 +83,7 @@ colour_method method_of(const std::string& name) {
   if (!parse_colour_method(name, m)) {
     throw input_error(
         fmt::format("--method '{}' is not one of linear, cubic, trigonometric, smoothstep, cosine, "
-                    "artifact-free, monotone",
+                    "artifact-free, monotone, artifact-free-direction",
                     name));
   }
   return m;
@@ -114,12 +115,24 @@ void write_outputs(const std::string& out, const std::string& raw, const image_r
   if (floats) floats->commit();
 }
 
-nlohmann::json to_json(const artifact_report& a) {
+// The channels of the interpolation space, as the flat spots are counted.
+std::array<const char*, 4> channel_names(colour_space space) {
+  if (space == colour_space::oklab) return {"L", "a", "b", "alpha"};
+  return {"r", "g", "b", "alpha"};
+}
+
+nlohmann::json to_json(const artifact_report& a, colour_space space) {
+  const auto names = channel_names(space);
+  nlohmann::json flat;
+  for (int k = 0; k < 4; ++k) flat[names[k]] = a.flat_channels[k];
   return {{"overshoot", {{"r", a.overshoot[0]}, {"g", a.overshoot[1]}, {"b", a.overshoot[2]}, {"a", a.overshoot[3]}}},
           {"clipped", a.clipped},
           {"max_slope_jump", a.max_slope_jump},
           {"flat_spots", a.flat_spots},
+          {"flat_spots_per_channel", flat},
+          {"flat_spots_space", to_string(space)},
           {"max_hue_shift_degrees", a.max_hue_shift_degrees},
+          {"hue_from_direction_degrees", a.hue_from_direction_degrees},
           {"samples", a.samples}};
 }
 
@@ -292,7 +305,7 @@ int run_compare(const common_options& common, const compare_args& args) {
   const colour_space space = space_of(args.space.empty() ? "oklab" : args.space);
   check_png_path(args.out);
   image_backend be = open_image_backend(common);
-  constexpr std::uint32_t label_width = 170, strip = 44, gap = 8, title = 34, margin = 8;
+  constexpr std::uint32_t label_width = 260, strip = 44, gap = 8, title = 34, margin = 8;
   const std::uint32_t width = args.width;
   raster out{label_width + width + margin, title + colour_method_count * (strip + gap), 8, {}};
   out.rgba.assign(std::uint64_t{out.width} * out.height * 4, 255);
@@ -321,10 +334,16 @@ int run_compare(const common_options& common, const compare_args& args) {
     const std::uint32_t top = title + static_cast<std::uint32_t>(m) * (strip + gap);
     composite(out, r.pixels, label_width, top);
     small.draw(out, 8, static_cast<int>(top + strip / 2 - 2), std::string(to_string(spec.method)), {0, 0, 0});
-    if (r.clipped) {
-      small.draw(out, 8, static_cast<int>(top + strip / 2 + 14),
-                 detail::counted(r.clipped, "value", "values") + " clipped", {150, 0, 0});
+    // What analyze reports: flat spots (per channel of the space), the hue artifact-free's
+    // per-channel limits cost against artifact-free-direction, clipping.
+    const artifact_report a = analyze_gradient(*be.engine, stops, spec.method, space);
+    std::string note = fmt::format("flat {}", a.flat_spots);
+    if (spec.method == colour_method::artifact_free) {
+      note += fmt::format(", hue {:.1f} deg off direction", a.hue_from_direction_degrees);
     }
+    if (r.clipped) note += ", " + detail::counted(r.clipped, "value", "values") + " clipped";
+    small.draw(out, 8, static_cast<int>(top + strip / 2 + 14), note,
+               r.clipped ? std::array<std::uint16_t, 3>{150, 0, 0} : std::array<std::uint16_t, 3>{70, 70, 70});
   }
   replacement_file file(args.out);
   write_png(file, out);
@@ -341,9 +360,10 @@ int run_analyze(const common_options& common, const analyze_args& args) {
   image_backend be = open_image_backend(common);
   nlohmann::json json = nlohmann::json::array();
   std::vector<std::pair<std::string, artifact_report>> rows;
+  colour_space space = colour_space::oklab;
   if (!args.stops.empty()) {
     const std::vector<colour_stop> stops = parse_stops(args.stops);
-    const colour_space space = space_of(args.space.empty() ? "oklab" : args.space);
+    space = space_of(args.space.empty() ? "oklab" : args.space);
     std::vector<colour_method> methods;
     if (args.method == "all") {
       for (std::size_t m = 0; m < colour_method_count; ++m) methods.push_back(static_cast<colour_method>(m));
@@ -367,6 +387,7 @@ int run_analyze(const common_options& common, const analyze_args& args) {
       throw input_error(fmt::format("--method '{}' is not one of nearest, linear, cubic, artifact-free", args.method));
     }
     spec.space = space_of(args.space.empty() ? "linear" : args.space);  // as upscale's default
+    space = spec.space;
     std::vector<upscale_method> methods;
     if (args.method == "all") {
       methods = {upscale_method::nearest, upscale_method::linear, upscale_method::cubic, upscale_method::artifact_free};
@@ -380,18 +401,26 @@ int run_analyze(const common_options& common, const analyze_args& args) {
   }
   if (args.json) {
     for (const auto& [name, a] : rows) {
-      nlohmann::json j = to_json(a);
+      nlohmann::json j = to_json(a, space);
       j["method"] = name;
       json.push_back(j);
     }
     fmt::print("{}\n", json.dump(2));
   } else {
-    fmt::print("{:<15} {:>9} {:>9} {:>9} {:>9} {:>9} {:>11} {:>6} {:>9}\n", "method", "over r", "over g", "over b",
-               "over a", "clipped", "slope jump", "flat", "hue (deg)");
+    fmt::print("{:<24} {:>9} {:>9} {:>9} {:>9} {:>9} {:>11} {:>6} {:>9} {:>9}\n", "method", "over r", "over g",
+               "over b", "over a", "clipped", "slope jump", "flat", "hue (deg)", "vs dir");
     for (const auto& [name, a] : rows) {
-      fmt::print("{:<15} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9} {:>11.3f} {:>6} {:>9.2f}\n", name, a.overshoot[0],
-                 a.overshoot[1], a.overshoot[2], a.overshoot[3], a.clipped, a.max_slope_jump, a.flat_spots,
-                 a.max_hue_shift_degrees);
+      fmt::print("{:<24} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9} {:>11.3f} {:>6} {:>9.2f} {:>9.2f}\n", name,
+                 a.overshoot[0], a.overshoot[1], a.overshoot[2], a.overshoot[3], a.clipped, a.max_slope_jump,
+                 a.flat_spots, a.max_hue_shift_degrees, a.hue_from_direction_degrees);
+    }
+    if (!args.stops.empty()) {
+      const auto names = channel_names(space);
+      fmt::print(
+          "flat: channels of {} ({}, {}, {}, {}) that rise or fall through a stop with a slope under 5% "
+          "of their chords'; vs dir: artifact-free's largest OKLCh hue difference from "
+          "artifact-free-direction\n",
+          to_string(space), names[0], names[1], names[2], names[3]);
     }
   }
   return report(be) ? exit_validation : exit_ok;

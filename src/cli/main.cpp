@@ -339,7 +339,8 @@ int main(int argc, char** argv) {
       ->add_option("--stops", gradient.stops, "pos:colour,... with #rrggbb, #rrggbbaa, #rgb, #rgba or (r,g,b[,a])")
       ->required();
   gradient_cmd->add_option("--method", gradient.method,
-                           "linear, cubic, trigonometric, smoothstep, cosine, artifact-free (default), monotone");
+                           "linear, cubic, trigonometric, smoothstep, cosine, artifact-free (default), monotone, "
+                           "artifact-free-direction");
   gradient_cmd->add_option("--space", gradient.space, "srgb, linear or oklab (default)");
   gradient_cmd->add_option("--size", gradient.size, "WIDTHxHEIGHT")->required();
   gradient_cmd->add_option("--shape", gradient.shape, "linear (default) or radial");

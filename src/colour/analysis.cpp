@@ -19,14 +19,24 @@ double hue(glm::vec4 srgb) {
   return chroma < 0.02 ? -1.0 : std::atan2(double(lab.z), double(lab.y)) * 180.0 / M_PI;
 }
 
+// The smaller angle between two hues in degrees, 0 where either has none.
+double hue_difference(double a, double b) {
+  if (a < 0 || b < 0) return 0;
+  const double d = std::fabs(a - b);
+  return std::min(d, 360.0 - d);
+}
+
+// An sRGB-encoded colour (straight alpha) in the interpolation space, premultiplied.
+glm::vec4 interpolated(glm::vec4 srgb, colour_space space) {
+  const glm::vec4 c = from_srgb(srgb, space);
+  return {c.x * c.w, c.y * c.w, c.z * c.w, c.w};
+}
+
 double hue_shift(glm::vec4 raw) {
   glm::vec4 clipped = raw;
   for (int k = 0; k < 4; ++k) clipped[k] = std::clamp(clipped[k], 0.0f, 1.0f);
   if (clipped == raw) return 0;
-  const double a = hue(raw), b = hue(clipped);
-  if (a < 0 || b < 0) return 0;
-  const double d = std::fabs(a - b);
-  return std::min(d, 360.0 - d);
+  return hue_difference(hue(raw), hue(clipped));
 }
 
 }  // namespace
@@ -76,21 +86,33 @@ artifact_report analyze_gradient(image_engine& engine, const std::vector<colour_
       report.max_slope_jump = std::max(report.max_slope_jump, jump);
     }
   }
-  // Flat spots: at an interior stop a channel keeps rising (or falling) across, yet the slope
-  // there is under 5% of the smaller of its two chords' slopes.
+  // Flat spots, per channel of the interpolation space: at an interior stop a channel keeps
+  // rising (or falling) across, yet the slope there is under 5% of the smaller of its two
+  // chords' slopes.
   for (std::size_t s = 1; s + 1 < stops.size(); ++s) {
     const double p = stops[s].position, h0 = p - stops[s - 1].position, h1 = stops[s + 1].position - p;
     if (h0 <= 0 || h1 <= 0) continue;
     const auto i = static_cast<std::uint32_t>(std::clamp(p * samples, 1.0, samples - 2.0));
-    bool flat = false;
-    for (int k = 0; k < 3; ++k) {
-      const double d0 = (stops[s].colour[k] - stops[s - 1].colour[k]) / h0;
-      const double d1 = (stops[s + 1].colour[k] - stops[s].colour[k]) / h1;
+    const glm::vec4 a = interpolated(stops[s - 1].colour, space), b = interpolated(stops[s].colour, space),
+                    c = interpolated(stops[s + 1].colour, space);
+    const glm::vec4 before = interpolated(r.raw[i - 1], space), after = interpolated(r.raw[i + 1], space);
+    for (int k = 0; k < 4; ++k) {
+      const double d0 = (double(b[k]) - a[k]) / h0, d1 = (double(c[k]) - b[k]) / h1;
       if (!(d0 * d1 > 0)) continue;
-      const double slope = (r.raw[i + 1][k] - r.raw[i - 1][k]) / (2 * h);
-      flat |= std::fabs(slope) < 0.05 * std::min(std::fabs(d0), std::fabs(d1));
+      const double slope = (double(after[k]) - before[k]) / (2 * h);
+      if (std::fabs(slope) < 0.05 * std::min(std::fabs(d0), std::fabs(d1))) {
+        ++report.flat_spots;
+        ++report.flat_channels[k];
+      }
     }
-    report.flat_spots += flat ? 1 : 0;
+  }
+  if (method == colour_method::artifact_free) {
+    spec.method = colour_method::artifact_free_direction;
+    const image_result direction = engine.gradient(spec);
+    for (std::uint32_t i = 0; i < samples; ++i) {
+      report.hue_from_direction_degrees =
+          std::max(report.hue_from_direction_degrees, hue_difference(hue(r.raw[i]), hue(direction.raw[i])));
+    }
   }
   return report;
 }

@@ -18,7 +18,7 @@ namespace {
 using detail::cpu::ieee_pow;
 
 constexpr std::string_view method_names[colour_method_count] = {
-    "linear", "cubic", "trigonometric", "smoothstep", "cosine", "artifact-free", "monotone"};
+    "linear", "cubic", "trigonometric", "smoothstep", "cosine", "artifact-free", "monotone", "artifact-free-direction"};
 constexpr std::string_view space_names[] = {"srgb", "linear", "oklab"};
 
 float srgb_decode(float c) {

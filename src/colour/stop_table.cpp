@@ -46,6 +46,17 @@ glm::vec4 steffen_end(glm::vec4 d1, float h1, const glm::vec4* d2, float h2) {
 
 }  // namespace
 
+glm::vec4 limited_scales(glm::vec4 d0, float h0, glm::vec4 d1, float h1) {
+  glm::vec4 a(0.0f);
+  for (int k = 0; k < 4; ++k) {
+    if (!((d0[k] > 0 && d1[k] > 0) || (d0[k] < 0 && d1[k] < 0))) continue;  // turns, or flat on a side
+    const float s0 = std::fabs(d0[k] / h0), s1 = std::fabs(d1[k] / h1);
+    const float central = std::fabs((d0[k] + d1[k]) / (h0 + h1));
+    a[k] = std::min({1.0f, s0 / central, s1 / central});
+  }
+  return a;
+}
+
 float limited_scale(glm::vec4 d0, float h0, glm::vec4 d1, float h1) {
   float scale = 1.0f;
   bool voted = false;
@@ -75,8 +86,7 @@ stop_table build_stop_table(const std::vector<colour_stop>& stops, colour_method
   // A stop is interior when both neighbouring intervals have a width; hard stops (equal
   // positions) and the two ends are borders.
   auto interior = [&](std::size_t i) { return i > 0 && i + 1 < n && p[i] > p[i - 1] && p[i + 1] > p[i]; };
-  std::vector<glm::vec4> m(n, glm::vec4(0.0f));
-  std::vector<float> scale(n, 0.0f);
+  std::vector<glm::vec4> m(n, glm::vec4(0.0f)), scale(n, glm::vec4(0.0f));
   for (std::size_t i = 0; i < n; ++i) {
     const bool left = i > 0 && p[i] > p[i - 1], right = i + 1 < n && p[i + 1] > p[i];
     const glm::vec4 d0 = left ? c[i] - c[i - 1] : glm::vec4(0.0f), d1 = right ? c[i + 1] - c[i] : glm::vec4(0.0f);
@@ -93,16 +103,18 @@ stop_table build_stop_table(const std::vector<colour_stop>& stops, colour_method
         }
         break;
       case colour_method::artifact_free:
+      case colour_method::artifact_free_direction:
         // At a border the tangent is the one interval's chord (A = 1): a ramp stays exact to the
         // ends, and the interval stays bounded (its tangent is its own chord slope).
         if (interior(i)) {
-          scale[i] = limited_scale(d0, h0, d1, h1);
+          scale[i] = method == colour_method::artifact_free ? limited_scales(d0, h0, d1, h1)
+                                                            : glm::vec4(limited_scale(d0, h0, d1, h1));
           m[i] = scale[i] * ((c[i + 1] - c[i - 1]) / (p[i + 1] - p[i - 1]));
         } else if (right) {
-          scale[i] = 1.0f;
+          scale[i] = glm::vec4(1.0f);
           m[i] = d1 / h1;
         } else if (left) {
-          scale[i] = 1.0f;
+          scale[i] = glm::vec4(1.0f);
           m[i] = d0 / h0;
         }
         break;
@@ -123,11 +135,12 @@ stop_table build_stop_table(const std::vector<colour_stop>& stops, colour_method
         break;
     }
   }
-  t.texels.reserve(3 * n);
+  t.texels.reserve(stop_texels * n);
   for (std::size_t i = 0; i < n; ++i) {
     t.texels.push_back(c[i]);
     t.texels.push_back(m[i]);
-    t.texels.push_back(glm::vec4(p[i], scale[i], 0.0f, 0.0f));
+    t.texels.push_back(glm::vec4(p[i], 0.0f, 0.0f, 0.0f));
+    t.texels.push_back(scale[i]);
   }
   if (method == colour_method::trigonometric) {
     // f(t) = sum_k a_k cos(k pi t) through every stop: a dense solve, in double.

@@ -2,10 +2,11 @@
 // The stops of a gradient as the colour kernels read them: in the interpolation space,
 // premultiplied by alpha, with each method's tangents computed once per stop (host code shared
 // by both back ends; the per-pixel work is the kernels'). Layout, texels of 4 floats:
-//   [3i]      the colour of stop i (premultiplied, in the space)
-//   [3i + 1]  its tangent, per unit of position (cubic, monotone, artifact-free)
-//   [3i + 2]  (position, artifact-free tangent scale A, 0, 0)
-//   [3n + k]  trigonometric: the k-th cosine coefficient
+//   [4i]      the colour of stop i (premultiplied, in the space)
+//   [4i + 1]  its tangent, per unit of position (cubic, monotone, the artifact-free methods)
+//   [4i + 2]  (position, 0, 0, 0)
+//   [4i + 3]  the artifact-free methods: the tangent scale A of each channel
+//   [4n + k]  trigonometric: the k-th cosine coefficient
 
 #include <cstdint>
 #include <vector>
@@ -29,8 +30,16 @@ inline constexpr std::size_t max_trigonometric_stops = 64;
 // too many stops).
 stop_table build_stop_table(const std::vector<colour_stop>& stops, colour_method method, colour_space space);
 
+inline constexpr std::uint32_t stop_texels = 4;  // texels a stop
+
 // Ogniewski's limited tangent scale for the chords d0, d1 on intervals of width h0, h1
-// (docs/MATH.md section 7, generalised to uneven spacing in docs/COLOUR.md); 0 when they disagree.
+// (docs/MATH.md section 7, generalised to uneven spacing in docs/COLOUR.md), per channel:
+// min(1, s0 / sigma, s1 / sigma) with sigma the central slope, 0 where the channel turns or is
+// flat on either side.
+glm::vec4 limited_scales(glm::vec4 d0, float h0, glm::vec4 d1, float h1);
+
+// The direction-preserving variant: one scale for every channel, the least of theirs (channels
+// flat on both sides abstain; 0 where any channel turns).
 float limited_scale(glm::vec4 d0, float h0, glm::vec4 d1, float h1);
 
 }  // namespace vkinterp::detail

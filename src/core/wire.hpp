@@ -118,7 +118,9 @@ static_assert(value(colour_method::linear) == VKI_METHOD_LINEAR && value(colour_
               value(colour_method::smoothstep) == VKI_METHOD_SMOOTHSTEP &&
               value(colour_method::cosine) == VKI_METHOD_COSINE &&
               value(colour_method::artifact_free) == VKI_METHOD_ARTIFACT_FREE &&
-              value(colour_method::monotone) == VKI_METHOD_MONOTONE && colour_method_count == 7);
+              value(colour_method::monotone) == VKI_METHOD_MONOTONE &&
+              value(colour_method::artifact_free_direction) == VKI_METHOD_ARTIFACT_FREE_DIRECTION &&
+              colour_method_count == 8);
 static_assert(value(gradient_shape::linear) == VKI_SHAPE_LINEAR && value(gradient_shape::radial) == VKI_SHAPE_RADIAL);
 static_assert(value(gradient_spread::pad) == VKI_SPREAD_PAD && value(gradient_spread::repeat) == VKI_SPREAD_REPEAT &&
               value(gradient_spread::reflect) == VKI_SPREAD_REFLECT);

@@ -29,19 +29,20 @@ struct stop_view {
 
 inline glm::vec4 colour_at(const stop_view& s, float t, colour_method method) {
   const std::uint32_t n = s.stops;
-  auto colour = [&](std::uint32_t i) { return s[3 * i]; };
-  auto tangent = [&](std::uint32_t i) { return s[3 * i + 1]; };
-  auto place = [&](std::uint32_t i) { return glm::vec2(s[3 * i + 2]); };
-  if (t <= place(0).x) return colour(0);
-  if (t >= place(n - 1).x) return colour(n - 1);
+  auto colour = [&](std::uint32_t i) { return s[4 * i]; };
+  auto tangent = [&](std::uint32_t i) { return s[4 * i + 1]; };
+  auto place = [&](std::uint32_t i) { return s[4 * i + 2].x; };
+  auto scale = [&](std::uint32_t i) { return s[4 * i + 3]; };
+  if (t <= place(0)) return colour(0);
+  if (t >= place(n - 1)) return colour(n - 1);
   if (method == colour_method::trigonometric) {
     const float sh = sin_half_pi(t);
     const float x = 1.0f - 2.0f * sh * sh;
-    glm::vec4 sum = s[3 * n] + s[3 * n + 1] * x;
+    glm::vec4 sum = s[4 * n] + s[4 * n + 1] * x;
     float before = 1.0f, current = x;
     for (std::uint32_t k = 2; k < s.coefficients; ++k) {
       const float next = 2.0f * x * current - before;
-      sum = sum + s[3 * n + k] * next;
+      sum = sum + s[4 * n + k] * next;
       before = current;
       current = next;
     }
@@ -50,15 +51,15 @@ inline glm::vec4 colour_at(const stop_view& s, float t, colour_method method) {
   std::uint32_t lo = 0, hi = n - 1;
   while (hi - lo > 1) {
     const std::uint32_t mid = (lo + hi) / 2;
-    if (place(mid).x <= t) {
+    if (place(mid) <= t) {
       lo = mid;
     } else {
       hi = mid;
     }
   }
-  const glm::vec2 a0 = place(lo), a1 = place(hi);
-  const float h = a1.x - a0.x;
-  const float u = (t - a0.x) / h;
+  const float a0 = place(lo), a1 = place(hi);
+  const float h = a1 - a0;
+  const float u = (t - a0) / h;
   const glm::vec4 c0 = colour(lo), c1 = colour(hi);
   const glm::vec4 d = c1 - c0;
   if (method == colour_method::linear) return c0 + d * u;
@@ -69,13 +70,14 @@ inline glm::vec4 colour_at(const stop_view& s, float t, colour_method method) {
   }
   const glm::vec4 m0 = tangent(lo) * h;
   const glm::vec4 m1 = tangent(hi) * h;
-  if (method == colour_method::artifact_free) {
+  if (method == colour_method::artifact_free || method == colour_method::artifact_free_direction) {
+    const glm::vec4 A0 = scale(lo), A1 = scale(hi);
     const bool first = u <= 0.5f;
     const float b = first ? u : 1.0f - u;
     const glm::vec4 base = first ? c0 : c1;
     const glm::vec4 D = first ? d : -d;
     const glm::vec4 m = first ? m0 : -m1;
-    const float K = first ? 1.0f + a0.y - a1.y : 1.0f + a1.y - a0.y;
+    const glm::vec4 K = first ? 1.0f + A0 - A1 : 1.0f + A1 - A0;
     const float q = 3.0f * b * b - 4.0f * b * b * b;
     return base + m * b + (D - m) * (b * b) + (K * D - m) * q;
   }

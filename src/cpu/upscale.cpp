@@ -13,23 +13,20 @@ namespace vkinterp::detail::cpu {
 
 namespace {
 
-float limited_scale(glm::vec4 d0, glm::vec4 d1) {
-  float scale = 1.0f;
-  bool voted = false;
+glm::vec4 limited_scales(glm::vec4 d0, glm::vec4 d1) {
+  glm::vec4 scale(0.0f);
   for (int k = 0; k < 4; ++k) {
-    if (d0[k] == 0.0f && d1[k] == 0.0f) continue;
-    voted = true;
-    if (!((d0[k] > 0.0f && d1[k] > 0.0f) || (d0[k] < 0.0f && d1[k] < 0.0f))) return 0.0f;
+    if (!((d0[k] > 0.0f && d1[k] > 0.0f) || (d0[k] < 0.0f && d1[k] < 0.0f))) continue;
     const float central = std::fabs((d0[k] + d1[k]) * 0.5f);
     const float a = std::min(std::fabs(d0[k]) / central, std::fabs(d1[k]) / central);
-    scale = std::min(scale, a);
+    scale[k] = std::min(1.0f, a);
   }
-  return voted ? scale : 0.0f;
+  return scale;
 }
 
 glm::vec4 artifact_free_1d(glm::vec4 cm1, glm::vec4 c0, glm::vec4 c1, glm::vec4 c2, float u) {
   const glm::vec4 dm = c0 - cm1, d = c1 - c0, dp = c2 - c1;
-  const float a0 = limited_scale(dm, d), a1 = limited_scale(d, dp);
+  const glm::vec4 a0 = limited_scales(dm, d), a1 = limited_scales(d, dp);
   const glm::vec4 m0 = a0 * ((c1 - cm1) * 0.5f);
   const glm::vec4 m1 = a1 * ((c2 - c0) * 0.5f);
   const bool first = u <= 0.5f;
@@ -37,7 +34,7 @@ glm::vec4 artifact_free_1d(glm::vec4 cm1, glm::vec4 c0, glm::vec4 c1, glm::vec4 
   const glm::vec4 base = first ? c0 : c1;
   const glm::vec4 D = first ? d : -d;
   const glm::vec4 m = first ? m0 : -m1;
-  const float K = first ? 1.0f + a0 - a1 : 1.0f + a1 - a0;
+  const glm::vec4 K = first ? 1.0f + a0 - a1 : 1.0f + a1 - a0;
   const float q = 3.0f * b * b - 4.0f * b * b * b;
   return base + m * b + (D - m) * (b * b) + (K * D - m) * q;
 }

@@ -6,6 +6,7 @@
 
 #include "cli/raster.hpp"
 #include "support/cli_fixture.hpp"
+#include "vkinterp/colour.hpp"
 
 namespace vkinterp::test {
 namespace {
@@ -115,11 +116,11 @@ TEST_F(ColourCli, UpscaleComparesAndAnalyzes) {
   EXPECT_EQ(big.width, 80u);
   EXPECT_EQ(big.height, 40u);
   ASSERT_EQ(run(std::string("compare --stops ") + stops + " --width 64 -q --out compare.png").status, 0);
-  EXPECT_GT(cli::read_png(dir_ / "compare.png").height, 7u * 40);
+  EXPECT_GT(cli::read_png(dir_ / "compare.png").height, vkinterp::colour_method_count * 40);
   const result a = run("analyze --stops 0:#000000,0.45:#000000,0.55:#ffffff,1:#ffffff --space srgb --json");
   ASSERT_EQ(a.status, 0) << a.output;
   const auto report = nlohmann::json::parse(a.output);
-  ASSERT_EQ(report.size(), 7u);
+  ASSERT_EQ(report.size(), vkinterp::colour_method_count);
   for (const auto& m : report) {
     const double over = m["overshoot"]["r"].get<double>();
     const std::string name = m["method"];

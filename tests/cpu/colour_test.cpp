@@ -339,8 +339,8 @@ TEST(ColourMethods, EveryMethodAndSpaceMatchesTheReference) {
 
 TEST(ColourMethods, AlphaIsAChannelOfThePremultipliedColour) {
   // Premultiplied red is a linear ramp r a = p, green and blue are 0 (they do not vote), alpha is
-  // uneven: only alpha limits artifact-free's tangents, and only premultiplied interpolation
-  // matches the reference.
+  // uneven: only alpha limits artifact-free-direction's tangents (artifact-free limits each
+  // channel by its own chords), and only premultiplied interpolation matches the reference.
   const float p[] = {0, 0.3f, 0.5f, 0.8f, 1}, a[] = {0.4f, 0.5f, 0.9f, 0.95f, 1};
   std::vector<colour_stop> stops;
   for (int i = 0; i < 5; ++i) stops.push_back(stop(p[i], p[i] / a[i], 0, 0, a[i]));
@@ -512,6 +512,58 @@ TEST(ColourMethods, SmoothstepAndCosineAreFlatAtInteriorStopsArtifactFreeIsNot) 
         }
       }
     }
+  }
+}
+
+// A gradient whose stops turn some channels and not others (red: b rises, g and r turn; yellow:
+// r rises...): artifact-free keeps every channel that rises or falls through a stop at a slope
+// near its smaller chord's, in every interpolation space, measured in that space's channels
+// (premultiplied, converted by the double reference); artifact-free-direction, whose one limit
+// stops every channel where any turns, is flat there. analyze reports the same.
+TEST(ColourMethods, ArtifactFreeIsFlatOnlyWhereAChannelTurns) {
+  const std::vector<colour_stop> stops = parse_stops("0:#1a2a6c,0.3:#b21f1f,0.35:#fdbb2d,0.7:#22c1c3,1:#fdfdfd");
+  constexpr std::uint32_t width = 4000;
+  auto engine = make_cpu_image_engine();
+  for (colour_space space : every_space) {
+    std::vector<dcolour> at_stop;
+    for (const colour_stop& s : stops) {
+      at_stop.push_back(premultiply(reference_from_srgb(
+          {double(s.colour.r), double(s.colour.g), double(s.colour.b), double(s.colour.a)}, space)));
+    }
+    int direction_flat = 0;
+    for (colour_method m : {colour_method::artifact_free, colour_method::artifact_free_direction}) {
+      const std::vector<glm::vec4> got = render(stops, m, space, width);
+      ASSERT_EQ(got.size(), width);
+      const auto value = [&](std::uint32_t x, int k) {
+        const glm::vec4 c = got[x];
+        return premultiply(reference_from_srgb({double(c.r), double(c.g), double(c.b), double(c.a)}, space))[k];
+      };
+      for (std::size_t i = 1; i + 1 < stops.size(); ++i) {
+        const auto x = static_cast<std::uint32_t>(std::lround(stops[i].position * width));
+        for (int k = 0; k < 3; ++k) {
+          const double before = (at_stop[i][k] - at_stop[i - 1][k]) / (stops[i].position - stops[i - 1].position);
+          const double after = (at_stop[i + 1][k] - at_stop[i][k]) / (stops[i + 1].position - stops[i].position);
+          if (!(before * after > 0)) continue;  // the channel turns (or rests) here: flat is right
+          const double chord = std::min(std::fabs(before), std::fabs(after));
+          const double slope = std::fabs(value(x + 1, k) - value(x - 2, k)) * width / 3;
+          if (m == colour_method::artifact_free) {
+            EXPECT_GT(slope, 0.5 * chord) << describe(m, space) << ": flat at stop " << i << ", channel " << k;
+          } else {
+            direction_flat += slope < 0.05 * chord;
+          }
+        }
+      }
+      const artifact_report a = analyze_gradient(*engine, stops, m, space);
+      if (m == colour_method::artifact_free) {
+        EXPECT_EQ(a.flat_spots, 0u) << describe(m, space);
+        EXPECT_GT(a.hue_from_direction_degrees, 0.0) << describe(m, space) << ": the limits per channel turn the hue";
+      } else {
+        EXPECT_EQ(a.hue_from_direction_degrees, 0.0);
+      }
+    }
+    EXPECT_GT(direction_flat, 0) << to_string(space) << ": artifact-free-direction stops a rising channel somewhere";
+    EXPECT_GT(analyze_gradient(*engine, stops, colour_method::artifact_free_direction, space).flat_spots, 0u)
+        << to_string(space);
   }
 }
 

@@ -121,27 +121,31 @@ class colour_reference {
     }
     const std::size_t n = p_.size();
     if (method_ == colour_method::trigonometric) solve_cosine_series();
-    // Artifact-free's limited scale A_i and central slope sigma_i at interior stops (borders are
-    // handled in at()); every channel of the premultiplied colour, alpha included, votes. The Hermite
-    // methods' tangents come from tangent().
-    A_.assign(n, 0.0);
+    // Artifact-free's limited scale A_i of each channel and central slope sigma_i at interior stops
+    // (borders are handled in at()): each channel of the premultiplied colour, alpha included, its
+    // own (0 where it turns or is flat on a side); artifact-free-direction: the least of the
+    // channels' for all of them, channels flat on both sides abstaining. The Hermite methods'
+    // tangents come from tangent().
+    A_.assign(n, dcolour{});
     sigma_.assign(n, dcolour{});
     for (std::size_t i = 1; i + 1 < n; ++i) {
       if (!interior(i)) continue;
       for (int k = 0; k < 4; ++k) sigma_[i][k] = (c_[i + 1][k] - c_[i - 1][k]) / (p_[i + 1] - p_[i - 1]);
-      double a = 1;
+      double least = 1;
       bool voted = false;
       for (int k = 0; k < 4; ++k) {
         const double sm = chord(i - 1, k), sp = chord(i, k);
-        if (sm == 0 && sp == 0) continue;  // does not vote
-        voted = true;
         const double ak =
             (sm > 0 && sp > 0) || (sm < 0 && sp < 0)
                 ? std::min({1.0, std::fabs(sm) / std::fabs(sigma_[i][k]), std::fabs(sp) / std::fabs(sigma_[i][k])})
                 : 0.0;
-        a = std::min(a, ak);
+        A_[i][k] = ak;
+        if (sm == 0 && sp == 0) continue;  // does not vote
+        voted = true;
+        least = std::min(least, ak);
       }
-      A_[i] = voted ? a : 0.0;
+      if (method_ == colour_method::artifact_free_direction)
+        A_[i] = voted ? dcolour{least, least, least, least} : dcolour{};
     }
   }
 
@@ -175,10 +179,11 @@ class colour_reference {
               (2 * u3 - 3 * u2 + 1) * c0 + (-2 * u3 + 3 * u2) * c1 + (u3 - 2 * u2 + u) * h * m0 + (u3 - u2) * h * m1;
           break;
         }
-        case colour_method::artifact_free: {
+        case colour_method::artifact_free:
+        case colour_method::artifact_free_direction: {
           // A border stop takes this interval's chord as its tangent, with A = 1.
           const bool bi = interior(i), bj = interior(i + 1);
-          const double Ai = bi ? A_[i] : 1.0, Aj = bj ? A_[i + 1] : 1.0;
+          const double Ai = bi ? A_[i][k] : 1.0, Aj = bj ? A_[i + 1][k] : 1.0;
           const double Mi = bi ? h * Ai * sigma_[i][k] : D, Mj = bj ? h * Aj * sigma_[i + 1][k] : D;
           if (u <= 0.5) {
             out[k] = artifact_free_half(c0, D, Mi, 1 + Ai - Aj, u);
@@ -285,7 +290,7 @@ class colour_reference {
   colour_space space_;
   std::vector<double> p_;
   std::vector<dcolour> c_;
-  std::vector<double> A_;                                 // artifact-free's limited scale per interior stop
+  std::vector<dcolour> A_;                                // artifact-free's limited scales per interior stop
   std::vector<dcolour> sigma_;                            // central slopes at interior stops
   std::vector<std::array<long double, 4>> coefficients_;  // the cosine series
 };
