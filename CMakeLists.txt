@@ -73,6 +73,7 @@ list(TRANSFORM vkinterp_curve_shader_sources APPEND .comp)
 add_library(vkinterp
   src/colour/analysis.cpp
   src/colour/colour.cpp
+  src/colour/css_colour.cpp
   src/colour/image_engine.cpp
   src/colour/stop_table.cpp
   src/core/abscissae.cpp

@@ -16,7 +16,25 @@ packages="build-essential cmake ninja-build pkg-config git
   nlohmann-json3-dev libcli11-dev libfmt-dev libpng-dev libfreetype-dev fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev libboost-math-dev imagemagick
   clang-format clang libclang-rt-14-dev llvm
-  python3-numpy python3-scipy"
+  python3-numpy python3-scipy nodejs"
+
+# From the npm registry, for the tests: colorjs.io, the CSS Color 4 editors' library
+# (tests/css/colorjs_agreement.py), at a fixed version, into $VKINTERP_NPM_DIR.
+colorjs_version=0.7.1
+npm_dir="${VKINTERP_NPM_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/vkinterp/npm}"
+
+# npm: Debian packages it apart from nodejs (a nodejs from elsewhere may carry its own).
+# colorjs.io: installed unless that version is there.
+install_npm_packages() {
+  if ! command -v npm >/dev/null 2>&1; then
+    $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends npm
+  fi
+  if ! grep -qs "\"version\": \"$colorjs_version\"" "$npm_dir/node_modules/colorjs.io/package.json"; then
+    echo "setup: installing colorjs.io $colorjs_version from the npm registry into $npm_dir"
+    mkdir -p "$npm_dir"
+    npm install --prefix "$npm_dir" --no-audit --no-fund --loglevel=error "colorjs.io@$colorjs_version"
+  fi
+}
 
 # The packages whose versions decide what the GPU tests see, printed under CI.
 vulkan_stack="mesa-vulkan-drivers libvulkan1 libvulkan-dev vulkan-validationlayers glslang-tools
@@ -42,14 +60,18 @@ if [ "$current" -eq 0 ]; then
   for p in $packages; do
     if ! printf '%s\n' "$present" | grep -qx "$p"; then missing="$missing $p"; fi
   done
-  if [ -z "$missing" ]; then
+  if [ -z "$missing" ] && command -v npm >/dev/null 2>&1 &&
+    grep -qs "\"version\": \"$colorjs_version\"" "$npm_dir/node_modules/colorjs.io/package.json"; then
     echo "setup: all packages present"
     exit 0
   fi
-  echo "setup: installing$missing"
-  $sudo apt-get update -q
-  # shellcheck disable=SC2086
-  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $missing
+  if [ -n "$missing" ]; then
+    echo "setup: installing$missing"
+    $sudo apt-get update -q
+    # shellcheck disable=SC2086
+    $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $missing
+  fi
+  install_npm_packages
   exit 0
 fi
 
@@ -61,6 +83,8 @@ $sudo apt-get update -q --error-on=any
 # shellcheck disable=SC2086
 $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
   -o Dpkg::Options::=--force-confold $packages $vulkan_stack
+
+install_npm_packages
 
 behind=""
 for p in $packages $vulkan_stack; do

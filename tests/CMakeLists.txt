@@ -117,6 +117,19 @@ add_test(NAME scipy.AbscissaFamiliesAgreeWithScipy
                  ${scipy_devices})
 set_tests_properties(scipy.AbscissaFamiliesAgreeWithScipy PROPERTIES TIMEOUT 900)
 
+# CSS colours against colorjs.io (from the npm registry, which cmake/setup.sh installs): seeded
+# random colours in every syntax and every named colour, as --stops parses them, on the device
+# under the validation layer (the CPU reference under the sanitizers, as above).
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  set(css_device cpu)
+else()
+  set(css_device auto)
+endif()
+add_test(NAME css.ColoursAgreeWithColorjs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/css/colorjs_agreement.py $<TARGET_FILE:vkinterp_cli>
+                 --device ${css_device})
+set_tests_properties(css.ColoursAgreeWithColorjs PROPERTIES TIMEOUT 300)
+
 # Formatting drift fails the suite.
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)

@@ -336,7 +336,9 @@ int main(int argc, char** argv) {
   gradient_args gradient;
   CLI::App* gradient_cmd = app.add_subcommand("gradient", "Render a colour gradient to PNG");
   gradient_cmd
-      ->add_option("--stops", gradient.stops, "pos:colour,... with #rrggbb, #rrggbbaa, #rgb, #rgba or (r,g,b[,a])")
+      ->add_option("--stops", gradient.stops,
+                   "pos:colour,... or CSS stops (\"red, #00f 30%, oklch(70% 0.1 200), white\"); colours #rrggbb, CSS "
+                   "colours or (r,g,b[,a])")
       ->required();
   gradient_cmd->add_option("--method", gradient.method,
                            "linear, cubic, trigonometric, smoothstep, cosine, artifact-free (default), monotone, "

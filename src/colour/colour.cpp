@@ -1,11 +1,15 @@
 // Stops, names, and the CPU twin of shaders/common/colour.glsl.
 #include "vkinterp/colour.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
+#include "colour/css_colour.hpp"
 #include "core/echo.hpp"
 #include "core/numbers.hpp"
 #include "cpu/ieee_math.hpp"
@@ -117,10 +121,59 @@ glm::vec4 parse_colour(std::string_view text, std::size_t stop) {
       inner.remove_prefix(comma + 1);
     }
     if (n < 3) fail(stop, fmt::format("colour '{}' needs 3 or 4 channels", detail::echo(text)));
+    // (255,0,0) is almost always meant as 0-255: in sRGB-encoded units it is a white beyond white.
+    bool whole = true, above = false;
+    for (int k = 0; k < 3; ++k) {
+      whole &= c[k] >= 0.0f && c[k] <= 255.0f && c[k] == std::floor(c[k]);
+      above |= c[k] > 1.0f;
+    }
+    if (whole && above) {
+      fail(stop, fmt::format("colour '{}' looks like 0-255 channels, but (r,g,b) takes sRGB-encoded units in [0, 1]: "
+                             "write rgb({} {} {}) or divide by 255",
+                             detail::echo(text), c[0], c[1], c[2]));
+    }
     if (c.a < 0.0f || c.a > 1.0f) fail(stop, fmt::format("alpha {} is outside [0, 1]", c.a));
     return c;
   }
-  fail(stop, fmt::format("colour '{}' is not #rrggbb, #rrggbbaa, #rgb, #rgba or (r,g,b[,a])", detail::echo(text)));
+  glm::dvec4 css;
+  std::string why;
+  if (!detail::parse_css_colour(text, css, why)) {
+    fail(stop, fmt::format("colour '{}' is not a colour ({}); give a CSS colour (a name, #rrggbb, rgb(), hsl(), "
+                           "hwb(), lab(), lch(), oklab(), oklch(), color()) or (r,g,b[,a])",
+                           detail::echo(text), why));
+  }
+  return glm::vec4(css);
+}
+
+// A CSS stop's position: a percentage, or a fraction as in "pos:colour".
+bool css_position(std::string_view text, float& out) {
+  const bool percent = !text.empty() && text.back() == '%';
+  if (percent) text.remove_suffix(1);
+  float v = 0;
+  if (text.empty() || detail::parse_float_text(text, v) != detail::number_text::ok) return false;
+  out = percent ? v / 100.0f : v;
+  return true;
+}
+
+// The words of a stop outside parentheses: "oklch(70% 0.1 200) 80%" is two.
+std::vector<std::string_view> stop_words(std::string_view item) {
+  std::vector<std::string_view> words;
+  std::size_t i = 0;
+  while (i < item.size()) {
+    if (item[i] == ' ') {
+      ++i;
+      continue;
+    }
+    std::size_t end = i;
+    int depth = 0;
+    while (end < item.size() && (item[end] != ' ' || depth > 0)) {
+      depth += item[end] == '(' ? 1 : item[end] == ')' ? -1 : 0;
+      ++end;
+    }
+    words.push_back(item.substr(i, end - i));
+    i = end;
+  }
+  return words;
 }
 
 }  // namespace
@@ -139,6 +192,8 @@ glm::vec4 to_srgb(glm::vec4 c, colour_space space) {
 
 std::vector<colour_stop> parse_stops(std::string_view spec) {
   std::vector<colour_stop> stops;
+  std::vector<bool> placed;  // whether the stop gave its position (CSS stops may not)
+  bool css = false;          // any stop in CSS's "colour [position [position]]" form
   std::size_t at = 0;
   while (at <= spec.size()) {
     // A stop ends at the next comma outside parentheses.
@@ -150,13 +205,64 @@ std::vector<colour_stop> parse_stops(std::string_view spec) {
     }
     const std::string_view item = trim(spec.substr(at, end - at));
     const std::size_t i = stops.size();
-    const std::size_t colon = item.find(':');
-    if (colon == std::string_view::npos) fail(i, fmt::format("'{}' is not position:colour", detail::echo(item)));
-    colour_stop s;
-    s.position = parse_float(trim(item.substr(0, colon)), i, "position");
-    s.colour = parse_colour(item.substr(colon + 1), i);
-    stops.push_back(s);
+    const std::size_t colon = item.find(':'), paren = item.find('(');
+    if (colon != std::string_view::npos && (paren == std::string_view::npos || colon < paren)) {
+      colour_stop s;
+      s.position = parse_float(trim(item.substr(0, colon)), i, "position");
+      s.colour = parse_colour(item.substr(colon + 1), i);
+      stops.push_back(s);
+      placed.push_back(true);
+    } else {
+      // CSS: a colour and up to two positions (two: the colour from the first to the second).
+      css = true;
+      std::vector<std::string_view> words = stop_words(item);
+      if (words.empty()) fail(i, "'' is not position:colour, or a colour and up to two positions");
+      std::vector<float> positions;
+      while (words.size() > 1 && positions.size() < 2) {
+        float p = 0;
+        if (!css_position(words.back(), p)) break;
+        positions.insert(positions.begin(), p);
+        words.pop_back();
+      }
+      if (words.size() != 1) {
+        fail(i, fmt::format("'{}' is not a colour and at most two positions (30%, or a fraction 0.3)",
+                            detail::echo(item)));
+      }
+      colour_stop s;
+      s.colour = parse_colour(words[0], i);
+      if (positions.empty()) {
+        stops.push_back(s);
+        placed.push_back(false);
+      }
+      for (float p : positions) {
+        s.position = p;
+        stops.push_back(s);
+        placed.push_back(true);
+      }
+    }
     at = end + 1;
+  }
+  if (css && !stops.empty()) {
+    // CSS's positions (CSS Images 3, "color stop fixup"): the first at 0 and the last at 1 when
+    // not given, one before a greater one raised to it, the unplaced spread evenly between.
+    if (!placed.front()) stops.front().position = 0, placed.front() = true;
+    if (!placed.back()) stops.back().position = 1, placed.back() = true;
+    float largest = stops.front().position;
+    for (std::size_t k = 0; k < stops.size(); ++k) {
+      if (!placed[k]) continue;
+      stops[k].position = std::max(stops[k].position, largest);
+      largest = stops[k].position;
+    }
+    for (std::size_t k = 1; k < stops.size(); ++k) {
+      if (placed[k]) continue;
+      std::size_t next = k;
+      while (!placed[next]) ++next;
+      const float from = stops[k - 1].position, to = stops[next].position;
+      for (std::size_t j = k; j < next; ++j) {
+        stops[j].position = from + (to - from) * static_cast<float>(j - k + 1) / static_cast<float>(next - k + 1);
+      }
+      k = next;
+    }
   }
   validate(stops);
   return stops;

@@ -726,6 +726,17 @@ TEST(Stops, RejectsBadSpecsNamingTheStop) {
       {"0:#0g0,1:#ffffff", {"stop 0:", "#0g0", "bad hex digit"}},
       {"0:#000000,0.5:#ffffff,0.7:#gg0000,1:#000000", {"stop 2:", "#gg0000"}},
       {"0:#000000,1:(1,2)", {"stop 1:", "(1,2)"}},
+      {"0:(255,0,0),1:#fff", {"stop 0:", "looks like 0-255", "rgb(255 0 0)"}},
+      {"0:#000,1:reddish", {"stop 1:", "'reddish'", "named colour"}},
+      {"black, rgb(1 2), white", {"stop 1:", "3 components"}},
+      {"black, hsl(10% 50% 50%), white", {"stop 1:", "hue '10%'"}},
+      {"black, lab(50 20deg 0), white", {"stop 1:", "'20deg' is an angle"}},
+      {"black, color(p3 1 0 0), white", {"stop 1:", "'p3'", "display-p3"}},
+      {"black, rgb(255, 0 0), white", {"stop 1:", "mixes commas and spaces"}},
+      {"black, rgb(50%, 0, 0), white", {"stop 1:", "three numbers or three percentages"}},
+      {"black, rgb(1 2 3 / 4 / 5), white", {"stop 1:", "one alpha"}},
+      {"black, notacolour(1 2 3), white", {"stop 1:", "'notacolour()'"}},
+      {"black, red 10% 20% 30%, white", {"stop 1:", "at most two positions"}},
       {"0:#000000,1:(1,2,3,4,5)", {"stop 1:", "(1,2,3,4,5)"}},
       {"0:(0,0,0,0.5),1:(1,0,0,2)", {"stop 1:", "alpha 2"}},
       {"0:#000000,0:#ffffff", {"first and the last position"}},
@@ -748,6 +759,59 @@ TEST(Stops, RejectsBadSpecsNamingTheStop) {
   std::ostringstream many;
   for (int i = 0; i <= 1024; ++i) many << (i ? "," : "") << i / 1024.0 << ":#808080";
   EXPECT_THROW(parse_stops(many.str()), input_error) << "1025 stops";
+}
+
+// CSS Color 4's colour syntax, each value from the specification's definitions: the named colours'
+// hex values, rgb() in 0-255 or percentages, hsl() and hwb() by the specification's
+// hsl-to-rgb, and CSS stop lists with optional positions (spread as CSS Images 3's fixup).
+TEST(Stops, TakeCssColoursAndPositions) {
+  const auto colour_of = [](const std::string& css) { return parse_stops("0:" + css + ",1:#000")[0].colour; };
+  const auto expect_colour = [&](const std::string& css, glm::vec4 want) {
+    const glm::vec4 got = colour_of(css);
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(got[k], want[k], 2e-7) << css << " channel " << k;
+  };
+  expect_colour("rebeccapurple", {0x66 / 255.0f, 0x33 / 255.0f, 0x99 / 255.0f, 1});
+  expect_colour("ReD", {1, 0, 0, 1});
+  expect_colour("transparent", {0, 0, 0, 0});
+  expect_colour("rgb(29 164 192 / 95%)", {29 / 255.0f, 164 / 255.0f, 192 / 255.0f, 0.95f});
+  expect_colour("rgba(29, 164, 192, 0.5)", {29 / 255.0f, 164 / 255.0f, 192 / 255.0f, 0.5f});
+  expect_colour("rgb(100% 50% 0%)", {1, 0.5f, 0, 1});
+  expect_colour("rgb(none 255 0 / 200%)", {0, 1, 0, 1});  // none is 0; alpha clamps
+  expect_colour("hsl(120deg 100% 50%)", {0, 1, 0, 1});
+  expect_colour("hsl(0.5turn, 100%, 25%)", {0, 0.5f, 0.5f, 1});
+  expect_colour("hsla(240 100 50 / 0.25)", {0, 0, 1, 0.25f});
+  expect_colour("hsl(-120 100% 50%)", {0, 0, 1, 1});
+  expect_colour("hwb(0 0% 0%)", {1, 0, 0, 1});
+  expect_colour("hwb(90 60% 60%)", {0.5f, 0.5f, 0.5f, 1});  // white + black above 1: grey
+  expect_colour("color(srgb 0.25 50% 1 / 0.5)", {0.25f, 0.5f, 1, 0.5f});
+  expect_colour("color(srgb-linear 1 0 0)", {1, 0, 0, 1});
+  // sRGB red in OKLCh and CIE LCh (CSS Color 4's worked values, to their printed digits).
+  const glm::vec4 red_oklch = colour_of("oklch(62.8% 0.2577 29.23)"), red_lch = colour_of("lch(54.29% 106.84 40.86)");
+  for (const glm::vec4& c : {red_oklch, red_lch}) {
+    EXPECT_NEAR(c.r, 1, 2e-3);
+    EXPECT_NEAR(c.g, 0, 3e-3);
+    EXPECT_NEAR(c.b, 0, 3e-3);
+  }
+  const glm::vec4 white = colour_of("lab(100 0 0)");
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(white[k], 1, 1e-6) << "D50 white, adapted to D65, is sRGB white";
+
+  // A CSS list: positions optional and spread; percentages or fractions; two positions make two stops.
+  const std::vector<colour_stop> s = parse_stops("red, #00f 30%, oklch(70% 0.1 200) 0.8, white");
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_EQ(s[0].position, 0.0f);
+  EXPECT_FLOAT_EQ(s[1].position, 0.3f);
+  EXPECT_FLOAT_EQ(s[2].position, 0.8f);
+  EXPECT_EQ(s[3].position, 1.0f);
+  const std::vector<colour_stop> spread = parse_stops("red, lime, blue 50%, black, white");
+  const float want[] = {0, 0.25f, 0.5f, 0.75f, 1};
+  ASSERT_EQ(spread.size(), 5u);
+  for (int i = 0; i < 5; ++i) EXPECT_FLOAT_EQ(spread[i].position, want[i]) << "stop " << i;
+  const std::vector<colour_stop> clamped = parse_stops("red 40%, lime 20%, blue 60% 80%");
+  ASSERT_EQ(clamped.size(), 4u);
+  EXPECT_FLOAT_EQ(clamped[1].position, 0.4f) << "a position before a larger one is raised to it";
+  EXPECT_FLOAT_EQ(clamped[2].position, 0.6f);
+  EXPECT_FLOAT_EQ(clamped[3].position, 0.8f);
+  EXPECT_EQ(clamped[3].colour, clamped[2].colour);
 }
 
 TEST(Stops, AcceptsEveryColourForm) {
