@@ -13,6 +13,13 @@ target_link_libraries(vkinterp_test_support INTERFACE vkinterp::vkinterp vkinter
 add_library(vkinterp_test_flags INTERFACE)
 target_compile_options(vkinterp_test_flags INTERFACE "$<$<CONFIG:RelWithDebInfo>:-O1;-g1>")
 
+# Each test executable compiles its sources in a few unity batches: GoogleTest's, GLM's and
+# fmt's templates are then instantiated once a batch instead of once a file. The sources keep to
+# their own names for it (two that replace the same Vulkan entry point compile alone).
+function(vkinterp_unity_tests target batch)
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+endfunction()
+
 # CPU reference, job file, .npy and chunking: no Vulkan device needed.
 add_executable(vkinterp_cpu_tests
   cpu/cardinal_test.cpp
@@ -27,6 +34,7 @@ add_executable(vkinterp_cpu_tests
   core/replan_test.cpp
   core/values_test.cpp)
 target_link_libraries(vkinterp_cpu_tests PRIVATE vkinterp_test_support vkinterp_test_flags vkinterp_warnings)
+vkinterp_unity_tests(vkinterp_cpu_tests 6)
 gtest_discover_tests(vkinterp_cpu_tests TEST_PREFIX "cpu." DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # The Vulkan engine on the default device (lavapipe here), validation layer on.
@@ -45,6 +53,9 @@ target_link_libraries(vkinterp_gpu_tests PRIVATE vkinterp::vkinterp vkinterp_int
                                                  vkinterp_test_flags vkinterp_warnings vkinterp_executable)
 # The engine tests reach into the context's internals.
 target_include_directories(vkinterp_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+vkinterp_unity_tests(vkinterp_gpu_tests 4)
+set_source_files_properties(gpu/soak_test.cpp gpu/pipeline_cache_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/keep_loaded_modules.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 gtest_discover_tests(vkinterp_gpu_tests TEST_PREFIX "gpu." DISCOVERY_TIMEOUT 60)
 
 # The command-line tool, run as a user runs it.
@@ -55,12 +66,14 @@ if(TARGET vkinterp_cli)
   target_compile_definitions(vkinterp_cli_tests PRIVATE VKINTERP_CLI="$<TARGET_FILE:vkinterp_cli>"
                                                      VKINTERP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(vkinterp_cli_tests vkinterp_cli)
+  vkinterp_unity_tests(vkinterp_cli_tests 2)
   gtest_discover_tests(vkinterp_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
   # PNG reading and writing, text drawing and the progress line, without running the tool.
   add_executable(vkinterp_raster_tests cli/raster_test.cpp cli/progress_test.cpp)
   target_link_libraries(vkinterp_raster_tests PRIVATE vkinterp_raster vkinterp_test_support vkinterp_test_flags
                                                     vkinterp_warnings)
+  vkinterp_unity_tests(vkinterp_raster_tests 2)
   gtest_discover_tests(vkinterp_raster_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
 endif()
 
