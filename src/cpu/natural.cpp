@@ -3,6 +3,32 @@
 
 namespace vkinterp::detail::cpu {
 
+namespace {
+
+// The Thomas sweep's back substitution over x (d' in, the solution out) with scratch (c', z) of
+// the forward sweep, ending in dprev and zprev; on a closed system the Sherman-Morrison
+// correction with u = (gamma, 0, ..., 0, c[n-1]) and corner a0 (shaders/natural.comp's order).
+void back_substitute(glm::vec4* x, glm::vec4* scratch, int last, bool closed, float a0, float gamma, glm::vec4 dprev,
+                     float zprev) {
+  glm::vec4 s = dprev;
+  float zs = zprev;
+  for (int i = last - 1; i >= 0; --i) {
+    const glm::vec4 sc = scratch[i];
+    const glm::vec4 si = x[i] - sc.x * s;
+    const float zi = sc.y - sc.x * zs;
+    x[i] = si;
+    if (closed) scratch[i] = glm::vec4(sc.x, zi, 0.0f, 0.0f);
+    s = si;
+    zs = zi;
+  }
+  if (!closed) return;
+  scratch[last] = glm::vec4(0.0f, zprev, 0.0f, 0.0f);
+  const glm::vec4 factor = (x[0] + a0 * x[last] / gamma) / (1.0f + scratch[0].y + a0 * scratch[last].y / gamma);
+  for (int i = 0; i <= last; ++i) x[i] = x[i] - factor * scratch[i].y;
+}
+
+}  // namespace
+
 void natural_tangents(const glm::vec4* points, std::uint32_t n, bool closed, const glm::vec4* end_tangents,
                       glm::vec4* tangents, glm::vec4* scratch) {
   const int last = static_cast<int>(n) - 1;
@@ -41,21 +67,7 @@ void natural_tangents(const glm::vec4* points, std::uint32_t n, bool closed, con
     dprev = d;
     zprev = z;
   }
-  glm::vec4 x = dprev;
-  float zx = zprev;
-  for (int i = last - 1; i >= 0; --i) {
-    const glm::vec4 sc = scratch[i];
-    const glm::vec4 xi = tangents[i] - sc.x * x;
-    const float zi = sc.y - sc.x * zx;
-    tangents[i] = xi;
-    if (closed) scratch[i] = glm::vec4(sc.x, zi, 0.0f, 0.0f);
-    x = xi;
-    zx = zi;
-  }
-  if (!closed) return;
-  scratch[last] = glm::vec4(0.0f, zprev, 0.0f, 0.0f);
-  const glm::vec4 factor = (tangents[0] + tangents[last] / gamma) / (1.0f + scratch[0].y + scratch[last].y / gamma);
-  for (int i = 0; i <= last; ++i) tangents[i] = tangents[i] - factor * scratch[i].y;
+  back_substitute(tangents, scratch, last, closed, 1.0f, gamma, dprev, zprev);
 }
 
 // On abscissae: SciPy's CubicSpline system in the slopes (docs/MATH.md section 14), row i
@@ -146,22 +158,7 @@ void natural_slopes(const glm::vec4* points, const float* x, std::uint32_t n, bo
     dprev = d;
     zprev = z;
   }
-  glm::vec4 s = dprev;
-  float zs = zprev;
-  for (int i = last - 1; i >= 0; --i) {
-    const glm::vec4 sc = scratch[i];
-    const glm::vec4 si = slopes[i] - sc.x * s;
-    const float zi = sc.y - sc.x * zs;
-    slopes[i] = si;
-    if (closed) scratch[i] = glm::vec4(sc.x, zi, 0.0f, 0.0f);
-    s = si;
-    zs = zi;
-  }
-  if (!closed) return;
-  scratch[last] = glm::vec4(0.0f, zprev, 0.0f, 0.0f);
-  const glm::vec4 factor =
-      (slopes[0] + first.a * slopes[last] / gamma) / (1.0f + scratch[0].y + first.a * scratch[last].y / gamma);
-  for (int i = 0; i <= last; ++i) slopes[i] = slopes[i] - factor * scratch[i].y;
+  back_substitute(slopes, scratch, last, closed, first.a, gamma, dprev, zprev);
 }
 
 }  // namespace vkinterp::detail::cpu
