@@ -67,10 +67,26 @@ void store_sample(uint row, weights wt, vec4 v0, vec4 v1, vec4 v2, vec4 v3) {
 // here (correctly rounded on lavapipe; within 2.5 ULP elsewhere).
 float sample_u(uint k) {
   if (BLOCKS == 1u) {
-    const uint bits[16] =
-        uint[16](U_BITS_0, U_BITS_1, U_BITS_2, U_BITS_3, U_BITS_4, U_BITS_5, U_BITS_6, U_BITS_7, U_BITS_8, U_BITS_9,
-                 U_BITS_10, U_BITS_11, U_BITS_12, U_BITS_13, U_BITS_14, U_BITS_15);
-    return uintBitsToFloat(bits[k]);
+    // A chain of selects, not an indexed constant array: lavapipe gives such an array to every
+    // invocation and fills it each time, which cost the derivative kernels two thirds of their
+    // speed.
+    uint bits = U_BITS_15;
+    bits = k == 14u ? U_BITS_14 : bits;
+    bits = k == 13u ? U_BITS_13 : bits;
+    bits = k == 12u ? U_BITS_12 : bits;
+    bits = k == 11u ? U_BITS_11 : bits;
+    bits = k == 10u ? U_BITS_10 : bits;
+    bits = k == 9u ? U_BITS_9 : bits;
+    bits = k == 8u ? U_BITS_8 : bits;
+    bits = k == 7u ? U_BITS_7 : bits;
+    bits = k == 6u ? U_BITS_6 : bits;
+    bits = k == 5u ? U_BITS_5 : bits;
+    bits = k == 4u ? U_BITS_4 : bits;
+    bits = k == 3u ? U_BITS_3 : bits;
+    bits = k == 2u ? U_BITS_2 : bits;
+    bits = k == 1u ? U_BITS_1 : bits;
+    bits = k == 0u ? U_BITS_0 : bits;
+    return uintBitsToFloat(bits);
   }
   precise float u = float(k) / float(S);
   return u;
