@@ -62,17 +62,37 @@ batch catmull_rom_3d(std::uint64_t segments, std::uint32_t S, curve_type type = 
   return b;
 }
 
-// Keeps the rows in a buffer allocated once, like an application's destination array.
+// Keeps the rows in a buffer allocated once, like an application's destination array: vec4 rows,
+// or (components > 0) packed rows of that many floats.
 class buffer_sink final : public sample_sink {
  public:
-  buffer_sink(std::uint64_t rows, bool derivatives) : position_(rows), derivative_(derivatives ? rows : 0) {}
+  buffer_sink(std::uint64_t rows, bool derivatives, std::uint32_t components = 0)
+      : components_(components),
+        position_(components ? 0 : rows),
+        derivative_(derivatives && !components ? rows : 0),
+        packed_{std::vector<float>(rows * components), std::vector<float>(derivatives ? rows * components : 0)} {}
+  row_format format() const override { return {components_}; }
   // The back ends write into the buffer directly (the GPU through imported host memory where the
   // device allows it); consume() then has nothing left to copy.
   sample_destination destination(std::uint64_t rows) override {
+    if (components_) {
+      sample_destination d;
+      if (rows * components_ != packed_[0].size()) return d;
+      d.packed[0] = packed_[0].data();
+      d.packed[1] = packed_[1].empty() ? nullptr : packed_[1].data();
+      return d;
+    }
     if (rows != position_.size()) return {};
     return {position_.data(), derivative_.empty() ? nullptr : derivative_.data(), nullptr};
   }
   void consume(std::uint64_t first, std::uint64_t count, const sample_columns& c) override {
+    if (components_) {
+      for (int k = 0; k < 2; ++k) {
+        float* to = packed_[k].data() + first * components_;
+        if (c.packed[k] && c.packed[k] != to) std::memcpy(to, c.packed[k], count * components_ * sizeof(float));
+      }
+      return;
+    }
     if (c.position != position_.data() + first) {
       std::memcpy(position_.data() + first, c.position, count * sizeof(glm::vec4));
     }
@@ -80,7 +100,10 @@ class buffer_sink final : public sample_sink {
       std::memcpy(derivative_.data() + first, c.derivative, count * sizeof(glm::vec4));
     }
   }
+  const void* data() const { return components_ ? static_cast<const void*>(packed_[0].data()) : position_.data(); }
+  std::uint32_t components_;
   std::vector<glm::vec4> position_, derivative_;
+  std::vector<float> packed_[2];
 };
 
 std::shared_ptr<context> gpu_context() {
@@ -154,16 +177,18 @@ class cpu_parallel {
   std::vector<std::unique_ptr<evaluator>> evaluators_;
 };
 
-void set_rates(benchmark::State& state, std::uint64_t rows, int derivatives) {
+// `row_bytes`: 16 for vec4 rows, 4 a float for packed ones.
+void set_rates(benchmark::State& state, std::uint64_t rows, int derivatives, std::uint64_t row_bytes = 16) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * rows));
   state.SetBytesProcessed(
-      static_cast<std::int64_t>(state.iterations() * rows * sizeof(glm::vec4) * (derivatives >= 1 ? 2 : 1)));
+      static_cast<std::int64_t>(state.iterations() * rows * row_bytes * (derivatives >= 1 ? 2 : 1)));
 }
 
 struct workload {
   curve_type type = curve_type::cardinal;
   float exponent = 0.0f;
-  bool arc_length = false;  // each curve's rows equally spaced in arc length, as many as with S per segment
+  bool arc_length = false;           // each curve's rows equally spaced in arc length, as many as with S per segment
+  std::uint32_t row_components = 0;  // packed rows of this many floats; 0: vec4 rows
 };
 
 batch workload_batch(std::uint64_t samples, std::uint32_t S, workload w) {
@@ -345,7 +370,7 @@ void run(benchmark::State& state, evaluator& e, std::uint32_t S, int derivatives
   // Validated once, as a job file is when it is read: each pass is the evaluation alone.
   const validated_batch b(workload_batch(samples, S, w));
   const std::uint64_t rows = batch_layout(b).total_samples();
-  buffer_sink sink(rows, derivatives >= 1);
+  buffer_sink sink(rows, derivatives >= 1, w.row_components);
   eval_options options;
   options.derivatives = derivatives;
   e.evaluate(b, options, sink);  // warm: pipelines, chunk buffers, first touch of the output
@@ -353,9 +378,9 @@ void run(benchmark::State& state, evaluator& e, std::uint32_t S, int derivatives
   for (auto _ : state) {
     e.evaluate(b, options, sink);
     device_seconds += e.last_stats().device_seconds;
-    benchmark::DoNotOptimize(sink.position_.data());
+    benchmark::DoNotOptimize(sink.data());
   }
-  set_rates(state, rows, derivatives);
+  set_rates(state, rows, derivatives, row_format{w.row_components}.row_bytes());
   if (device_seconds > 0) {
     state.counters["kernel_items_per_second"] =
         benchmark::Counter(static_cast<double>(state.iterations() * rows) / device_seconds);
@@ -368,7 +393,8 @@ void run(benchmark::State& state, evaluator& e, std::uint32_t S, int derivatives
 // each evaluated at the same 1,000 uneven query points inside the range (sorted, as a user's
 // times are): CubicSpline(x, y, axis=1)(xq) in SciPy's terms, a 1-D y of shape (curves, 1000).
 // The curves borrow the shared x and queries (vkinterp::values), as a numpy caller's would; the
-// values are each curve's own. Each pass is construction (the slopes) and evaluation.
+// values are each curve's own, and the results come as packed rows of one float (row_format).
+// Each pass is construction (the slopes) and evaluation.
 struct abscissa_series {
   std::shared_ptr<const std::vector<double>> x, queries;
   std::vector<float> y;
@@ -409,15 +435,15 @@ void run_abscissae(benchmark::State& state, evaluator& e, curve_type type) {
   const abscissa_series d = abscissa_data(static_cast<std::uint64_t>(state.range(0)), 1000, 1000);
   const validated_batch b(abscissa_batch(d, type));
   const std::uint64_t rows = batch_layout(b).total_samples();
-  buffer_sink sink(rows, false);
-  e.evaluate(b, {}, sink);  // warm
+  buffer_sink sink(rows, false, 1);  // a float a value, as a numpy caller takes them
+  e.evaluate(b, {}, sink);           // warm
   double device_seconds = 0;
   for (auto _ : state) {
     e.evaluate(b, {}, sink);
     device_seconds += e.last_stats().device_seconds;
-    benchmark::DoNotOptimize(sink.position_.data());
+    benchmark::DoNotOptimize(sink.data());
   }
-  set_rates(state, rows, 0);
+  set_rates(state, rows, 0, 4);
   if (device_seconds > 0) {
     state.counters["kernel_items_per_second"] =
         benchmark::Counter(static_cast<double>(state.iterations() * rows) / device_seconds);
@@ -909,8 +935,13 @@ void register_all() {
   if (gpu)
     reg(
         "arc_length_3d/gpu", [gpu, by_length](benchmark::State& s) { run(s, *gpu, 8, 0, by_length); }, million_x8);
-  const std::pair<const char*, workload> curves[] = {
-      {"catmull_rom_3d", uniform}, {"centripetal_3d", centripetal}, {"natural_3d", natural}};
+  // The uniform workload again with rows of x, y, z packed in 12 bytes (row_format).
+  workload packed = uniform;
+  packed.row_components = 3;
+  const std::pair<const char*, workload> curves[] = {{"catmull_rom_3d", uniform},
+                                                     {"centripetal_3d", centripetal},
+                                                     {"natural_3d", natural},
+                                                     {"catmull_rom_3d_packed", packed}};
   for (const auto& [name, w] : curves) {
     const std::string n = name;
     reg(

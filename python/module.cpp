@@ -71,7 +71,15 @@ std::shared_ptr<engine> engine_for(const std::string& asked) {
     std::string why;
     e->ctx = context::create(options, &why);
     if (e->ctx) {
-      e->eval = make_gpu_evaluator(e->ctx);
+      // The command line's pipeline cache: the engine's output-path timing and its pipelines are
+      // kept between processes (each Dask worker makes its own engine). Failures are silent.
+      gpu_options engine_options;
+      if (const char* env = std::getenv("VKINTERP_PIPELINE_CACHE")) {
+        engine_options.pipeline_cache = std::string(env) == "none" ? "" : env;
+      } else {
+        engine_options.pipeline_cache = default_pipeline_cache();
+      }
+      e->eval = make_gpu_evaluator(e->ctx, engine_options);
       e->images = make_gpu_image_engine(e->ctx);
       e->description = e->ctx->device().name;
     } else if (device == "auto") {
@@ -86,15 +94,22 @@ std::shared_ptr<engine> engine_for(const std::string& asked) {
   return e;
 }
 
-// Writes one column (the value or a derivative: its first `k` components) of every row into `out`.
+// Writes one column (the value or a derivative: its first `k` components) of every row into `out`,
+// as packed rows: the values in place where the back end can (the GPU imports `out`), else
+// copied.
 class column_sink final : public sample_sink {
  public:
   column_sink(float* out, int nu, std::uint32_t k) : out_(out), nu_(nu), k_(k) {}
+  row_format format() const override { return {k_}; }
+  sample_destination destination(std::uint64_t) override {
+    sample_destination d;
+    if (nu_ == 0) d.packed[0] = out_;
+    return d;
+  }
   void consume(std::uint64_t first_row, std::uint64_t count, const sample_columns& c) override {
-    const glm::vec4* column = nu_ == 0 ? c.position : nu_ == 1 ? c.derivative : c.second;
-    for (std::uint64_t r = 0; r < count; ++r) {
-      for (std::uint32_t j = 0; j < k_; ++j) out_[(first_row + r) * k_ + j] = column[r][static_cast<int>(j)];
-    }
+    const float* from = c.packed[nu_];
+    float* to = out_ + first_row * k_;
+    if (from != to) std::memcpy(to, from, count * k_ * sizeof(float));
   }
 
  private:

@@ -49,7 +49,8 @@ add_executable(vkinterp_gpu_tests
   gpu/edge_numbers_test.cpp
   gpu/soak_test.cpp
   gpu/embedding_test.cpp
-  gpu/pipeline_cache_test.cpp)
+  gpu/pipeline_cache_test.cpp
+  gpu/packed_rows_test.cpp)
 target_link_libraries(vkinterp_gpu_tests PRIVATE vkinterp::vkinterp vkinterp_internal GTest::gtest GTest::gtest_main
                                                  vkinterp_test_flags vkinterp_warnings vkinterp_executable)
 # The engine tests reach into the context's internals.

@@ -95,6 +95,9 @@ class evaluator {
   // Evaluates the batch with its natural-spline tangents and arc-length parameters prepared.
   virtual void run(const batch& b, const detail::prepared_inputs& prepared, const eval_options& options,
                    sample_sink& sink) = 0;
+  // Whether run() delivers packed rows (row_format) itself to a sink that asks for them; when
+  // not, evaluate() packs the back end's vec4 rows on the host.
+  virtual bool packs_rows() const { return false; }
   // The tangents of natural curves `curves` of `b`, each point_count() * components floats.
   virtual std::vector<std::vector<float>> solve_natural(const batch& b, const std::vector<std::size_t>& curves,
                                                         const eval_options& options) = 0;

@@ -167,6 +167,11 @@ class gpu_evaluator : public evaluator {
   virtual recorded_job prepare_record_valid(const batch& b, const eval_options& options) = 0;
 };
 
+// The pipeline cache file the command line and the Python package use when none is named:
+// pipeline-cache.bin in $XDG_CACHE_HOME/vkinterp (or ~/.cache/vkinterp), the folder made if need
+// be; empty where there is no such folder (no home, a read-only one).
+std::string default_pipeline_cache();
+
 // "measured", "texel_buffer", "storage_buffer", "storage_buffer_64".
 const char* to_string(output_binding b) noexcept;
 

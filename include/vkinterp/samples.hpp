@@ -24,6 +24,18 @@ struct sample_parameter {
   float u = 0;
 };
 
+// How a sink takes its rows. components 0 (the default): one glm::vec4 a row, through the vec4
+// pointers of sample_columns and sample_destination. components 1-4: packed rows of that many
+// floats, without padding (3-D positions in 12 bytes, a series' values in 4), through their
+// `packed` pointers; every curve of the batch must have at most that many components (a curve
+// with fewer has 0 in the rest). The GPU back end writes packed rows from its kernels on the
+// storage-buffer output paths, and packs them on the host on the texel-buffer path and the CPU
+// back end: the same bits everywhere.
+struct row_format {
+  std::uint32_t components = 0;
+  std::uint64_t row_bytes() const { return components ? 4ull * components : 16; }
+};
+
 // One block of consecutive rows; the derivative pointers are null unless requested.
 // `parameters` is set for rows of curves sampled at explicit parameters ("at", arc length) and
 // null for rows sampled S per segment, whose segment and u follow from the row (batch.hpp).
@@ -32,6 +44,9 @@ struct sample_columns {
   const glm::vec4* derivative = nullptr;
   const glm::vec4* second = nullptr;
   const sample_parameter* parameters = nullptr;
+  // Packed rows (row_format::components > 0; then the vec4 pointers are null): position, d/du,
+  // d2/du2, `components` floats a row.
+  const float* packed[3] = {};
 };
 
 // Arrays of a whole batch's rows that a back end may write into directly.
@@ -39,6 +54,8 @@ struct sample_destination {
   glm::vec4* position = nullptr;
   glm::vec4* derivative = nullptr;
   glm::vec4* second = nullptr;
+  // For a sink of packed rows: position, d/du, d2/du2, `components` floats a row.
+  float* packed[3] = {};
 };
 
 // Receives results as they stream out of an evaluation, for jobs whose output does not fit in
@@ -56,6 +73,8 @@ class sample_sink {
     (void)rows;
     return {};
   }
+  // The rows this sink takes; asked once per evaluation, before destination().
+  virtual row_format format() const { return {}; }
 };
 
 // A sink that writes every row into a samples object, resized once to hold the whole batch.

@@ -37,6 +37,7 @@ layout(constant_id = VKI_CONSTANT_U_BITS + 13) const uint U_BITS_13 = 0u;
 layout(constant_id = VKI_CONSTANT_U_BITS + 14) const uint U_BITS_14 = 0u;
 layout(constant_id = VKI_CONSTANT_U_BITS + 15) const uint U_BITS_15 = 0u;
 // clang-format on
+layout(constant_id = VKI_CONSTANT_ROW_COMPONENTS) const uint ROW_COMPONENTS = 0u;
 const uint KERNEL_VARIANT = VARIANT & VKI_VARIANT_KERNEL_MASK;
 const bool END_TANGENTS = (VARIANT & VKI_VARIANT_END_TANGENTS) != 0u;
 const bool GROUPED = (VARIANT & VKI_VARIANT_GROUPED) != 0u;
@@ -74,7 +75,8 @@ layout(set = 0, binding = VKI_BINDING_SECOND) writeonly buffer second_rows {
   ROW rows[];
 }
 out_second;
-#define STORE_ROW(out, k, row, value) out.rows[pc.row_base[k] + (row)] = ROW_VALUE(value)
+#define STORE_ROW(out, k, row, value) store_row(k, row, value)
+#define VKI_PACKED_ROWS
 #else
 layout(set = 0, binding = VKI_BINDING_POSITION, rgba32f) uniform writeonly imageBuffer out_position;
 layout(set = 0, binding = VKI_BINDING_FIRST, rgba32f) uniform writeonly imageBuffer out_first;
@@ -89,6 +91,96 @@ layout(push_constant) uniform chunk_constants {
   VKI_CHUNK_CONSTANTS
 } pc;
 // clang-format on
+
+#ifdef VKI_PACKED_ROWS
+// Packed rows (ROW_COMPONENTS floats, no padding) through the same bindings seen as 32-bit words
+// and, in the 64-bit build, 64-bit words, so that a row takes as few stores as its alignment
+// allows: lavapipe's cost is per store and per component.
+layout(set = 0, binding = VKI_BINDING_POSITION) writeonly buffer position_words {
+  uint words[];
+}
+position_packed;
+layout(set = 0, binding = VKI_BINDING_FIRST) writeonly buffer first_words {
+  uint words[];
+}
+first_packed;
+layout(set = 0, binding = VKI_BINDING_SECOND) writeonly buffer second_words {
+  uint words[];
+}
+second_packed;
+#ifdef VKINTERP_STORE_64
+layout(set = 0, binding = VKI_BINDING_POSITION) writeonly buffer position_pairs {
+  uint64_t pairs[];
+}
+position_pairs_;
+layout(set = 0, binding = VKI_BINDING_FIRST) writeonly buffer first_pairs {
+  uint64_t pairs[];
+}
+first_pairs_;
+layout(set = 0, binding = VKI_BINDING_SECOND) writeonly buffer second_pairs {
+  uint64_t pairs[];
+}
+second_pairs_;
+#endif
+
+// Float w of output k (a constant at every call).
+void store_float(uint k, uint w, float v) {
+  uint bits = floatBitsToUint(v);
+  if (k == 0u) {
+    position_packed.words[w] = bits;
+  } else if (k == 1u) {
+    first_packed.words[w] = bits;
+  } else {
+    second_packed.words[w] = bits;
+  }
+}
+
+// Floats 2i and 2i + 1 of output k.
+void store_pair(uint k, uint i, vec2 v) {
+#ifdef VKINTERP_STORE_64
+  uint64_t bits = packUint2x32(floatBitsToUint(v));
+  if (k == 0u) {
+    position_pairs_.pairs[i] = bits;
+  } else if (k == 1u) {
+    first_pairs_.pairs[i] = bits;
+  } else {
+    second_pairs_.pairs[i] = bits;
+  }
+#else
+  store_float(k, 2u * i, v.x);
+  store_float(k, 2u * i + 1u, v.y);
+#endif
+}
+
+// Row `row` of output k: a vec4, or ROW_COMPONENTS floats from float pc.row_base[k] + row *
+// ROW_COMPONENTS on (even for 2 and 4 components: the host aligns them so). Three floats take a
+// pair and a float, the pair first or last by the row's parity, without a branch.
+void store_row(uint k, uint row, vec4 value) {
+  if (ROW_COMPONENTS == 0u) {
+    if (k == 0u) {
+      out_position.rows[pc.row_base[0] + row] = ROW_VALUE(value);
+    } else if (k == 1u) {
+      out_first.rows[pc.row_base[1] + row] = ROW_VALUE(value);
+    } else {
+      out_second.rows[pc.row_base[2] + row] = ROW_VALUE(value);
+    }
+    return;
+  }
+  uint w = pc.row_base[k] + row * ROW_COMPONENTS;
+  if (ROW_COMPONENTS == 1u) {
+    store_float(k, w, value.x);
+  } else if (ROW_COMPONENTS == 2u) {
+    store_pair(k, w >> 1u, value.xy);
+  } else if (ROW_COMPONENTS == 3u) {
+    bool odd = (w & 1u) != 0u;
+    store_pair(k, (w + 1u) >> 1u, odd ? value.yz : value.xy);
+    store_float(k, odd ? w : w + 2u, odd ? value.x : value.z);
+  } else {
+    store_pair(k, w >> 1u, value.xy);
+    store_pair(k, (w >> 1u) + 1u, value.zw);
+  }
+}
+#endif
 
 const uint entry_start_tangent = VKI_ENTRY_START_TANGENT;
 const uint entry_end_tangent = VKI_ENTRY_END_TANGENT;

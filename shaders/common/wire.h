@@ -43,7 +43,9 @@
 // rounded: ids VKI_CONSTANT_U_BITS + k.
 #define VKI_CONSTANT_U_BITS 6
 #define VKI_U_BITS_COUNT 16
-#define VKI_CURVE_CONSTANTS 22
+// 0: a vec4 row per sample; 1-4: packed rows of that many floats (storage-buffer build only).
+#define VKI_CONSTANT_ROW_COMPONENTS 22
+#define VKI_CURVE_CONSTANTS 23
 
 #define VKI_MODE_PER_SEGMENT 0u  // S samples per segment
 #define VKI_MODE_EXPLICIT 1u     // explicit (segment, u) per sample
@@ -85,7 +87,7 @@
 
 // Push constants: this dispatch's section of the table, and the row of each output binding that
 // holds the chunk's first sample (non-zero only where a storage buffer's descriptor offset was
-// rounded down to the device's alignment).
+// rounded down to the device's alignment; for packed rows, the float instead of the row).
 #define VKI_CHUNK_CONSTANTS \
   VKI_UINT table_begin;     \
   VKI_UINT table_count;     \

@@ -137,7 +137,11 @@ int run_demo(const common_options& common, const demo_args& args) {
   say("cpu reference: {:7.3f} s  {:7.1f} M samples/s (one thread)\n", cpu_seconds, n / cpu_seconds * 1e-6);
   say("gpu:           {:7.3f} s  {:7.1f} M samples/s end to end, {:.2f}x the CPU reference", gs.wall_seconds,
       n / gs.wall_seconds * 1e-6, cpu_seconds / gs.wall_seconds);
-  if (gs.device_seconds >= 0) say("; kernels {:.3f} s by timestamps", gs.device_seconds);
+  // Two vec4 rows a sample (the position and d/du).
+  if (gs.device_seconds > 0) {
+    say("; kernels {:.3f} s by timestamps, {:.2f} GB/s written", gs.device_seconds,
+        n * 2 * sizeof(glm::vec4) / gs.device_seconds * 1e-9);
+  }
   say(" ({} chunks)\n", gs.chunks);
 
   const agreement a = compare(b, reference, result);

@@ -94,8 +94,9 @@ int run_eval(const common_options& common, const eval_args& args) {
   progress.finish();  // the summary goes on a line of its own
   if (!common.quiet) {
     const eval_stats& s = be.eval->last_stats();
-    fmt::print(stderr, "vkinterp: {} samples of {} curve{} on {} in {:.3f} s -> {}\n", total, b->curves.size(),
-               b->curves.size() == 1 ? "" : "s", be.description, s.wall_seconds,
+    const std::string kernels = s.device_seconds >= 0 ? fmt::format(" (kernels {:.3f} s)", s.device_seconds) : "";
+    fmt::print(stderr, "vkinterp: {} samples of {} curve{} on {} in {:.3f} s{} -> {}\n", total, b->curves.size(),
+               b->curves.size() == 1 ? "" : "s", be.description, s.wall_seconds, kernels,
                to_stdout ? "standard output" : args.out);
   }
   return exit_ok;

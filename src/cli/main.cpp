@@ -174,13 +174,19 @@ backend open_backend(const common_options& common, bool allow_cpu) {
     return b;
   }
   gpu_options engine;
+  // The pipeline cache: --pipeline-cache, else $VKINTERP_PIPELINE_CACHE, else the user's cache
+  // folder, whose failures (a read-only home) are not worth a warning on every run; "none": no
+  // file.
   engine.pipeline_cache = common.pipeline_cache;
   if (const char* env = std::getenv("VKINTERP_PIPELINE_CACHE"); engine.pipeline_cache.empty() && env) {
-    engine.pipeline_cache = env;
+    engine.pipeline_cache = *env ? env : "none";
   }
+  const bool chosen = !engine.pipeline_cache.empty();
+  if (!chosen) engine.pipeline_cache = vkinterp::default_pipeline_cache();  // empty: none
+  if (engine.pipeline_cache == "none") engine.pipeline_cache.clear();
   const bool quiet = common.quiet;
-  engine.warning = [quiet](const std::string& w) {
-    if (!quiet) fmt::print(stderr, "vkinterp: warning: {}\n", w);
+  engine.warning = [quiet, chosen](const std::string& w) {
+    if (!quiet && chosen) fmt::print(stderr, "vkinterp: warning: {}\n", w);
   };
   b.eval = make_gpu_evaluator(b.ctx, engine);
   b.description = describe(b.ctx->device());
@@ -233,7 +239,8 @@ int main(int argc, char** argv) {
                "Run under the Vulkan validation layer; any message makes the exit status 3");
   app.add_option("--device", common.device, "auto | cpu | gpu | gpu:N (default: $VKINTERP_DEVICE or auto)");
   app.add_option("--pipeline-cache", common.pipeline_cache,
-                 "Keep the compiled pipelines in FILE between runs (default: $VKINTERP_PIPELINE_CACHE)");
+                 "Keep the compiled pipelines in FILE between runs, 'none' for no file (default: "
+                 "$VKINTERP_PIPELINE_CACHE, else $XDG_CACHE_HOME/vkinterp/pipeline-cache.bin)");
 
   bool devices_json = false;
   CLI::App* devices = app.add_subcommand("devices", "List the Vulkan devices, their limits and the default");

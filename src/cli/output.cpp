@@ -218,52 +218,43 @@ class npy_writer final : public sample_sink {
 class dense_writer final : public sample_sink {
  public:
   dense_writer(const batch& b, std::vector<byte_writer> out, bool half)
-      : components_(b.curves[0].components),
-        rows_(dense_rows(b)),
-        half_(half),
-        write_(std::move(out)),
-        buffer_(write_.size()) {
+      : components_(b.curves[0].components), rows_(dense_rows(b)), half_(half), write_(std::move(out)) {
     const std::string header = npy_header({b.curves.size(), rows_, components_}, half ? "<f2" : "<f4");
     for (const byte_writer& w : write_) w(header.data(), header.size());
   }
 
+  // The rows come packed (format()): float32 rows go out as they are.
+  row_format format() const override { return {components_}; }
+
   void consume(std::uint64_t first_row, std::uint64_t count, const sample_columns& c) override {
-    const glm::vec4* columns[] = {c.position, c.derivative, c.second};
     for (std::size_t k = 0; k < write_.size(); ++k) {
-      std::vector<float>& b = buffer_[k];
-      for (std::uint64_t i = 0; i < count; ++i) {
-        for (std::uint32_t j = 0; j < components_; ++j) b.push_back(columns[k][i][j]);
-        if (b.size() > (1u << 18)) flush(k, first_row, i + 1);
+      const float* values = c.packed[k];
+      const std::uint64_t n = count * components_;
+      if (!half_) {
+        write_[k](values, n * sizeof(float));
+        continue;
       }
-      flush(k, first_row, count);
+      constexpr std::uint64_t piece = 1u << 18;
+      for (std::uint64_t i = 0; i < n; i += piece) {
+        const std::uint64_t m = std::min(piece, n - i);
+        halves_.resize(m);
+        for (std::uint64_t j = 0; j < m; ++j) {
+          if (!to_half(values[i + j], halves_[j])) {
+            const std::uint64_t row = first_row + (i + j) / components_;
+            throw input_error(fmt::format("--dtype float16: curve {}, row {}{}: {} is beyond float16's range (65504)",
+                                          row / rows_, row % rows_,
+                                          k == 0   ? ""
+                                          : k == 1 ? ", d/du"
+                                                   : ", d2/du2",
+                                          values[i + j]));
+          }
+        }
+        write_[k](halves_.data(), m * sizeof(std::uint16_t));
+      }
     }
   }
 
  private:
-  // Writes the buffered values of array k; the last of them belong to row `first_row + upto - 1`.
-  void flush(std::size_t k, std::uint64_t first_row, std::uint64_t upto) {
-    std::vector<float>& b = buffer_[k];
-    if (!half_) {
-      write_[k](b.data(), b.size() * sizeof(float));
-    } else {
-      halves_.resize(b.size());
-      const std::uint64_t first = first_row + upto - b.size() / components_;
-      for (std::size_t i = 0; i < b.size(); ++i) {
-        if (!to_half(b[i], halves_[i])) {
-          const std::uint64_t row = first + i / components_;
-          throw input_error(fmt::format("--dtype float16: curve {}, row {}{}: {} is beyond float16's range (65504)",
-                                        row / rows_, row % rows_,
-                                        k == 0   ? ""
-                                        : k == 1 ? ", d/du"
-                                                 : ", d2/du2",
-                                        b[i]));
-        }
-      }
-      write_[k](halves_.data(), halves_.size() * sizeof(std::uint16_t));
-    }
-    b.clear();
-  }
-
   // IEEE 754 binary16 of v, rounded to nearest (ties to even); false beyond its largest finite
   // value (65504, and what rounds to it).
   static bool to_half(float v, std::uint16_t& out) {
@@ -286,7 +277,6 @@ class dense_writer final : public sample_sink {
   std::uint64_t rows_;
   bool half_;
   std::vector<byte_writer> write_;
-  std::vector<std::vector<float>> buffer_;
   std::vector<std::uint16_t> halves_;
 };
 

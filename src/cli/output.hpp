@@ -56,6 +56,8 @@ class progress_sink final : public sample_sink {
   progress_sink(sample_sink& inner, std::uint64_t total, const char* label, std::FILE* out);
   ~progress_sink() override;
   void consume(std::uint64_t first_row, std::uint64_t count, const sample_columns& columns) override;
+  sample_destination destination(std::uint64_t rows) override { return inner_.destination(rows); }
+  row_format format() const override { return inner_.format(); }
   void finish();
 
  private:

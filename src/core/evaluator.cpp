@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 
 #include <fmt/format.h>
 
@@ -51,7 +52,78 @@ class derivative_sink final : public sample_sink {
   std::vector<glm::vec4> out;
 };
 
+// Packs a back end's vec4 rows for a sink of packed rows: into the sink's own arrays when it
+// offers them, else through a buffer per column.
+class packing_sink final : public sample_sink {
+ public:
+  packing_sink(sample_sink& inner, std::uint32_t components, int derivatives)
+      : inner_(inner), components_(components), derivatives_(derivatives) {}
+  sample_destination destination(std::uint64_t rows) override {
+    into_ = inner_.destination(rows);
+    return {};
+  }
+  void consume(std::uint64_t first_row, std::uint64_t count, const sample_columns& c) override {
+    const glm::vec4* from[3] = {c.position, c.derivative, c.second};
+    sample_columns out;
+    out.parameters = c.parameters;
+    for (int k = 0; k <= derivatives_; ++k) {
+      float* to = into_.packed[k];
+      if (to) {
+        to += first_row * components_;
+      } else {
+        buffer_[k].resize(count * components_);
+        to = buffer_[k].data();
+      }
+      detail::pack_rows(from[k], count, components_, to);
+      out.packed[k] = to;
+    }
+    inner_.consume(first_row, count, out);
+  }
+
+ private:
+  sample_sink& inner_;
+  std::uint32_t components_;
+  int derivatives_;
+  sample_destination into_;
+  std::vector<float> buffer_[3];
+};
+
+void check_format(const batch& b, const row_format& format) {
+  if (format.components > 4) {
+    throw input_error(
+        fmt::format("rows of {} components are not supported; use 1 to 4, or 0 for vec4 rows", format.components));
+  }
+  if (format.components == 0) return;
+  for (std::size_t i = 0; i < b.curves.size(); ++i) {
+    if (b.curves[i].components > format.components) {
+      throw input_error(fmt::format("curve {} has {} components, more than the {} of each row the output takes", i,
+                                    b.curves[i].components, format.components));
+    }
+  }
+}
+
 }  // namespace
+
+namespace detail {
+
+void pack_rows(const glm::vec4* rows, std::uint64_t count, std::uint32_t components, float* out) {
+  switch (components) {
+    case 1:
+      for (std::uint64_t i = 0; i < count; ++i) out[i] = rows[i].x;
+      break;
+    case 2:
+      for (std::uint64_t i = 0; i < count; ++i) std::memcpy(out + 2 * i, &rows[i], 8);
+      break;
+    case 3:
+      for (std::uint64_t i = 0; i < count; ++i) std::memcpy(out + 3 * i, &rows[i], 12);
+      break;
+    default:
+      std::memcpy(out, rows, count * 16);
+      break;
+  }
+}
+
+}  // namespace detail
 
 samples_sink::samples_sink(samples& out, std::uint64_t rows, int derivatives) : out_(out) {
   out_.position.resize(rows);
@@ -284,8 +356,15 @@ void evaluator::evaluate_valid(const batch& b, const eval_options& options, samp
   const std::unique_lock<std::mutex> lock = entry_lock();
   const auto start = std::chrono::steady_clock::now();
   stats_ = {};
+  const row_format format = sink.format();
+  check_format(b, format);
   const detail::prepared_inputs prepared = prepare(b, options);
-  run(b, prepared, options, sink);
+  if (format.components != 0 && !packs_rows()) {
+    packing_sink packed(sink, format.components, options.derivatives);
+    run(b, prepared, options, packed);
+  } else {
+    run(b, prepared, options, sink);
+  }
   stats_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   stats_.samples = batch_layout(b).total_samples();
 }

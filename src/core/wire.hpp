@@ -37,8 +37,10 @@ inline constexpr std::uint32_t constant_mode = VKI_CONSTANT_MODE;
 inline constexpr std::uint32_t constant_variant = VKI_CONSTANT_VARIANT;
 inline constexpr std::uint32_t constant_u_bits = VKI_CONSTANT_U_BITS;
 inline constexpr std::uint32_t u_bits_count = VKI_U_BITS_COUNT;
+inline constexpr std::uint32_t constant_row_components = VKI_CONSTANT_ROW_COMPONENTS;
 inline constexpr std::uint32_t curve_constants = VKI_CURVE_CONSTANTS;
-static_assert(constant_u_bits + u_bits_count == curve_constants);
+static_assert(constant_u_bits + u_bits_count == constant_row_components &&
+              constant_row_components + 1 == curve_constants);
 
 inline constexpr std::uint32_t mode_per_segment = VKI_MODE_PER_SEGMENT;
 inline constexpr std::uint32_t mode_explicit = VKI_MODE_EXPLICIT;

@@ -61,6 +61,13 @@ void vulkan_evaluator::evaluate_runs(const batch& b, const detail::prepared_inpu
                                      const eval_options& options, sample_sink& sink) {
   const batch_layout layout(b);
   const int d = options.derivatives;
+  // Packed rows for a sink that asks for them (packs_rows(): not on the texel path), reset on
+  // every way out.
+  row_components_ = sink.format().components;
+  struct packed_rows {
+    std::uint32_t& components;
+    ~packed_rows() { components = 0; }
+  } reset{row_components_};
   // Every run is checked against the device first (plan_runs throws before anything is
   // imported or submitted). Then write into the caller's arrays when it offers them and the
   // device can import them; the guard, declared after the imports, waits for the device
@@ -104,6 +111,7 @@ void vulkan_evaluator::evaluate_runs(const batch& b, const detail::prepared_inpu
       flush_inputs(s);
       s.work = c;
       s.derivatives = d;
+      s.row_components = row_components_;
       s.explicit_rows = r.explicit_samples();
       record_and_submit(s, [&](VkCommandBuffer cmd) { record_dispatches(cmd, r, ranges, d, blocks, s.row_base); });
       ++stats_.chunks;
@@ -152,15 +160,22 @@ void vulkan_evaluator::record_dispatches(VkCommandBuffer cmd, const detail::run&
   }
 }
 
-VkShaderModule vulkan_evaluator::get_module(detail::shader_id id) {
-  auto& module = modules_[static_cast<std::size_t>(id)];
-  if (!module) module = detail::make_shader_module(st_, detail::shader_code(id, out_));
+VkShaderModule vulkan_evaluator::get_module(detail::shader_id id, bool packed) {
+  auto& module = (packed ? packed_modules_ : modules_)[static_cast<std::size_t>(id)];
+  if (!module) {
+    // Packed rows take 64-bit stores where the device has them (shaders/common/chunk.glsl).
+    const detail::output_binding build = !packed     ? out_
+                                         : st_.int64 ? detail::output_binding::storage_buffer_64
+                                                     : detail::output_binding::storage_buffer;
+    module = detail::make_shader_module(st_, detail::shader_code(id, build));
+  }
   return module.get();
 }
 
 VkPipeline vulkan_evaluator::get_pipeline(detail::shader_id shader, std::uint32_t S, int derivatives,
                                           std::uint32_t mode, std::uint32_t variant) {
-  const auto key = std::make_tuple(shader, S, derivatives, mode, variant);
+  const std::uint32_t packed = row_components_;
+  const auto key = std::make_tuple(shader, S, derivatives, mode, variant, packed);
   if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second.get();
 
   // The constants of shaders/common/wire.h, the last ones the bits of k / S for k < min(S, 16),
@@ -175,12 +190,13 @@ VkPipeline vulkan_evaluator::get_pipeline(detail::shader_id shader, std::uint32_
   values[wire::constant_derivatives] = static_cast<std::uint32_t>(derivatives);
   values[wire::constant_mode] = mode;
   values[wire::constant_variant] = variant;
+  values[wire::constant_row_components] = packed;
   for (std::uint32_t k = 0; k < max_block && k < S; ++k) {
     values[wire::constant_u_bits + k] = std::bit_cast<std::uint32_t>(static_cast<float>(k) / static_cast<float>(S));
   }
   return pipelines_
-      .emplace(key,
-               detail::make_compute_pipeline(st_, get_module(shader), pipeline_layout_.get(), values, cache_.get()))
+      .emplace(key, detail::make_compute_pipeline(st_, get_module(shader, packed != 0), pipeline_layout_.get(), values,
+                                                  cache_.get()))
       .first->second.get();
 }
 

@@ -13,8 +13,11 @@ namespace vkinterp::gpu {
 
 bool vulkan_evaluator::import_destination(const sample_destination& dest, std::uint64_t rows, int derivatives,
                                           std::array<host_column, 3>& out) {
-  glm::vec4* arrays[3] = {dest.position, dest.derivative, dest.second};
-  if (!st_.host_import || !dest.position || rows == 0) return false;
+  // Packed rows (row_components_) never take the texel path (packs_rows()).
+  const std::uint64_t row_bytes = row_format{row_components_}.row_bytes();
+  void* arrays[3] = {dest.position, dest.derivative, dest.second};
+  if (row_components_) std::copy_n(dest.packed, 3, arrays);
+  if (!st_.host_import || !arrays[0] || rows == 0) return false;
   const bool views = out_ == detail::output_binding::texel_buffer;
   if (views && 16 % st_.info.limits.min_texel_buffer_offset_alignment != 0) return false;
   for (int k = 0; k <= derivatives; ++k) {
@@ -25,8 +28,12 @@ bool vulkan_evaluator::import_destination(const sample_destination& dest, std::u
     const auto address = reinterpret_cast<std::uintptr_t>(arrays[k]);
     const std::uintptr_t page = address / align * align;
     const VkDeviceSize offset = address - page;
-    if (offset % (views ? st_.info.limits.min_texel_buffer_offset_alignment : 16) != 0) return false;
-    const VkDeviceSize size = (offset + rows * sizeof(glm::vec4) + align - 1) / align * align;
+    // Packed rows of 2 and 4 floats are stored in pairs, from even floats.
+    const VkDeviceSize row_align = row_components_ == 0 ? 16 : row_components_ % 2 ? 4 : 8;
+    if (offset % (views ? st_.info.limits.min_texel_buffer_offset_alignment : row_align) != 0) {
+      return false;
+    }
+    const VkDeviceSize size = (offset + rows * row_bytes + align - 1) / align * align;
     VkMemoryHostPointerPropertiesEXT props{VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT};
     if (vk_.vkGetMemoryHostPointerPropertiesEXT(device_, VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT,
                                                 reinterpret_cast<void*>(page), &props) != VK_SUCCESS) {
@@ -87,21 +94,26 @@ void vulkan_evaluator::bind_outputs(slot& s, const std::array<host_column, 3>* c
     const std::uint32_t b = b_position + k;
     if (columns && static_cast<int>(k) <= derivatives) {
       const host_column& col = (*columns)[k];
-      const VkDeviceSize offset = col.offset + c.first_row * sizeof(glm::vec4);
+      const std::uint64_t row_bytes = row_format{row_components_}.row_bytes();
+      const VkDeviceSize offset = col.offset + c.first_row * row_bytes;
       if (uses_view(b)) {
         s.borrowed[k] = detail::make_view(st_, col.buffer.get(), VK_FORMAT_R32G32B32A32_SFLOAT, offset,
                                           c.samples * sizeof(glm::vec4));
         descriptors[k].view = s.borrowed[k].get();
       } else {
         // A storage buffer's offset is rounded down to the device's alignment; the kernels
-        // skip the rows before the chunk's first (the offsets within the pages are multiples
-        // of 16).
-        const VkDeviceSize align = job_alignment();
+        // skip the rows (packed: the floats) before the chunk's first (the offsets within the
+        // pages are multiples of 16, of 4 for packed rows).
+        // Packed rows: from a multiple of 16 bytes, so that the whole vec4s the range covers
+        // end within the imported pages (a multiple of 16 bytes).
+        const VkDeviceSize align = row_components_ ? std::max<VkDeviceSize>(job_alignment(), 16) : job_alignment();
         const VkDeviceSize start = offset / align * align;
-        s.row_base[k] = static_cast<std::uint32_t>((offset - start) / sizeof(glm::vec4));
-        descriptors[k].range = {col.buffer.get(), start, offset - start + c.samples * sizeof(glm::vec4)};
+        s.row_base[k] = static_cast<std::uint32_t>((offset - start) / (row_components_ ? 4 : sizeof(glm::vec4)));
+        // Whole vec4s: the kernels' arrays are of vec4 (packed rows are floats within them).
+        const VkDeviceSize bytes = (offset - start + c.samples * row_bytes + 15) / 16 * 16;
+        descriptors[k].range = {col.buffer.get(), start, bytes};
       }
-      s.direct[k] = col.rows + c.first_row;
+      s.direct[k] = static_cast<const std::byte*>(col.rows) + c.first_row * row_bytes;
     } else {
       descriptors[k] = own_descriptor(s, b);
     }

@@ -1,5 +1,6 @@
 #include "gpu/pipeline_cache.hpp"
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -166,3 +167,24 @@ cache_file read_cache_file(const context_state& st, const std::string& path) {
 }
 
 }  // namespace vkinterp::detail
+
+namespace vkinterp {
+
+std::string default_pipeline_cache() {
+  namespace fs = std::filesystem;
+  fs::path folder;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && fs::path(xdg).is_absolute()) {
+    folder = xdg;
+  } else if (const char* home = std::getenv("HOME"); home && *home) {
+    folder = fs::path(home) / ".cache";
+  } else {
+    return {};
+  }
+  folder /= "vkinterp";
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) return {};
+  return (folder / "pipeline-cache.bin").string();
+}
+
+}  // namespace vkinterp

@@ -211,14 +211,22 @@ void vulkan_evaluator::finish(slot& s, sample_sink& sink) {
   wait(s);
   read_timestamps(s);
   if (!s.outputs_borrowed) invalidate_outputs(s, s.derivatives);  // imports are coherent
-  auto column = [&](std::uint32_t b, int order) -> const glm::vec4* {
+  auto column = [&](std::uint32_t b, int order) -> const void* {
     if (s.derivatives < order) return nullptr;
     if (s.outputs_borrowed) return s.direct[b - b_position];
-    return static_cast<const glm::vec4*>(s.buffers[b].storage.mapped);
+    return s.buffers[b].storage.mapped;
   };
-  sink.consume(s.work.first_row, s.work.samples,
-               {column(b_position, 0), column(b_first, 1), column(b_second, 2),
-                s.explicit_rows ? s.row_parameters.data() : nullptr});
+  sample_columns c;
+  c.parameters = s.explicit_rows ? s.row_parameters.data() : nullptr;
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    const void* rows = column(b_position + k, static_cast<int>(k));
+    if (s.row_components) {
+      c.packed[k] = static_cast<const float*>(rows);
+    } else {
+      (k == 0 ? c.position : k == 1 ? c.derivative : c.second) = static_cast<const glm::vec4*>(rows);
+    }
+  }
+  sink.consume(s.work.first_row, s.work.samples, c);
 }
 
 void vulkan_evaluator::abandon_pending() noexcept {

@@ -124,8 +124,9 @@ struct slot {
   std::array<detail::unique_buffer_view, 3> borrowed;
   bool outputs_borrowed = false;
   bool descriptors_stale = false;           // rewrite every binding before the next use
-  const glm::vec4* direct[3] = {};          // the caller's rows of this chunk, when borrowed
-  std::array<std::uint32_t, 3> row_base{};  // push constants: each output's rows before the chunk's
+  const void* direct[3] = {};               // the caller's rows of this chunk, when borrowed
+  std::array<std::uint32_t, 3> row_base{};  // push constants: each output's rows (packed: floats) before the chunk's
+  std::uint32_t row_components = 0;         // the chunk's packed rows' floats; 0: vec4 rows
 };
 
 // The caller's result arrays imported as device memory (VK_EXT_external_memory_host).
@@ -133,7 +134,7 @@ struct host_column {
   detail::unique_memory memory;
   detail::unique_buffer buffer;
   VkDeviceSize offset = 0;  // of the array's first row within the imported pages
-  glm::vec4* rows = nullptr;
+  void* rows = nullptr;
 };
 
 // How big each buffer of a slot must be.
@@ -171,6 +172,8 @@ class vulkan_evaluator final : public gpu_evaluator {
   std::vector<std::vector<float>> solve_natural(const batch& b, const std::vector<std::size_t>& curves,
                                                 const eval_options& options) override;
   ticket submit_valid(const batch& b, const eval_options& options) override;
+  // Packed rows come from the storage-buffer build's kernels; the texel path packs on the host.
+  bool packs_rows() const override { return out_ != detail::output_binding::texel_buffer; }
   recorded_job prepare_record_valid(const batch& b, const eval_options& options) override;
 
  private:
@@ -195,7 +198,8 @@ class vulkan_evaluator final : public gpu_evaluator {
   std::uint32_t group_size(const detail::run& r, std::uint32_t blocks, const detail::chunk& c) const;
   // Makes the pipelines a chunk's dispatches bind.
   void pipelines_for(const detail::run& r, const detail::kernel_ranges& ranges, int d);
-  VkShaderModule get_module(detail::shader_id id);
+  // The module of the engine's output path, or (packed rows) of the storage-buffer build.
+  VkShaderModule get_module(detail::shader_id id, bool packed = false);
   VkPipeline get_pipeline(detail::shader_id shader, std::uint32_t S, int derivatives, std::uint32_t mode,
                           std::uint32_t variant = 0);
   // Up to two dispatches per kernel present in the chunk, its entries and its group records;
@@ -318,9 +322,13 @@ class vulkan_evaluator final : public gpu_evaluator {
   std::uint32_t output_type_ = 0, input_type_ = 0;
   detail::unique_descriptor_set_layout set_layout_;
   detail::unique_pipeline_layout pipeline_layout_;
-  std::array<detail::unique_shader_module, detail::shader_count> modules_;
-  std::map<std::tuple<detail::shader_id, std::uint32_t, int, std::uint32_t, std::uint32_t>, detail::unique_pipeline>
+  std::array<detail::unique_shader_module, detail::shader_count> modules_, packed_modules_;
+  std::map<std::tuple<detail::shader_id, std::uint32_t, int, std::uint32_t, std::uint32_t, std::uint32_t>,
+           detail::unique_pipeline>
       pipelines_;
+  // Floats a packed row holds while evaluate() runs for a sink of packed rows; 0 (vec4 rows)
+  // otherwise, and for submit(), record mode and the natural solve.
+  std::uint32_t row_components_ = 0;
   detail::unique_descriptor_pool descriptor_pool_;
   detail::unique_command_pool command_pool_;
   std::array<slot, 2> slots_;
