@@ -24,7 +24,7 @@ import numpy as np
 from . import _vkinterp
 
 __all__ = ["CubicSpline", "PchipInterpolator", "Akima1DInterpolator", "CubicHermiteSpline", "Monotone", "CatmullRom",
-           "KochanekBartels", "gradient", "upscale", "device_name"]
+           "KochanekBartels", "BSpline", "NaturalSpline", "gradient", "upscale", "device_name"]
 
 
 def device_name(device="auto"):
@@ -41,6 +41,16 @@ def _evaluate_block(*blocks, cls, x, axis, kwargs, xq, nu, extrapolate):
     s = cls(x, *blocks, axis=axis, **kwargs)
     s._nu = nu
     return s(xq, 0, extrapolate)
+
+
+def _curves_block(block, cls, init, method, args):
+    """One block of a Dask array's curves, on this worker's engine."""
+    c = object.__new__(cls)
+    _Curves.__init__(c, block, **init)
+    out = getattr(c, method)(*args)
+    if method == "arc_length":
+        return np.stack(out, axis=-1)
+    return out
 
 
 def _abscissae(x, n_axis):
@@ -304,24 +314,44 @@ class _Curves:
 
     _family = None
 
+    _lazy = None
+
     def __init__(self, points, closed, device, tension=0.5, exponent=0.0, tcb=None, end=""):
-        p = np.asarray(points)
+        p = points if _is_dask(points) else np.asarray(points)
         if p.ndim < 2 or not 1 <= p.shape[-1] <= 4:
             raise ValueError(f"points must be (..., n, k) with 1 to 4 components, got shape {p.shape}")
+        self.closed = bool(closed)
+        self.device = device
+        self._n, self._k = p.shape[-2], p.shape[-1]
+        if _is_dask(p):
+            # Evaluated block by block on the workers, each block whole curves.
+            self._shape = tuple(p.shape[:-2])
+            self._lazy = p.rechunk({p.ndim - 2: -1, p.ndim - 1: -1})
+            self._init = dict(closed=closed, device=device, tension=tension, exponent=exponent, tcb=tcb, end=end)
+            return
         self._shape = p.shape[:-2]
         self._points = np.ascontiguousarray(p.reshape((-1,) + p.shape[-2:]), dtype=np.float32)
         self._tcb = None if tcb is None else np.ascontiguousarray(
             np.broadcast_to(np.asarray(tcb, dtype=np.float32), p.shape[:-1] + (3,)).reshape(
                 self._points.shape[:2] + (3,)))
-        self.closed = bool(closed)
-        self.device = device
         self._params = dict(closed=self.closed, tension=float(tension), exponent=float(exponent), tcb=self._tcb,
                             end=end, end_tangents=None)
 
     @property
     def segments(self):
-        n = self._points.shape[1]
-        return n if self.closed else n - 1
+        return self._n if self.closed else self._n - 1
+
+    def _blocks(self, method, args, rows):
+        """A Dask array of method(*args) over the blocks of curves: rows (m, k) a curve, or
+        rows None for the arc lengths (with their error bounds, stacked last)."""
+        import dask.array as da
+
+        p = self._lazy
+        batch = p.chunks[:-2]
+        tail = ((2,),) if rows is None else ((rows,), (self._k,))
+        return da.map_blocks(_curves_block, p, dtype=np.float64 if rows is None else np.float32,
+                             chunks=batch + tail, drop_axis=[p.ndim - 1] if rows is None else [],
+                             cls=type(self), init=self._init, method=method, args=args)
 
     def _run(self, nu, **sampling):
         if not 0 <= nu <= 2:
@@ -333,6 +363,10 @@ class _Curves:
     def __call__(self, s, nu=0):
         """The curves (or their nu-th derivative in s) at global parameters s: (..., s.shape, k)."""
         s = np.asarray(s, dtype=np.float64)
+        if self._lazy is not None:
+            flat = np.ascontiguousarray(s.ravel())
+            out = self._blocks("__call__", (flat, nu), flat.size)
+            return out.reshape(self._shape + s.shape + (self._k,))
         if s.size == 0:
             return np.zeros(self._shape + s.shape + self._points.shape[-1:], dtype=np.float32)
         out = self._run(nu, at=np.ascontiguousarray(s.ravel()))
@@ -342,17 +376,24 @@ class _Curves:
         """samples_per_segment samples a segment and the end: (..., segments * S + 1, k)."""
         if int(samples_per_segment) < 1:
             raise ValueError(f"sample: {samples_per_segment} samples a segment; at least 1")
+        if self._lazy is not None:
+            return self._blocks("sample", (samples_per_segment, nu), self.segments * int(samples_per_segment) + 1)
         return self._run(nu, samples_per_segment=int(samples_per_segment))
 
     def resample(self, count, nu=0):
         """count samples equally spaced along each curve's arc length: (..., count, k)."""
         if int(count) < 1:
             raise ValueError(f"resample: {count} samples; at least 1")
+        if self._lazy is not None:
+            return self._blocks("resample", (count, nu), int(count))
         return self._run(nu, arc_length_samples=int(count))
 
     def arc_length(self, error_bound=False):
         """Each curve's length (float64, shaped as the batch); with error_bound, also a bound on
         its error."""
+        if self._lazy is not None:
+            both = self._blocks("arc_length", (True,), None)
+            return (both[..., 0], both[..., 1]) if error_bound else both[..., 0]
         lengths, bounds = _vkinterp.arc_lengths(self._family, self._points, device=self.device, **self._params)
         lengths = np.asarray(lengths).reshape(self._shape)
         return (lengths, np.asarray(bounds).reshape(self._shape)) if error_bound else lengths
@@ -362,14 +403,15 @@ class _Curves:
         """Changes the ongoing motion at s = at (Ogniewski's obstacle example): a curve of the same
         family that starts at this one's point there with its velocity times duration_ratio (C1)
         and passes through `points` (m, k), its s = 0 at the switch. One curve only."""
-        if self._shape != ():
-            raise ValueError(f"replan takes one curve; this object holds {self._shape} of them")
+        if self._shape != () or self._lazy is not None:
+            raise ValueError(f"replan takes one curve in memory; this object holds {self._shape} of them")
         new = np.ascontiguousarray(np.asarray(points, dtype=np.float32))
         p, t = _vkinterp.replan(self._family, self._points, at=float(at), new_points=new,
                                 duration_ratio=float(duration_ratio), device=self.device, **self._params)
         out = object.__new__(type(self))
         out.__dict__.update(self.__dict__)
         out._points = np.ascontiguousarray(p[None])
+        out._n = p.shape[0]
         out.closed = False
         out._tcb = None if self._tcb is None else np.zeros((1, p.shape[0], 3), dtype=np.float32)
         out._params = dict(self._params, closed=False, tcb=out._tcb, end="tangents",
@@ -388,12 +430,46 @@ class CatmullRom(_Curves):
         super().__init__(points, closed, device, tension=tension, exponent=alpha, end=end)
 
 
+class BSpline(_Curves):
+    """Uniform cubic B-splines with points (..., n, k) as their control points: C2, approximating
+    (scipy.interpolate.BSpline with integer knots over the points and ghost points at the ends).
+    Open curves add reflected ghost points (2 P[0] - P[1] before, 2 P[n-1] - P[n-2] after: the
+    curve starts and ends at the end points), or repeat the end points with end="duplicate";
+    closed ones wrap around. s in [0, n - 1] (open) or [0, n] (closed)."""
+
+    _family = "bspline"
+
+    def __init__(self, points, closed=False, end="", device="auto"):
+        super().__init__(points, closed, device, end=end)
+
+
+class NaturalSpline(_Curves):
+    """Interpolating C2 cubic splines through points (..., n, k) at s = 0, 1, ..., n - 1, what
+    scipy.interpolate.CubicSpline(arange(n), points, axis=-2, bc_type=end) gives: end="natural"
+    (zero second derivative at both ends, the default) or "not-a-knot"; closed curves are
+    periodic (bc_type="periodic" through the points and the first again). One tridiagonal solve
+    a curve, on the device."""
+
+    _family = "natural"
+
+    def __init__(self, points, closed=False, end="natural", device="auto"):
+        if end not in ("natural", "not-a-knot"):
+            raise ValueError(f"end '{end}': NaturalSpline takes 'natural' or 'not-a-knot'")
+        super().__init__(points, closed, device, end="" if closed else end)
+
+
 class KochanekBartels(_Curves):
     """Kochanek-Bartels splines: tension, continuity and bias, one value or one per point."""
 
     _family = "kochanek-bartels"
 
     def __init__(self, points, tension=0.0, continuity=0.0, bias=0.0, closed=False, device="auto"):
+        if _is_dask(points):
+            if any(np.ndim(v) for v in (tension, continuity, bias)):
+                raise ValueError("KochanekBartels of a Dask array takes one tension, continuity and bias for all")
+            tcb = np.array([tension, continuity, bias], dtype=np.float32)
+            super().__init__(points, closed, device, tcb=tcb)
+            return
         p = np.asarray(points)
         tcb = np.stack(np.broadcast_arrays(*(np.asarray(v, dtype=np.float32) for v in (tension, continuity, bias))),
                        axis=-1)

@@ -173,3 +173,52 @@ def test_replan_leaves_the_old_path_c1_through_the_new_points(cls):
     assert new.segments == 2 and old.segments == 4
     with pytest.raises(ValueError, match="replan takes one curve"):
         cls(np.zeros((2, 4, 2)), device=DEVICE).replan(0.5, new_points)
+
+
+def scipy_bspline(p, closed, end):
+    """SciPy's cubic B-spline with integer knots over p (n, k) and the ghost points vkinterp's ends
+    give, as a function of s."""
+    if closed:
+        q = np.concatenate([p[-1:], p, p[:2]])
+    elif end == "duplicate":
+        q = np.concatenate([p[:1], p, p[-1:]])
+    else:
+        q = np.concatenate([2 * p[:1] - p[1:2], p, 2 * p[-1:] - p[-2:-1]])
+    return si.BSpline(np.arange(-3, len(q) + 1, dtype=float), q, 3)
+
+
+@pytest.mark.parametrize("closed,end", [(False, ""), (False, "duplicate"), (True, "")])
+def test_bspline_is_scipys_with_the_ghost_points(closed, end):
+    rng = np.random.default_rng(11)
+    p = rng.normal(size=(3, 9, 3))
+    c = vkinterp.BSpline(p, closed=closed, end=end, device=DEVICE)
+    s = np.sort(rng.uniform(0, c.segments, 60))
+    scale = np.abs(p).max()
+    for nu in range(3):
+        got = c(s, nu=nu)
+        for i in range(p.shape[0]):
+            want = scipy_bspline(p[i], closed, end).derivative(nu)(s) if nu else scipy_bspline(p[i], closed, end)(s)
+            assert np.allclose(got[i], want, rtol=0, atol=4e-6 * scale * 4**nu), (closed, end, nu, i)
+    if not closed and end == "":  # reflected ends: the curve starts and ends at the end points
+        ends = c(np.array([0.0, c.segments]))
+        assert np.allclose(ends[:, 0], p[:, 0], atol=1e-5) and np.allclose(ends[:, 1], p[:, -1], atol=1e-5)
+
+
+@pytest.mark.parametrize("closed,end", [(False, "natural"), (False, "not-a-knot"), (True, "natural")])
+def test_natural_spline_is_scipys_cubic_spline_at_integer_parameters(closed, end):
+    rng = np.random.default_rng(12)
+    p = rng.normal(size=(2, 10, 2))
+    c = vkinterp.NaturalSpline(p, closed=closed, end=end, device=DEVICE)
+    n = p.shape[1]
+    s = rng.uniform(0, c.segments, 80)
+    scale = np.abs(p).max()
+    for i in range(p.shape[0]):
+        if closed:
+            ref = si.CubicSpline(np.arange(n + 1), np.concatenate([p[i], p[i, :1]]), bc_type="periodic")
+        else:
+            ref = si.CubicSpline(np.arange(n), p[i], bc_type=end)
+        for nu in range(3):
+            assert np.allclose(c(s, nu=nu)[i], ref(s, nu), rtol=0, atol=2e-5 * scale * 4**nu), (closed, end, nu, i)
+    assert np.allclose(c(np.arange(float(n)))[:, :n], p, atol=1e-5)  # through the points
+    with pytest.raises(ValueError, match="NaturalSpline takes"):
+        vkinterp.NaturalSpline(p, end="clamped", device=DEVICE)

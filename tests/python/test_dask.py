@@ -1,6 +1,6 @@
-"""Past one machine: a Dask y (chunked along the series) evaluated block by block by the workers
-of a distributed.LocalCluster of 2 processes on this machine's loopback, each with its own
-engine, equals the in-memory evaluation bit for bit."""
+"""Past one machine: a Dask y (chunked along the series), or Dask points of parametric curves,
+evaluated block by block by the workers of a distributed.LocalCluster of 2 processes on this
+machine's loopback, each with its own engine, equals the in-memory evaluation bit for bit."""
 
 import os
 
@@ -38,6 +38,19 @@ def test_a_dask_array_is_evaluated_by_the_workers():
             want = cls(*args, device=DEVICE, **kwargs)(xq, nu=1)
             assert got.shape == want.shape and got.dtype == np.float32, cls.__name__
             assert np.array_equal(got, want, equal_nan=True), cls.__name__
+        # Parametric curves: a Dask array of points (6, 2, n, 3), in blocks of curves.
+        points = rng.normal(size=(6, 2, 12, 3)).cumsum(axis=2)
+        lazy_points = da.from_array(points, chunks=(2, 1, 12, 3))
+        s = rng.uniform(0, 11, (5, 3))
+        for cls, kwargs in [(vkinterp.CatmullRom, {"alpha": 0.5}), (vkinterp.BSpline, {"closed": True}),
+                            (vkinterp.NaturalSpline, {}), (vkinterp.KochanekBartels, {"tension": 0.3})]:
+            lazy, eager = cls(lazy_points, device=DEVICE, **kwargs), cls(points, device=DEVICE, **kwargs)
+            for got, want in [(lazy(s, nu=1), eager(s, nu=1)), (lazy.sample(4), eager.sample(4)),
+                              (lazy.resample(9), eager.resample(9)), (lazy.arc_length(), eager.arc_length())]:
+                assert isinstance(got, da.Array), cls.__name__
+                got = got.compute()
+                assert got.shape == want.shape and got.dtype == want.dtype, cls.__name__
+                assert np.array_equal(got, want), cls.__name__
         # Each worker evaluated blocks with an engine of its own.
         made = client.run(lambda: vkinterp._vkinterp.engines())
         assert len(made) == 2 and all(any(e.startswith(DEVICE) for e in v) for v in made.values()), made
