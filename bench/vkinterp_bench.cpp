@@ -387,6 +387,49 @@ void run(benchmark::State& state, evaluator& e, std::uint32_t S, int derivatives
   }
 }
 
+// --- One long natural curve (natural_long_1d) ---
+
+// One 1-D natural spline of `points` points (a random walk), S = 1: the tridiagonal solve of one
+// long system is the work; rows of one float (row_format).
+void run_natural_long(benchmark::State& state, evaluator& e) {
+  const auto n = static_cast<std::uint64_t>(state.range(0));
+  std::mt19937 rng(13);
+  std::normal_distribution<float> step(0.0f, 1.0f);
+  curve c;
+  c.type = curve_type::natural;
+  c.components = 1;
+  c.samples_per_segment = 1;
+  c.points.resize(n);
+  float y = 0.0f;
+  for (float& v : c.points.own()) v = y += step(rng);
+  batch b;
+  b.curves.push_back(std::move(c));
+  const validated_batch vb(std::move(b));
+  const std::uint64_t rows = batch_layout(vb).total_samples();
+  buffer_sink sink(rows, false, 1);
+  // The default budget holds about 2.8 M points of one solve on lavapipe (an error says so).
+  eval_options options;
+  options.memory_budget = 2ull << 30;
+  try {
+    e.evaluate(vb, options, sink);  // warm
+  } catch (const input_error& err) {
+    // One solve's buffers are bounded by the device's binding limits too (lavapipe: 8 M points).
+    state.SkipWithError(err.what());
+    return;
+  }
+  double device_seconds = 0;
+  for (auto _ : state) {
+    e.evaluate(vb, options, sink);
+    device_seconds += e.last_stats().device_seconds;
+    benchmark::DoNotOptimize(sink.data());
+  }
+  set_rates(state, rows, 0, 4);
+  if (device_seconds > 0) {
+    state.counters["kernel_items_per_second"] =
+        benchmark::Counter(static_cast<double>(state.iterations() * rows) / device_seconds);
+  }
+}
+
 // --- Series at abscissae: SciPy's use (natural_x_1d, pchip_x_1d) ---
 
 // `curves` series of 1,000 values at one array of uneven abscissae (steps drawn in [0.5, 1.5)),
@@ -973,6 +1016,12 @@ void register_all() {
       reg(
           n + "/gpu", [gpu, type = type](benchmark::State& s) { run_abscissae(s, *gpu, type); }, series);
   }
+  // One natural curve of 10 M points: a single tridiagonal system.
+  reg(
+      "natural_long_1d/cpu_reference", [cpu](benchmark::State& s) { run_natural_long(s, *cpu); }, 10'000'000);
+  if (gpu)
+    reg(
+        "natural_long_1d/gpu", [gpu](benchmark::State& s) { run_natural_long(s, *gpu); }, 10'000'000);
   // Record mode into device-local buffers, timed by the device, against its own copy bandwidth.
   if (gpu) {
     const auto manual = [](const std::string& name, auto fn, std::int64_t arg) {

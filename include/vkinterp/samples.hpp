@@ -30,7 +30,8 @@ struct sample_parameter {
 // `packed` pointers; every curve of the batch must have at most that many components (a curve
 // with fewer has 0 in the rest). The GPU back end writes packed rows from its kernels on the
 // storage-buffer output paths, and packs them on the host on the texel-buffer path and the CPU
-// back end: the same bits everywhere.
+// back end: each row is the first components of the vec4 row the same kernels give
+// (docs/EMBEDDING.md, "Packed rows out").
 struct row_format {
   std::uint32_t components = 0;
   std::uint64_t row_bytes() const { return components ? 4ull * components : 16; }

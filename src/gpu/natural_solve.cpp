@@ -40,10 +40,18 @@ std::vector<std::vector<float>> vulkan_evaluator::solve_natural_groups(const bat
       ++end;
     }
     if (end == next) {
+      // The budget can be raised; the device's largest binding cannot.
+      const curve& c = b.curves[curves[next]];
+      if (budget / (3 * sizeof(glm::vec4)) >= max_elements_) {
+        throw input_error(
+            fmt::format("curve {}: its {} points exceed what one natural-spline solve can hold on "
+                        "device '{}' ({} points, its largest binding)",
+                        curves[next], c.point_count(), st_.info.name, max_points));
+      }
       throw input_error(
           fmt::format("curve {}: its {} points exceed what one natural-spline solve can hold "
                       "({} points); raise the memory budget",
-                      curves[next], b.curves[curves[next]].point_count(), max_points));
+                      curves[next], c.point_count(), max_points));
     }
     slot_sizes sizes;
     sizes.elements[b_curves] = 2 * (end - next);
