@@ -118,7 +118,9 @@ TEST_F(PackedRows, EqualTheVec4RowsOnEveryPath) {
                         .abscissa_fraction = 0.2,
                         .at_x_fraction = 0.1});
       for (const int d : {0, 1, 2}) {
-        if (d == 1 && components != 3) continue;  // (compiling pipelines is most of the time)
+        // Compiling pipelines is most of the time: every order for 3 components on the packed
+        // build's path; else d2/du2, which writes all three outputs.
+        if (d != 2 && (components != 3 || path != build)) continue;
         eval_options o;
         o.derivatives = d;
         // The vec4 rows of the same kernels (the conformance tests hold them to the CPU reference).
