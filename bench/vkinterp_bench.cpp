@@ -365,6 +365,30 @@ void run_submit_latency(benchmark::State& state, gpu_evaluator& e) {
   set_rates(state, batch_layout(b).total_samples(), 0);
 }
 
+// A warm pass (pipelines, chunk buffers, the output's first touch), then the timed passes of
+// `b` into `sink`: rows and bytes per second, and the kernels' rate where the device times them.
+// A batch the back end refuses (a device limit) ends the benchmark with the error.
+void time_passes(benchmark::State& state, evaluator& e, const validated_batch& b, const eval_options& options,
+                 buffer_sink& sink, std::uint64_t rows, std::uint64_t row_bytes) {
+  try {
+    e.evaluate(b, options, sink);
+  } catch (const input_error& err) {
+    state.SkipWithError(err.what());
+    return;
+  }
+  double device_seconds = 0;
+  for (auto _ : state) {
+    e.evaluate(b, options, sink);
+    device_seconds += e.last_stats().device_seconds;
+    benchmark::DoNotOptimize(sink.data());
+  }
+  set_rates(state, rows, options.derivatives, row_bytes);
+  if (device_seconds > 0) {
+    state.counters["kernel_items_per_second"] =
+        benchmark::Counter(static_cast<double>(state.iterations() * rows) / device_seconds);
+  }
+}
+
 void run(benchmark::State& state, evaluator& e, std::uint32_t S, int derivatives, workload w = {}) {
   const std::uint64_t samples = static_cast<std::uint64_t>(state.range(0));
   // Validated once, as a job file is when it is read: each pass is the evaluation alone.
@@ -373,18 +397,7 @@ void run(benchmark::State& state, evaluator& e, std::uint32_t S, int derivatives
   buffer_sink sink(rows, derivatives >= 1, w.row_components);
   eval_options options;
   options.derivatives = derivatives;
-  e.evaluate(b, options, sink);  // warm: pipelines, chunk buffers, first touch of the output
-  double device_seconds = 0;
-  for (auto _ : state) {
-    e.evaluate(b, options, sink);
-    device_seconds += e.last_stats().device_seconds;
-    benchmark::DoNotOptimize(sink.data());
-  }
-  set_rates(state, rows, derivatives, row_format{w.row_components}.row_bytes());
-  if (device_seconds > 0) {
-    state.counters["kernel_items_per_second"] =
-        benchmark::Counter(static_cast<double>(state.iterations() * rows) / device_seconds);
-  }
+  time_passes(state, e, b, options, sink, rows, row_format{w.row_components}.row_bytes());
 }
 
 // --- One long natural curve (natural_long_1d) ---
@@ -407,27 +420,11 @@ void run_natural_long(benchmark::State& state, evaluator& e) {
   const validated_batch vb(std::move(b));
   const std::uint64_t rows = batch_layout(vb).total_samples();
   buffer_sink sink(rows, false, 1);
-  // The default budget holds about 2.8 M points of one solve on lavapipe (an error says so).
+  // The default budget holds about 2.8 M points of one solve on lavapipe; the device's largest
+  // binding 8 M points (an error says so, and the GPU run reports it).
   eval_options options;
   options.memory_budget = 2ull << 30;
-  try {
-    e.evaluate(vb, options, sink);  // warm
-  } catch (const input_error& err) {
-    // One solve's buffers are bounded by the device's binding limits too (lavapipe: 8 M points).
-    state.SkipWithError(err.what());
-    return;
-  }
-  double device_seconds = 0;
-  for (auto _ : state) {
-    e.evaluate(vb, options, sink);
-    device_seconds += e.last_stats().device_seconds;
-    benchmark::DoNotOptimize(sink.data());
-  }
-  set_rates(state, rows, 0, 4);
-  if (device_seconds > 0) {
-    state.counters["kernel_items_per_second"] =
-        benchmark::Counter(static_cast<double>(state.iterations() * rows) / device_seconds);
-  }
+  time_passes(state, e, vb, options, sink, rows, 4);
 }
 
 // --- Series at abscissae: SciPy's use (natural_x_1d, pchip_x_1d) ---
@@ -479,18 +476,7 @@ void run_abscissae(benchmark::State& state, evaluator& e, curve_type type) {
   const validated_batch b(abscissa_batch(d, type));
   const std::uint64_t rows = batch_layout(b).total_samples();
   buffer_sink sink(rows, false, 1);  // a float a value, as a numpy caller takes them
-  e.evaluate(b, {}, sink);           // warm
-  double device_seconds = 0;
-  for (auto _ : state) {
-    e.evaluate(b, {}, sink);
-    device_seconds += e.last_stats().device_seconds;
-    benchmark::DoNotOptimize(sink.data());
-  }
-  set_rates(state, rows, 0, 4);
-  if (device_seconds > 0) {
-    state.counters["kernel_items_per_second"] =
-        benchmark::Counter(static_cast<double>(state.iterations() * rows) / device_seconds);
-  }
+  time_passes(state, e, b, {}, sink, rows, 4);
 }
 
 void run_abscissae_parallel(benchmark::State& state, cpu_parallel& e, curve_type type) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 
 #include <fmt/format.h>
 
@@ -74,7 +73,7 @@ class packing_sink final : public sample_sink {
         buffer_[k].resize(count * components_);
         to = buffer_[k].data();
       }
-      detail::pack_rows(from[k], count, components_, to);
+      detail::copy_components(from[k], components_, count, to);
       out.packed[k] = to;
     }
     inner_.consume(first_row, count, out);
@@ -103,27 +102,6 @@ void check_format(const batch& b, const row_format& format) {
 }
 
 }  // namespace
-
-namespace detail {
-
-void pack_rows(const glm::vec4* rows, std::uint64_t count, std::uint32_t components, float* out) {
-  switch (components) {
-    case 1:
-      for (std::uint64_t i = 0; i < count; ++i) out[i] = rows[i].x;
-      break;
-    case 2:
-      for (std::uint64_t i = 0; i < count; ++i) std::memcpy(out + 2 * i, &rows[i], 8);
-      break;
-    case 3:
-      for (std::uint64_t i = 0; i < count; ++i) std::memcpy(out + 3 * i, &rows[i], 12);
-      break;
-    default:
-      std::memcpy(out, rows, count * 16);
-      break;
-  }
-}
-
-}  // namespace detail
 
 samples_sink::samples_sink(samples& out, std::uint64_t rows, int derivatives) : out_(out) {
   out_.position.resize(rows);

@@ -4,8 +4,6 @@
 #include <cstdint>
 #include <vector>
 
-#include <glm/vec4.hpp>
-
 #include "vkinterp/batch.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/evaluator.hpp"
@@ -15,9 +13,6 @@ namespace vkinterp::detail {
 // The largest |x| of `count` floats as bits with the sign cleared: finite floats order like those
 // bits, and NaN and the infinities lie at or above 0x7f800000 (core/chunking.cpp).
 std::uint32_t max_magnitude_bits(const float* v, std::uint64_t count);
-
-// The first `components` floats of each of `count` vec4 rows, packed into `out`.
-void pack_rows(const glm::vec4* rows, std::uint64_t count, std::uint32_t components, float* out);
 
 inline void throw_if_cancelled(const eval_options& options) {
   if (options.cancel && options.cancel->load(std::memory_order_relaxed)) throw cancelled_error();

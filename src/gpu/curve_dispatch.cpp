@@ -111,7 +111,6 @@ void vulkan_evaluator::evaluate_runs(const batch& b, const detail::prepared_inpu
       flush_inputs(s);
       s.work = c;
       s.derivatives = d;
-      s.row_components = row_components_;
       s.explicit_rows = r.explicit_samples();
       record_and_submit(s, [&](VkCommandBuffer cmd) { record_dispatches(cmd, r, ranges, d, blocks, s.row_base); });
       ++stats_.chunks;

@@ -220,7 +220,7 @@ void vulkan_evaluator::finish(slot& s, sample_sink& sink) {
   c.parameters = s.explicit_rows ? s.row_parameters.data() : nullptr;
   for (std::uint32_t k = 0; k < 3; ++k) {
     const void* rows = column(b_position + k, static_cast<int>(k));
-    if (s.row_components) {
+    if (row_components_) {  // finish() runs within evaluate_runs(), which sets it
       c.packed[k] = static_cast<const float*>(rows);
     } else {
       (k == 0 ? c.position : k == 1 ? c.derivative : c.second) = static_cast<const glm::vec4*>(rows);

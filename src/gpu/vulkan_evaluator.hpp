@@ -126,7 +126,6 @@ struct slot {
   bool descriptors_stale = false;           // rewrite every binding before the next use
   const void* direct[3] = {};               // the caller's rows of this chunk, when borrowed
   std::array<std::uint32_t, 3> row_base{};  // push constants: each output's rows (packed: floats) before the chunk's
-  std::uint32_t row_components = 0;         // the chunk's packed rows' floats; 0: vec4 rows
 };
 
 // The caller's result arrays imported as device memory (VK_EXT_external_memory_host).
