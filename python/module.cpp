@@ -74,11 +74,7 @@ std::shared_ptr<engine> engine_for(const std::string& asked) {
       // The command line's pipeline cache: the engine's output-path timing and its pipelines are
       // kept between processes (each Dask worker makes its own engine). Failures are silent.
       gpu_options engine_options;
-      if (const char* env = std::getenv("VKINTERP_PIPELINE_CACHE")) {
-        engine_options.pipeline_cache = std::string(env) == "none" ? "" : env;
-      } else {
-        engine_options.pipeline_cache = default_pipeline_cache();
-      }
+      engine_options.pipeline_cache = default_pipeline_cache();
       e->eval = make_gpu_evaluator(e->ctx, engine_options);
       e->images = make_gpu_image_engine(e->ctx);
       e->description = e->ctx->device().name;

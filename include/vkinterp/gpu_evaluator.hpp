@@ -168,8 +168,9 @@ class gpu_evaluator : public evaluator {
 };
 
 // The pipeline cache file the command line and the Python package use when none is named:
-// pipeline-cache.bin in $XDG_CACHE_HOME/vkinterp (or ~/.cache/vkinterp), the folder made if need
-// be; empty where there is no such folder (no home, a read-only one).
+// $VKINTERP_PIPELINE_CACHE where it is set (empty or "none": no file), else pipeline-cache.bin
+// in $XDG_CACHE_HOME/vkinterp (or ~/.cache/vkinterp), the folder made if need be; empty (no
+// file) where there is no such folder (no home, a read-only one).
 std::string default_pipeline_cache();
 
 // "measured", "texel_buffer", "storage_buffer", "storage_buffer_64".

@@ -174,15 +174,11 @@ backend open_backend(const common_options& common, bool allow_cpu) {
     return b;
   }
   gpu_options engine;
-  // The pipeline cache: --pipeline-cache, else $VKINTERP_PIPELINE_CACHE, else the user's cache
-  // folder, whose failures (a read-only home) are not worth a warning on every run; "none": no
-  // file.
-  engine.pipeline_cache = common.pipeline_cache;
-  if (const char* env = std::getenv("VKINTERP_PIPELINE_CACHE"); engine.pipeline_cache.empty() && env) {
-    engine.pipeline_cache = *env ? env : "none";
-  }
-  const bool chosen = !engine.pipeline_cache.empty();
-  if (!chosen) engine.pipeline_cache = vkinterp::default_pipeline_cache();  // empty: none
+  // The pipeline cache: --pipeline-cache ("none": no file), else default_pipeline_cache()
+  // ($VKINTERP_PIPELINE_CACHE, else the user's cache folder, whose failures, a read-only home,
+  // are not worth a warning on every run).
+  const bool chosen = !common.pipeline_cache.empty() || std::getenv("VKINTERP_PIPELINE_CACHE");
+  engine.pipeline_cache = common.pipeline_cache.empty() ? vkinterp::default_pipeline_cache() : common.pipeline_cache;
   if (engine.pipeline_cache == "none") engine.pipeline_cache.clear();
   const bool quiet = common.quiet;
   engine.warning = [quiet, chosen](const std::string& w) {

@@ -172,6 +172,9 @@ namespace vkinterp {
 
 std::string default_pipeline_cache() {
   namespace fs = std::filesystem;
+  if (const char* env = std::getenv("VKINTERP_PIPELINE_CACHE")) {
+    return std::string(env) == "none" ? std::string() : std::string(env);
+  }
   fs::path folder;
   if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && fs::path(xdg).is_absolute()) {
     folder = xdg;
