@@ -112,6 +112,8 @@ add_library(vkinterp
   src/gpu/jobs.cpp
   src/gpu/pipeline_cache.cpp
   src/gpu/gpu_image_engine.cpp
+  src/gpu/gpu_surface_engine.cpp
+  src/surface/surface.cpp
   src/gpu/resources.cpp)
 add_library(vkinterp::vkinterp ALIAS vkinterp)
 # What the library's own sources, and the tests and tools that reach into them, compile with:

@@ -28,6 +28,7 @@ add_executable(vkinterp_cpu_tests
   cpu/hermite_test.cpp
   cpu/families_test.cpp
   cpu/sampling_test.cpp
+  cpu/surface_test.cpp
   core/agreement_test.cpp
   core/chunking_test.cpp
   core/job_file_test.cpp
@@ -50,7 +51,8 @@ add_executable(vkinterp_gpu_tests
   gpu/soak_test.cpp
   gpu/embedding_test.cpp
   gpu/pipeline_cache_test.cpp
-  gpu/packed_rows_test.cpp)
+  gpu/packed_rows_test.cpp
+  gpu/surface_conformance_test.cpp)
 target_link_libraries(vkinterp_gpu_tests PRIVATE vkinterp::vkinterp vkinterp_internal GTest::gtest GTest::gtest_main
                                                  vkinterp_test_flags vkinterp_warnings vkinterp_executable)
 # The engine tests reach into the context's internals.

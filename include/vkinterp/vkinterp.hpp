@@ -20,5 +20,6 @@
 #include "vkinterp/image.hpp"
 #include "vkinterp/replan.hpp"
 #include "vkinterp/samples.hpp"
+#include "vkinterp/surface.hpp"
 #include "vkinterp/values.hpp"
 #include "vkinterp/version.hpp"

@@ -176,4 +176,36 @@
   VKI_UINT band_first;        \
   VKI_VEC2 ratio;
 
+// ---- the surface kernel (surface.comp; src/gpu/gpu_surface_engine.cpp) ----
+// Storage buffers of set 0: the chunk's pieces (3 uvec4 each), the patches' geometry (16 vec4 a
+// patch, src/surface/surface_job.hpp), the sample parameters (floats), the at_uv pairs (uvec4
+// each), then one vec4 a sample for each result.
+#define VKI_SURFACE_BINDING_PIECES 0
+#define VKI_SURFACE_BINDING_GEOMETRY 1
+#define VKI_SURFACE_BINDING_PARAMETERS 2
+#define VKI_SURFACE_BINDING_PAIRS 3
+#define VKI_SURFACE_BINDING_POSITION 4
+#define VKI_SURFACE_BINDING_SU 5
+#define VKI_SURFACE_BINDING_SV 6
+#define VKI_SURFACE_BINDING_SUU 7
+#define VKI_SURFACE_BINDING_SUV 8
+#define VKI_SURFACE_BINDING_SVV 9
+#define VKI_SURFACE_BINDING_NORMAL 10
+#define VKI_SURFACE_BINDINGS 11
+// Specialization constants (0 is VKI_CONSTANT_LOCAL_SIZE).
+#define VKI_SURFACE_CONSTANT_DERIVATIVES 1
+#define VKI_SURFACE_CONSTANT_NORMALS 2
+#define VKI_SURFACE_CONSTANTS 3
+// A piece: a band of one surface's sample rows, or a range of its at_uv pairs, in three uvec4:
+//   (first sample in the chunk, samples a row (0: pairs), patches along u, patches along v)
+//   (first row or pair of the piece, samples a patch along u, along v, first patch row uploaded)
+//   (first patch vector in the chunk, first parameter or pair, 0, 0)
+#define VKI_PIECE_TEXELS 3u
+// Push constants of a surface dispatch: the chunk's pieces and samples, and the invocations of
+// one row of work groups (a dispatch is two-dimensional past the device's group count).
+#define VKI_SURFACE_CONSTANTS_BLOCK \
+  VKI_UINT piece_count;             \
+  VKI_UINT sample_count;            \
+  VKI_UINT row_width;
+
 #endif

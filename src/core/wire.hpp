@@ -111,6 +111,12 @@ struct upscale_constants {
 static_assert(sizeof(gradient_constants) == 40 && sizeof(upscale_constants) == 32,
               "std430: 32-bit words, each vec2 at a multiple of 8 bytes");
 
+// The surface kernel.
+struct surface_constants {
+  VKI_SURFACE_CONSTANTS_BLOCK
+};
+static_assert(sizeof(surface_constants) == 12, "std430: three 32-bit words");
+
 // The enums the image kernels switch on, by the numbers the kernels give them.
 template <class E>
 constexpr std::uint32_t value(E e) noexcept {

@@ -1,0 +1,409 @@
+// The Vulkan back end of surfaces: the samples in chunks, each a list of pieces (a band of one
+// surface's sample rows, or a range of its at_uv pairs) with the patches they read, that fit
+// the chunk size and one storage-buffer binding each.
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "colour/image_jobs.hpp"
+#include "core/wire.hpp"
+#include "gpu/context_state.hpp"
+#include "gpu/handles.hpp"
+#include "gpu/resources.hpp"
+#include "gpu/shaders.hpp"
+#include "surface/surface_job.hpp"
+#include "vkinterp/context.hpp"
+#include "vkinterp/error.hpp"
+
+namespace vkinterp {
+
+namespace {
+
+using detail::check;
+
+enum binding : std::uint32_t {
+  b_pieces = VKI_SURFACE_BINDING_PIECES,
+  b_geometry = VKI_SURFACE_BINDING_GEOMETRY,
+  b_parameters = VKI_SURFACE_BINDING_PARAMETERS,
+  b_pairs = VKI_SURFACE_BINDING_PAIRS,
+  b_position = VKI_SURFACE_BINDING_POSITION,
+  b_su = VKI_SURFACE_BINDING_SU,
+  b_sv = VKI_SURFACE_BINDING_SV,
+  b_suu = VKI_SURFACE_BINDING_SUU,
+  b_suv = VKI_SURFACE_BINDING_SUV,
+  b_svv = VKI_SURFACE_BINDING_SVV,
+  b_normal = VKI_SURFACE_BINDING_NORMAL,
+  binding_count = VKI_SURFACE_BINDINGS
+};
+static_assert(b_position == 4 && binding_count == 11, "the outputs are bindings 4..10");
+
+constexpr std::uint32_t local_size = 64;
+constexpr std::uint64_t default_chunk_bytes = 64ull << 20;
+constexpr std::uint64_t vec4_bytes = 16;
+
+std::uint64_t element_size(std::uint32_t b) {
+  return b == b_parameters ? 4 : 16;
+}
+
+// A band of sample rows of one surface [start, start + count), or its pairs; with the patch rows
+// [patch_row0, patch_row0 + patch_rows) it reads.
+struct piece {
+  std::uint32_t surface = 0;
+  std::uint32_t start = 0, count = 0;
+  std::uint32_t patch_row0 = 0, patch_rows = 0;
+};
+
+struct chunk {
+  std::vector<piece> pieces;
+  std::uint64_t first = 0;  // global output row
+  std::uint64_t samples = 0;
+  std::uint64_t vectors = 0;  // of geometry
+  std::uint64_t parameters = 0;
+  std::uint64_t pairs = 0;
+};
+
+class vulkan_surface_engine final : public surface_engine {
+ public:
+  vulkan_surface_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes)
+      : ctx_(std::move(ctx)),
+        st_(detail::state_of(*ctx_)),
+        vk_(st_.vk),
+        device_(st_.device),
+        chunk_bytes_(chunk_bytes ? chunk_bytes : default_chunk_bytes) {
+    memory_type_ = detail::choose_memory_type(st_, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+    create_objects();
+  }
+
+  std::string name() const override { return st_.info.name; }
+
+ protected:
+  void run(const detail::surface_job& job, surface_samples& out) override {
+    detail::watch_device(st_, [&] { run_chunks(job, out); });
+  }
+
+ private:
+  std::uint64_t outputs(const detail::surface_job& job) const {
+    return 1 + (job.options.derivatives >= 1 ? 2 : 0) + (job.options.derivatives >= 2 ? 3 : 0) +
+           (job.options.normals ? 1 : 0);
+  }
+
+  // The chunks of the job, in output order.
+  std::vector<chunk> plan(const detail::surface_job& job) const {
+    const std::uint64_t range = st_.info.limits.max_storage_buffer_range;
+    const std::uint64_t per_sample = outputs(job) * vec4_bytes;
+    // The most samples one chunk takes: one binding of results, and one dispatch (32-bit indices).
+    const std::uint64_t max_samples =
+        std::min<std::uint64_t>(range / vec4_bytes, std::uint64_t{st_.info.limits.max_compute_work_group_count[0]} *
+                                                        local_size * st_.info.limits.max_compute_work_group_count[1]);
+    const std::uint64_t max_vectors = range / vec4_bytes;
+    std::vector<chunk> chunks;
+    chunk current;
+    const auto bytes = [&](const chunk& c) {
+      return c.samples * per_sample + c.vectors * vec4_bytes + c.parameters * 4 + c.pairs * vec4_bytes;
+    };
+    const auto flush = [&] {
+      if (current.pieces.empty()) return;
+      const std::uint64_t next = current.first + current.samples;
+      chunks.push_back(std::move(current));
+      current = chunk{};
+      current.first = next;
+    };
+    for (std::size_t index = 0; index < job.resolved.size(); ++index) {
+      const detail::resolved_surface& r = job.resolved[index];
+      const bool pairs = !r.pairs.empty();
+      const std::uint64_t units = pairs ? r.pairs.size() : r.rows;
+      const std::uint64_t per_unit = pairs ? 1 : r.cols;
+      for (std::uint64_t start = 0; start < units;) {
+        // The piece of `n` units from `start` as it would join the current chunk.
+        const auto make = [&](std::uint64_t n) {
+          piece p;
+          p.surface = static_cast<std::uint32_t>(index);
+          p.start = static_cast<std::uint32_t>(start);
+          p.count = static_cast<std::uint32_t>(n);
+          if (pairs) {
+            p.patch_row0 = 0;
+            p.patch_rows = r.pv;
+          } else {
+            const auto row_of = [&](std::uint64_t gr) {
+              return static_cast<std::uint32_t>(std::min<std::uint64_t>(gr / r.sv, r.pv - 1));
+            };
+            p.patch_row0 = row_of(start);
+            p.patch_rows = row_of(start + n - 1) - p.patch_row0 + 1;
+          }
+          return p;
+        };
+        const auto with = [&](const piece& p) {
+          chunk c = current;
+          c.samples += std::uint64_t{p.count} * per_unit;
+          c.vectors += std::uint64_t{p.patch_rows} * r.pu * detail::patch_vectors;
+          c.parameters += r.parameters.size();
+          c.pairs += pairs ? p.count : 0;
+          return c;
+        };
+        const auto within_bindings = [&](const chunk& c) {
+          return c.samples <= max_samples && c.vectors <= max_vectors && c.pairs <= max_vectors &&
+                 c.parameters <= range / 4 && c.pieces.size() + 1 <= max_vectors / VKI_PIECE_TEXELS;
+        };
+        const auto fits = [&](std::uint64_t n) {
+          const chunk c = with(make(n));
+          return within_bindings(c) && bytes(c) <= chunk_bytes_;
+        };
+        std::uint64_t n = 0;
+        if (fits(1)) {  // the most units that fit, by bisection (the cost grows with n)
+          std::uint64_t lo = 1, hi = units - start;
+          while (lo < hi) {
+            const std::uint64_t mid = lo + (hi - lo + 1) / 2;
+            if (fits(mid)) {
+              lo = mid;
+            } else {
+              hi = mid - 1;
+            }
+          }
+          n = lo;
+        } else if (!current.pieces.empty()) {
+          flush();
+          continue;
+        } else if (within_bindings(with(make(1)))) {
+          n = 1;  // one unit over the chunk size: it still fits the device
+        } else {
+          throw input_error(
+              fmt::format("surface {}: {} exceeds what device '{}' holds in one binding ({} bytes)", index,
+                          pairs ? fmt::format("its {} x {} patches ({} bytes), which an at_uv sample may read,", r.pu,
+                                              r.pv, std::uint64_t{r.pu} * r.pv * detail::patch_vectors * vec4_bytes)
+                                : fmt::format("one row of its samples ({} samples, {} patches)", r.cols, r.pu),
+                          st_.info.name, range));
+        }
+        const piece p = make(n);
+        chunk c = with(p);
+        c.pieces = current.pieces;
+        c.pieces.push_back(p);
+        current = std::move(c);
+        start += n;
+        if (start < units) flush();
+      }
+    }
+    flush();
+    return chunks;
+  }
+
+  void run_chunks(const detail::surface_job& job, surface_samples& out) {
+    namespace wire = detail::wire;
+    const std::array<std::uint32_t, VKI_SURFACE_CONSTANTS> values = {
+        local_size, static_cast<std::uint32_t>(job.options.derivatives), job.options.normals ? 1u : 0u};
+    const VkPipeline pipeline = get_pipeline(values);
+    const std::uint64_t per_vec = vec4_bytes;
+    std::vector<std::uint32_t> written = {b_position};
+    if (job.options.derivatives >= 1) written.insert(written.end(), {b_su, b_sv});
+    if (job.options.derivatives >= 2) written.insert(written.end(), {b_suu, b_suv, b_svv});
+    if (job.options.normals) written.push_back(b_normal);
+    for (const chunk& c : plan(job)) {
+      detail::throw_if_cancelled(job.options.cancel);
+      ensure(b_pieces, c.pieces.size() * VKI_PIECE_TEXELS);
+      ensure(b_geometry, c.vectors);
+      ensure(b_parameters, c.parameters);
+      ensure(b_pairs, c.pairs);
+      for (std::uint32_t b : written) ensure(b, c.samples);
+      auto* table = static_cast<std::uint32_t*>(buffers_[b_pieces].storage.mapped);
+      auto* geometry = static_cast<glm::vec4*>(buffers_[b_geometry].storage.mapped);
+      auto* parameters = static_cast<float*>(buffers_[b_parameters].storage.mapped);
+      auto* pairs = static_cast<glm::uvec4*>(buffers_[b_pairs].storage.mapped);
+      std::uint64_t sample = 0, vector = 0, parameter = 0, pair = 0;
+      for (std::size_t k = 0; k < c.pieces.size(); ++k) {
+        const piece& p = c.pieces[k];
+        const detail::resolved_surface& r = job.resolved[p.surface];
+        const bool at_pairs = !r.pairs.empty();
+        const std::uint64_t patch_vectors = std::uint64_t{p.patch_rows} * r.pu * detail::patch_vectors;
+        std::copy_n(r.geometry.begin() +
+                        static_cast<std::ptrdiff_t>(std::uint64_t{p.patch_row0} * r.pu * detail::patch_vectors),
+                    patch_vectors, geometry + vector);
+        std::copy(r.parameters.begin(), r.parameters.end(), parameters + parameter);
+        if (at_pairs) {
+          std::copy_n(r.pairs.begin() + p.start, p.count, pairs + pair);
+        }
+        const std::uint32_t words[12] = {static_cast<std::uint32_t>(sample),
+                                         at_pairs ? 0u : static_cast<std::uint32_t>(r.cols),
+                                         r.pu,
+                                         r.pv,
+                                         at_pairs ? 0u : p.start,
+                                         r.su,
+                                         r.sv,
+                                         p.patch_row0,
+                                         static_cast<std::uint32_t>(vector),
+                                         static_cast<std::uint32_t>(at_pairs ? pair : parameter),
+                                         0u,
+                                         0u};
+        std::memcpy(table + 12 * k, words, sizeof(words));
+        sample += std::uint64_t{p.count} * (at_pairs ? 1 : r.cols);
+        vector += patch_vectors;
+        parameter += r.parameters.size();
+        if (at_pairs) pair += p.count;
+      }
+      for (std::uint32_t b : {b_pieces, b_geometry, b_parameters, b_pairs}) detail::flush(st_, buffers_[b].storage);
+      dispatch(pipeline, static_cast<std::uint32_t>(c.pieces.size()), c.samples);
+      for (std::uint32_t b : written) detail::invalidate(st_, buffers_[b].storage);
+      const auto copy_out = [&](std::uint32_t b, std::vector<glm::vec4>& to) {
+        std::memcpy(to.data() + c.first, buffers_[b].storage.mapped, c.samples * per_vec);
+      };
+      copy_out(b_position, out.position);
+      if (job.options.derivatives >= 1) {
+        copy_out(b_su, out.su);
+        copy_out(b_sv, out.sv);
+      }
+      if (job.options.derivatives >= 2) {
+        copy_out(b_suu, out.suu);
+        copy_out(b_suv, out.suv);
+        copy_out(b_svv, out.svv);
+      }
+      if (job.options.normals) copy_out(b_normal, out.normal);
+      if (timestamps_) {
+        std::uint64_t ticks[2] = {};
+        check(vk_.vkGetQueryPoolResults(device_, timestamps_.get(), 0, 2, sizeof(ticks), ticks, sizeof(ticks[0]),
+                                        VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+              "vkGetQueryPoolResults");
+        if (out.device_seconds < 0) out.device_seconds = 0;
+        out.device_seconds += detail::timestamp_seconds(st_.info.limits, ticks[0], ticks[1]);
+      }
+    }
+  }
+
+  void dispatch(VkPipeline pipeline, std::uint32_t piece_count, std::uint64_t samples) {
+    const std::uint64_t groups = (samples + local_size - 1) / local_size;
+    const std::uint32_t gx =
+        static_cast<std::uint32_t>(std::min<std::uint64_t>(groups, st_.info.limits.max_compute_work_group_count[0]));
+    const auto gy = static_cast<std::uint32_t>((groups + gx - 1) / gx);
+    const detail::wire::surface_constants pc{piece_count, static_cast<std::uint32_t>(samples), gx * local_size};
+    check(vk_.vkResetCommandBuffer(commands_, 0), "vkResetCommandBuffer");
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    check(vk_.vkBeginCommandBuffer(commands_, &begin), "vkBeginCommandBuffer");
+    if (timestamps_) {
+      vk_.vkCmdResetQueryPool(commands_, timestamps_.get(), 0, 2);
+      vk_.vkCmdWriteTimestamp(commands_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, timestamps_.get(), 0);
+    }
+    vk_.vkCmdBindPipeline(commands_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+    vk_.vkCmdBindDescriptorSets(commands_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &set_, 0,
+                                nullptr);
+    vk_.vkCmdPushConstants(commands_, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(pc), &pc);
+    vk_.vkCmdDispatch(commands_, gx, gy, 1);
+    if (timestamps_) vk_.vkCmdWriteTimestamp(commands_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamps_.get(), 1);
+    VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vk_.vkCmdPipelineBarrier(commands_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+                             &barrier, 0, nullptr, 0, nullptr);
+    check(vk_.vkEndCommandBuffer(commands_), "vkEndCommandBuffer");
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &commands_;
+    const VkFence fence = fence_.get();
+    check(detail::queue_submit(st_, 1, &submit, fence), "vkQueueSubmit");
+    check(vk_.vkWaitForFences(device_, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+    check(vk_.vkResetFences(device_, 1, &fence), "vkResetFences");
+  }
+
+  void create_objects() {
+    std::array<VkDescriptorType, binding_count> types{};
+    types.fill(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    set_layout_ = detail::make_set_layout(st_, types);
+    pipeline_layout_ = detail::make_pipeline_layout(st_, set_layout_.get(), sizeof(detail::wire::surface_constants));
+    const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, binding_count};
+    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pool_info.maxSets = 1;
+    pool_info.poolSizeCount = 1;
+    pool_info.pPoolSizes = &size;
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    check(vk_.vkCreateDescriptorPool(device_, &pool_info, nullptr, &pool), "vkCreateDescriptorPool");
+    pool_ = {vk_, device_, pool};
+    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    alloc.descriptorPool = pool;
+    alloc.descriptorSetCount = 1;
+    const VkDescriptorSetLayout set_layout = set_layout_.get();
+    alloc.pSetLayouts = &set_layout;
+    check(vk_.vkAllocateDescriptorSets(device_, &alloc, &set_), "vkAllocateDescriptorSets");
+    command_pool_ = detail::make_command_pool(st_, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
+    VkCommandBufferAllocateInfo cb{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    cb.commandPool = command_pool_.get();
+    cb.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    cb.commandBufferCount = 1;
+    check(vk_.vkAllocateCommandBuffers(device_, &cb, &commands_), "vkAllocateCommandBuffers");
+    VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VkFence fence = VK_NULL_HANDLE;
+    check(vk_.vkCreateFence(device_, &fence_info, nullptr, &fence), "vkCreateFence");
+    fence_ = {vk_, device_, fence};
+    if (st_.info.limits.timestamps) {
+      VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+      q.queryType = VK_QUERY_TYPE_TIMESTAMP;
+      q.queryCount = 2;
+      VkQueryPool queries = VK_NULL_HANDLE;
+      check(vk_.vkCreateQueryPool(device_, &q, nullptr, &queries), "vkCreateQueryPool");
+      timestamps_ = {vk_, device_, queries};
+    }
+    for (std::uint32_t b = 0; b < binding_count; ++b) ensure(b, 1);
+  }
+
+  VkPipeline get_pipeline(const std::array<std::uint32_t, VKI_SURFACE_CONSTANTS>& values) {
+    if (auto it = pipelines_.find(values); it != pipelines_.end()) return it->second.get();
+    if (!module_) module_ = detail::make_shader_module(st_, detail::shader_code(detail::shader_id::surface));
+    return pipelines_
+        .emplace(values,
+                 detail::make_compute_pipeline(st_, module_.get(), pipeline_layout_.get(), values, VK_NULL_HANDLE))
+        .first->second.get();
+  }
+
+  // Grows binding b's buffer to `elements` and points the descriptor at it.
+  void ensure(std::uint32_t b, std::uint64_t elements) {
+    elements = std::max<std::uint64_t>(elements, 1);
+    if (buffers_[b].capacity >= elements) return;
+    // The new buffer is made before the old one goes: a failed allocation leaves the descriptor
+    // pointing at a live buffer.
+    buffer fresh;
+    fresh.storage =
+        detail::make_mapped_buffer(st_, elements * element_size(b), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, memory_type_);
+    fresh.capacity = elements;
+    VkDescriptorBufferInfo info{fresh.storage.buffer.get(), 0, elements * element_size(b)};
+    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    write.dstSet = set_;
+    write.dstBinding = b;
+    write.descriptorCount = 1;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    write.pBufferInfo = &info;
+    vk_.vkUpdateDescriptorSets(device_, 1, &write, 0, nullptr);
+    buffers_[b] = std::move(fresh);
+  }
+
+  struct buffer {
+    detail::mapped_buffer storage;
+    std::uint64_t capacity = 0;
+  };
+
+  std::shared_ptr<context> ctx_;
+  detail::context_state& st_;
+  const detail::vk_dispatch& vk_;
+  VkDevice device_;
+  std::uint64_t chunk_bytes_;
+  std::uint32_t memory_type_ = 0;
+  detail::unique_descriptor_set_layout set_layout_;
+  detail::unique_pipeline_layout pipeline_layout_;
+  detail::unique_descriptor_pool pool_;
+  VkDescriptorSet set_ = VK_NULL_HANDLE;
+  detail::unique_command_pool command_pool_;
+  VkCommandBuffer commands_ = VK_NULL_HANDLE;
+  detail::unique_fence fence_;
+  detail::unique_query_pool timestamps_;
+  detail::unique_shader_module module_;
+  std::map<std::array<std::uint32_t, VKI_SURFACE_CONSTANTS>, detail::unique_pipeline> pipelines_;
+  std::array<buffer, binding_count> buffers_;
+};
+
+}  // namespace
+
+std::unique_ptr<surface_engine> make_gpu_surface_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes) {
+  if (!ctx) throw input_error("make_gpu_surface_engine: the context is null");
+  detail::throw_if_lost(detail::state_of(*ctx));
+  return std::make_unique<vulkan_surface_engine>(std::move(ctx), chunk_bytes);
+}
+
+}  // namespace vkinterp

@@ -1,0 +1,494 @@
+// Surfaces: validation, and the patches of every family in bicubic Hermite form (docs/MATH.md
+// section 13), shared by both back ends.
+#include "vkinterp/surface.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "colour/image_jobs.hpp"
+#include "surface/surface_job.hpp"
+#include "vkinterp/error.hpp"
+
+namespace vkinterp {
+
+namespace {
+
+constexpr std::string_view type_names[] = {"bspline", "cardinal", "bezier", "hermite", "natural"};
+static_assert(std::size(type_names) == surface_type_count);
+
+bool is_closed(const surface& s, int direction) {
+  return direction == 0 ? s.closed_u : s.closed_v;
+}
+std::uint32_t points_along(const surface& s, int direction) {
+  return direction == 0 ? s.cols : s.rows;
+}
+std::uint32_t patches_along(const surface& s, int direction) {
+  const std::uint32_t n = points_along(s, direction);
+  if (n < 2) return 0;
+  if (s.type == surface_type::bezier) return (n - 1) / 3;
+  return is_closed(s, direction) ? n : n - 1;
+}
+
+// The open end a direction takes, automatic resolved.
+end_condition effective_end(const surface& s, int direction) {
+  const end_condition e = direction == 0 ? s.end_u : s.end_v;
+  if (e != end_condition::automatic) return e;
+  return s.type == surface_type::natural ? end_condition::natural : end_condition::reflect;
+}
+
+const char* direction_name(int direction) {
+  return direction == 0 ? "u" : "v";
+}
+
+// ---- the lines of a grid, in double precision ----
+
+// A direction's rule: how a line of n control values becomes segments (y0, y1, m0, m1), the
+// slopes per unit of the local parameter.
+struct line_rule {
+  surface_type type = surface_type::bspline;
+  bool closed = false;
+  end_condition end = end_condition::reflect;
+  double tension = 0.5;
+  std::vector<double> delta;  // cardinal: knot intervals, one a segment
+};
+
+// Solves the natural spline's slopes (uniform knots): T[k-1] + 4 T[k] + T[k+1] = 3 (P[k+1] -
+// P[k-1]); open ends 2 T[0] + T[1] = 3 (P[1] - P[0]) and T[n-2] + 2 T[n-1] = 3 (P[n-1] - P[n-2]);
+// closed, the indices wrap (Sherman-Morrison on the cyclic system).
+void natural_slopes(const std::vector<double>& p, bool closed, std::vector<double>& t, std::vector<double>& scratch) {
+  const std::size_t n = p.size();
+  t.assign(n, 0.0);
+  scratch.assign(2 * n, 0.0);
+  double* c = scratch.data();  // the modified super-diagonal
+  double* d = scratch.data() + n;
+  // Thomas algorithm on (a = 1, b, c = 1) with the right side r, into x.
+  const auto thomas = [&](const std::vector<double>& b, const std::vector<double>& r, std::vector<double>& x) {
+    c[0] = 1.0 / b[0];
+    d[0] = r[0] / b[0];
+    for (std::size_t k = 1; k < n; ++k) {
+      const double m = b[k] - c[k - 1];
+      c[k] = 1.0 / m;
+      d[k] = (r[k] - d[k - 1]) / m;
+    }
+    x.assign(n, 0.0);
+    x[n - 1] = d[n - 1];
+    for (std::size_t k = n - 1; k-- > 0;) x[k] = d[k] - c[k] * x[k + 1];
+  };
+  std::vector<double> b(n, 4.0), r(n);
+  if (!closed) {
+    b[0] = 2.0;
+    b[n - 1] = 2.0;
+    r[0] = 3.0 * (p[1] - p[0]);
+    r[n - 1] = 3.0 * (p[n - 1] - p[n - 2]);
+    for (std::size_t k = 1; k + 1 < n; ++k) r[k] = 3.0 * (p[k + 1] - p[k - 1]);
+    thomas(b, r, t);
+    return;
+  }
+  for (std::size_t k = 0; k < n; ++k) r[k] = 3.0 * (p[(k + 1) % n] - p[(k + n - 1) % n]);
+  // A = T + u w^T with the corners A[0][n-1] = A[n-1][0] = 1: u = (g, 0.., 1), w = (1, 0.., 1/g).
+  const double g = -4.0;
+  b[0] -= g;
+  b[n - 1] -= 1.0 / g;
+  std::vector<double> y, z, e(n, 0.0);
+  thomas(b, r, y);
+  e[0] = g;
+  e[n - 1] = 1.0;
+  thomas(b, e, z);
+  const double f = (y[0] + y[n - 1] / g) / (1.0 + z[0] + z[n - 1] / g);
+  for (std::size_t k = 0; k < n; ++k) t[k] = y[k] - f * z[k];
+}
+
+// Segments (y0, y1, m0, m1) of a line of n values.
+void apply(const line_rule& rule, const std::vector<double>& p, std::vector<double>& out,
+           std::vector<double>& scratch_t, std::vector<double>& scratch) {
+  const std::size_t n = p.size();
+  if (rule.type == surface_type::bezier) {
+    const std::size_t segments = (n - 1) / 3;
+    out.resize(4 * segments);
+    for (std::size_t k = 0; k < segments; ++k) {
+      out[4 * k] = p[3 * k];
+      out[4 * k + 1] = p[3 * k + 3];
+      out[4 * k + 2] = 3.0 * (p[3 * k + 1] - p[3 * k]);
+      out[4 * k + 3] = 3.0 * (p[3 * k + 3] - p[3 * k + 2]);
+    }
+    return;
+  }
+  const std::size_t segments = rule.closed ? n : n - 1;
+  // Node values Y and slopes T (per unit of the knots), nodes 0..n-1.
+  std::vector<double>& t = scratch_t;
+  std::vector<double> y;
+  const bool duplicate = rule.end == end_condition::duplicate;
+  // The point at index k of the line, with its ends' ghost points.
+  const auto at = [&](std::ptrdiff_t k) {
+    const auto m = static_cast<std::ptrdiff_t>(n);
+    if (rule.closed) return p[static_cast<std::size_t>(((k % m) + m) % m)];
+    if (k < 0) return duplicate ? p[0] : 2.0 * p[0] - p[1];
+    if (k >= m) return duplicate ? p[n - 1] : 2.0 * p[n - 1] - p[n - 2];
+    return p[static_cast<std::size_t>(k)];
+  };
+  if (rule.type == surface_type::natural) {
+    natural_slopes(p, rule.closed, t, scratch);
+    y = p;
+  } else if (rule.type == surface_type::bspline) {
+    y.resize(n);
+    t.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto i = static_cast<std::ptrdiff_t>(k);
+      y[k] = (at(i - 1) + 4.0 * at(i) + at(i + 1)) / 6.0;
+      t[k] = (at(i + 1) - at(i - 1)) / 2.0;
+    }
+  } else {  // cardinal, on the direction's knots
+    y = p;
+    t.resize(n);
+    const double two_a = 2.0 * rule.tension;
+    const auto& dl = rule.delta;
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto i = static_cast<std::ptrdiff_t>(k);
+      if (!rule.closed && (k == 0 || k == n - 1)) {
+        const double d = k == 0 ? (p[1] - p[0]) / dl[0] : (p[n - 1] - p[n - 2]) / dl[n - 2];
+        t[k] = (duplicate ? rule.tension : two_a) * d;
+        continue;
+      }
+      const double before = dl[k == 0 ? segments - 1 : k - 1], after = dl[k];
+      t[k] = two_a *
+             ((at(i) - at(i - 1)) / before - (at(i + 1) - at(i - 1)) / (before + after) + (at(i + 1) - at(i)) / after);
+    }
+  }
+  out.resize(4 * segments);
+  for (std::size_t k = 0; k < segments; ++k) {
+    const std::size_t k1 = (k + 1) % n;
+    const double h = rule.type == surface_type::cardinal ? rule.delta[k] : 1.0;
+    out[4 * k] = y[k];
+    out[4 * k + 1] = y[k1];
+    out[4 * k + 2] = h * t[k];
+    out[4 * k + 3] = h * t[k1];
+  }
+}
+
+// The knot intervals of a cardinal direction: the mean over its lines of |P[k+1] - P[k]|^e.
+std::vector<double> knot_intervals(const surface& s, int direction, std::uint64_t index) {
+  const std::uint32_t n = points_along(s, direction), lines = direction == 0 ? s.rows : s.cols;
+  const std::uint32_t segments = patches_along(s, direction);
+  const double e = direction == 0 ? s.exponent_u : s.exponent_v;
+  std::vector<double> delta(segments, 1.0);
+  if (e == 0.0) return delta;
+  const auto point = [&](std::uint32_t line, std::uint32_t k) {
+    const std::uint64_t r = direction == 0 ? line : k, c = direction == 0 ? k : line;
+    return s.points.data() + (r * s.cols + c) * s.components;
+  };
+  for (std::uint32_t k = 0; k < segments; ++k) {
+    double sum = 0;
+    for (std::uint32_t line = 0; line < lines; ++line) {
+      const float* a = point(line, k);
+      const float* b = point(line, (k + 1) % n);
+      double d2 = 0;
+      for (std::uint32_t m = 0; m < s.components; ++m) d2 += (double(b[m]) - a[m]) * (double(b[m]) - a[m]);
+      sum += std::pow(d2, e / 2.0);
+    }
+    delta[k] = sum / lines;
+    if (!(delta[k] > 0.0) || !std::isfinite(delta[k])) {
+      throw input_error(
+          fmt::format("surface {}: every {} from {} {} to {} {} is a repeated point, so the {} knots (exponent {}) "
+                      "do not advance there; use exponent 0 or remove the repeated {}",
+                      index, direction == 0 ? "row" : "column", direction == 0 ? "column" : "row", k,
+                      direction == 0 ? "column" : "row", (k + 1) % n, direction_name(direction), e,
+                      direction == 0 ? "column" : "row"));
+    }
+  }
+  return delta;
+}
+
+line_rule rule_of(const surface& s, int direction, std::uint64_t index) {
+  line_rule r;
+  r.type = s.type;
+  r.closed = is_closed(s, direction);
+  r.end = effective_end(s, direction);
+  r.tension = s.tension;
+  if (s.type == surface_type::cardinal) r.delta = knot_intervals(s, direction, index);
+  return r;
+}
+
+// Geometry of a linear family: the v rule on every column, then the u rule on every row of
+// those results (the tensor product of the two linear maps).
+void linear_geometry(const surface& s, std::uint64_t index, detail::resolved_surface& out) {
+  const line_rule ru = rule_of(s, 0, index), rv = rule_of(s, 1, index);
+  const std::uint32_t pu = out.pu, pv = out.pv, K = s.components;
+  // A[(i * 4 + b) * cols + col][k]: the v rule's result b of segment i, per column.
+  std::vector<double> a(std::size_t{pv} * 4 * s.cols * K);
+  std::vector<double> line, seg, t, scratch;
+  for (std::uint32_t col = 0; col < s.cols; ++col) {
+    for (std::uint32_t k = 0; k < K; ++k) {
+      line.resize(s.rows);
+      for (std::uint32_t r = 0; r < s.rows; ++r) line[r] = s.points[(std::size_t{r} * s.cols + col) * K + k];
+      apply(rv, line, seg, t, scratch);
+      for (std::uint32_t i = 0; i < pv; ++i) {
+        for (int b = 0; b < 4; ++b) a[((std::size_t{i} * 4 + b) * s.cols + col) * K + k] = seg[4 * i + b];
+      }
+    }
+  }
+  out.geometry.assign(std::size_t{pu} * pv * detail::patch_vectors, glm::vec4(0.0f));
+  for (std::uint32_t i = 0; i < pv; ++i) {
+    for (int b = 0; b < 4; ++b) {
+      for (std::uint32_t k = 0; k < K; ++k) {
+        line.resize(s.cols);
+        for (std::uint32_t col = 0; col < s.cols; ++col)
+          line[col] = a[((std::size_t{i} * 4 + b) * s.cols + col) * K + k];
+        apply(ru, line, seg, t, scratch);
+        for (std::uint32_t j = 0; j < pu; ++j) {
+          for (int aa = 0; aa < 4; ++aa) {
+            out.geometry[(std::size_t{i} * pu + j) * detail::patch_vectors + 4 * b + aa][static_cast<int>(k)] =
+                static_cast<float>(seg[4 * j + aa]);
+          }
+        }
+      }
+    }
+  }
+}
+
+// Geometry of a hermite surface: the corners' points, partials and twists as given.
+void hermite_geometry(const surface& s, detail::resolved_surface& out) {
+  const std::uint32_t pu = out.pu, pv = out.pv, K = s.components;
+  out.geometry.assign(std::size_t{pu} * pv * detail::patch_vectors, glm::vec4(0.0f));
+  const auto value = [&](const std::vector<float>& field, std::uint32_t r, std::uint32_t c, std::uint32_t k) {
+    return field.empty() ? 0.0f : field[((std::size_t{r % s.rows}) * s.cols + c % s.cols) * K + k];
+  };
+  for (std::uint32_t i = 0; i < pv; ++i) {
+    for (std::uint32_t j = 0; j < pu; ++j) {
+      glm::vec4* g = out.geometry.data() + (std::size_t{i} * pu + j) * detail::patch_vectors;
+      for (int b = 0; b < 4; ++b) {
+        const std::uint32_t r = i + static_cast<std::uint32_t>(b % 2);  // b: v0, v1, dv0, dv1
+        for (int a = 0; a < 4; ++a) {
+          const std::uint32_t c = j + static_cast<std::uint32_t>(a % 2);  // a: u0, u1, du0, du1
+          const std::vector<float>& field = b < 2 ? (a < 2 ? s.points : s.du) : (a < 2 ? s.dv : s.duv);
+          for (std::uint32_t k = 0; k < K; ++k) g[4 * b + a][static_cast<int>(k)] = value(field, r, c, k);
+        }
+      }
+    }
+  }
+}
+
+std::string at_point(std::uint64_t index, const surface& s, std::uint64_t flat) {
+  const std::uint64_t p = flat / s.components;
+  return fmt::format("surface {}: point (row {}, column {})", index, p / s.cols, p % s.cols);
+}
+
+void check_field(const surface& s, std::uint64_t index, const std::vector<float>& field, const char* name, bool needed,
+                 bool may_be_empty) {
+  const std::uint64_t expected = std::uint64_t{s.rows} * s.cols * s.components;
+  if (!needed) {
+    if (!field.empty()) throw input_error(fmt::format("surface {}: {} applies to hermite surfaces", index, name));
+    return;
+  }
+  if (field.empty() && may_be_empty) return;
+  if (field.size() != expected) {
+    throw input_error(fmt::format("surface {}: {} holds {} floats; {} rows x {} columns x {} components need {}", index,
+                                  name, field.size(), s.rows, s.cols, s.components, expected));
+  }
+  for (std::uint64_t i = 0; i < field.size(); ++i) {
+    if (!std::isfinite(field[i])) {
+      throw input_error(
+          fmt::format("{}: its {} component {} is not finite", at_point(index, s, i), name, i % s.components));
+    }
+  }
+}
+
+}  // namespace
+
+std::uint32_t surface::patches_u() const noexcept {
+  return patches_along(*this, 0);
+}
+std::uint32_t surface::patches_v() const noexcept {
+  return patches_along(*this, 1);
+}
+std::uint64_t surface::grid_rows() const noexcept {
+  if (!at_uv.empty()) return at_uv.size() / 2;
+  return std::uint64_t{patches_v()} * samples_v + 1;
+}
+std::uint64_t surface::grid_cols() const noexcept {
+  if (!at_uv.empty()) return 1;
+  return std::uint64_t{patches_u()} * samples_u + 1;
+}
+
+std::string_view to_string(surface_type t) noexcept {
+  const auto i = static_cast<std::size_t>(t);
+  return i < surface_type_count ? type_names[i] : "unknown";
+}
+
+bool parse_surface_type(std::string_view name, surface_type& out) noexcept {
+  for (std::size_t i = 0; i < surface_type_count; ++i) {
+    if (type_names[i] == name) {
+      out = static_cast<surface_type>(i);
+      return true;
+    }
+  }
+  return false;
+}
+
+void validate(const surface& s, std::uint64_t index) {
+  if (static_cast<std::size_t>(s.type) >= surface_type_count) {
+    throw input_error(fmt::format("surface {}: unknown type", index));
+  }
+  if (s.components < 1 || s.components > 4) {
+    throw input_error(fmt::format("surface {}: components {} is not 1 to 4", index, s.components));
+  }
+  const bool bezier = s.type == surface_type::bezier;
+  for (int d = 0; d < 2; ++d) {
+    const std::uint32_t n = points_along(s, d);
+    const char* side = d == 0 ? "columns" : "rows";
+    if (n > max_surface_side) {
+      throw input_error(fmt::format("surface {}: {} {} are more than {}", index, n, side, max_surface_side));
+    }
+    if (bezier && is_closed(s, d)) {
+      throw input_error(
+          fmt::format("surface {}: a bezier surface cannot be closed (closed_{})", index, direction_name(d)));
+    }
+    const std::uint32_t least = bezier ? 4 : is_closed(s, d) ? 3 : 2;
+    if (n < least || (bezier && (n - 1) % 3 != 0)) {
+      throw input_error(fmt::format("surface {}: {} {}: {} {} surface needs {}", index, n, side,
+                                    is_closed(s, d) ? "a closed" : "an open", to_string(s.type),
+                                    bezier ? "3m + 1 of them (4, 7, 10, ...): 4 x 4 nets sharing their edges"
+                                           : fmt::format("at least {}", least)));
+    }
+    const end_condition e = d == 0 ? s.end_u : s.end_v;
+    if (e != end_condition::automatic) {
+      const bool allowed =
+          !is_closed(s, d) && (((s.type == surface_type::bspline || s.type == surface_type::cardinal) &&
+                                (e == end_condition::reflect || e == end_condition::duplicate)) ||
+                               (s.type == surface_type::natural && e == end_condition::natural));
+      if (!allowed) {
+        throw input_error(fmt::format(
+            "surface {}: end_{} '{}' does not apply to {} {} direction (bspline and cardinal take reflect or "
+            "duplicate, natural takes natural, on an open direction)",
+            index, direction_name(d), to_string(e), is_closed(s, d) ? "a closed" : "an open", to_string(s.type)));
+      }
+    }
+    const float exponent = d == 0 ? s.exponent_u : s.exponent_v;
+    if (!(exponent >= 0.0f && exponent <= 1.0f)) {
+      throw input_error(fmt::format("surface {}: exponent_{} {} is not in [0, 1]", index, direction_name(d), exponent));
+    }
+    if (exponent != 0.0f && s.type != surface_type::cardinal) {
+      throw input_error(fmt::format("surface {}: exponent_{} applies to cardinal surfaces", index, direction_name(d)));
+    }
+    const std::uint32_t samples = d == 0 ? s.samples_u : s.samples_v;
+    if (samples < 1 || samples > max_surface_samples) {
+      throw input_error(fmt::format("surface {}: samples_{} {} is not 1 to {}", index, direction_name(d), samples,
+                                    max_surface_samples));
+    }
+  }
+  if (!std::isfinite(s.tension))
+    throw input_error(fmt::format("surface {}: tension {} is not finite", index, s.tension));
+  if (s.tension != 0.5f && s.type != surface_type::cardinal) {
+    throw input_error(fmt::format("surface {}: tension applies to cardinal surfaces", index));
+  }
+  check_field(s, index, s.points, "points", true, false);
+  const bool hermite = s.type == surface_type::hermite;
+  check_field(s, index, s.du, "du", hermite, false);
+  check_field(s, index, s.dv, "dv", hermite, false);
+  check_field(s, index, s.duv, "duv", hermite, true);
+  if (s.at_uv.size() % 2 != 0) {
+    throw input_error(fmt::format("surface {}: at_uv holds {} values, not (u, v) pairs", index, s.at_uv.size()));
+  }
+  for (std::size_t p = 0; p < s.at_uv.size() / 2; ++p) {
+    for (int d = 0; d < 2; ++d) {
+      const double value = s.at_uv[2 * p + static_cast<std::size_t>(d)];
+      const std::uint32_t top = patches_along(s, d);
+      if (!(value >= 0.0 && value <= top)) {
+        throw input_error(fmt::format("surface {}: at_uv pair {}: {} {} is outside [0, {}] (its {} patches along {})",
+                                      index, p, direction_name(d), value, top, top, direction_name(d)));
+      }
+    }
+  }
+  if (s.grid_rows() * s.grid_cols() > std::numeric_limits<std::uint32_t>::max()) {
+    throw input_error(fmt::format("surface {}: {} x {} samples are more than {} in one surface", index, s.grid_rows(),
+                                  s.grid_cols(), std::numeric_limits<std::uint32_t>::max()));
+  }
+}
+
+namespace detail {
+
+surface_job make_surface_job(const std::vector<surface>& surfaces, const surface_options& options) {
+  if (surfaces.empty()) throw input_error("the job has no surfaces");
+  if (options.derivatives < 0 || options.derivatives > 2) {
+    throw input_error(fmt::format("derivatives {} is not 0, 1 or 2", options.derivatives));
+  }
+  surface_job job;
+  job.surfaces = &surfaces;
+  job.options = options;
+  job.first.push_back(0);
+  for (std::size_t index = 0; index < surfaces.size(); ++index) {
+    const surface& s = surfaces[index];
+    validate(s, index);
+    if (options.normals && s.components != 3) {
+      throw input_error(fmt::format("surface {}: normals need 3 components; the surface has {}", index, s.components));
+    }
+    job.first.push_back(job.first.back() + s.sample_count());
+  }
+  job.resolved.resize(surfaces.size());
+  for (std::size_t index = 0; index < surfaces.size(); ++index) {
+    throw_if_cancelled(options.cancel);
+    const surface& s = surfaces[index];
+    resolved_surface& r = job.resolved[index];
+    r.pu = s.patches_u();
+    r.pv = s.patches_v();
+    r.rows = s.grid_rows();
+    r.cols = s.grid_cols();
+    if (s.type == surface_type::hermite) {
+      hermite_geometry(s, r);
+    } else {
+      linear_geometry(s, index, r);
+    }
+    if (s.at_uv.empty()) {
+      r.su = s.samples_u;
+      r.sv = s.samples_v;
+      for (std::uint32_t k = 0; k <= r.su; ++k)
+        r.parameters.push_back(static_cast<float>(k) / static_cast<float>(r.su));
+      for (std::uint32_t k = 0; k <= r.sv; ++k)
+        r.parameters.push_back(static_cast<float>(k) / static_cast<float>(r.sv));
+    } else {
+      r.pairs.resize(s.at_uv.size() / 2);
+      for (std::size_t p = 0; p < r.pairs.size(); ++p) {
+        const double gs = s.at_uv[2 * p], gt = s.at_uv[2 * p + 1];
+        const auto j = std::min(static_cast<std::uint32_t>(gs), r.pu - 1);
+        const auto i = std::min(static_cast<std::uint32_t>(gt), r.pv - 1);
+        r.pairs[p] = glm::uvec4(j, i, std::bit_cast<std::uint32_t>(static_cast<float>(gs - j)),
+                                std::bit_cast<std::uint32_t>(static_cast<float>(gt - i)));
+      }
+    }
+  }
+  return job;
+}
+
+}  // namespace detail
+
+void surface_engine::evaluate(const std::vector<surface>& surfaces, const surface_options& options,
+                              surface_samples& out) {
+  const auto start = std::chrono::steady_clock::now();
+  const detail::surface_job job = detail::make_surface_job(surfaces, options);
+  const std::uint64_t total = job.first.back();
+  const int d = options.derivatives;
+  const auto size = [&](std::vector<glm::vec4>& v, bool wanted) { v.resize(wanted ? total : 0); };
+  size(out.position, true);
+  size(out.su, d >= 1);
+  size(out.sv, d >= 1);
+  size(out.suu, d >= 2);
+  size(out.suv, d >= 2);
+  size(out.svv, d >= 2);
+  size(out.normal, options.normals);
+  out.first = job.first;
+  out.device_seconds = -1;
+  run(job, out);
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+surface_samples surface_engine::evaluate(const std::vector<surface>& surfaces, const surface_options& options) {
+  surface_samples out;
+  evaluate(surfaces, options, out);
+  return out;
+}
+
+}  // namespace vkinterp

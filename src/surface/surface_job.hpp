@@ -1,0 +1,42 @@
+#pragma once
+// A batch of surfaces resolved for the kernels, shared by both back ends: every patch in
+// bicubic Hermite form, computed from the family's control grid in double precision and
+// rounded once (docs/MATH.md section 13).
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/ext/vector_uint4.hpp>
+#include <glm/vec4.hpp>
+
+#include "vkinterp/surface.hpp"
+
+namespace vkinterp::detail {
+
+// Vectors of a patch's geometry: G[b][a], b over (v0, v1, dv0, dv1) and a over (u0, u1, du0,
+// du1) of its corners, so that S(u, v) = sum_b hv_b(v) sum_a hu_a(u) G[b][a] with the Hermite
+// basis h = (h00, h01, h10, h11). Patch (i, j) of a surface starts at (i * pu + j) * 16.
+inline constexpr std::uint32_t patch_vectors = 16;
+
+struct resolved_surface {
+  std::uint32_t pu = 0, pv = 0;  // patches along u and v
+  std::uint32_t su = 0, sv = 0;  // samples a patch side (grid); 0 for at_uv
+  std::uint64_t rows = 0, cols = 0;
+  std::vector<glm::vec4> geometry;  // pu * pv * patch_vectors
+  // Grid: u = k / su for k in [0, su] then v = k / sv for k in [0, sv], correctly rounded.
+  std::vector<float> parameters;
+  // at_uv: per pair (patch column j, patch row i, bits of u, bits of v).
+  std::vector<glm::uvec4> pairs;
+};
+
+struct surface_job {
+  const std::vector<surface>* surfaces = nullptr;
+  surface_options options;
+  std::vector<resolved_surface> resolved;
+  std::vector<std::uint64_t> first;  // first output row of each surface, then the total
+};
+
+// Validates every surface (input_error naming it) and resolves the batch.
+surface_job make_surface_job(const std::vector<surface>& surfaces, const surface_options& options);
+
+}  // namespace vkinterp::detail
