@@ -164,6 +164,7 @@ if(VKINTERP_BUILD_CLI)
     src/cli/main.cpp
     src/cli/cmd_devices.cpp
     src/cli/cmd_eval.cpp
+    src/cli/cmd_surface.cpp
     src/cli/cmd_demo.cpp
     src/cli/cmd_colour.cpp
     src/cli/cmd_plot.cpp

@@ -19,21 +19,28 @@ packages="build-essential cmake ninja-build pkg-config git
   python3-numpy python3-scipy python3-dev pybind11-dev python3-pytest python3-dask python3-distributed
   nodejs"
 
-# From the npm registry, for the tests: colorjs.io, the CSS Color 4 editors' library
-# (tests/css/colorjs_agreement.py), at a fixed version, into $VKINTERP_NPM_DIR.
+# From the npm registry, for the tests, at fixed versions, into $VKINTERP_NPM_DIR: colorjs.io,
+# the CSS Color 4 editors' library (tests/css/colorjs_agreement.py), and the Khronos
+# glTF-Validator (tests/mesh/mesh_outputs.py).
 colorjs_version=0.7.1
+gltf_validator_version=2.0.0-dev.3.10
 npm_dir="${VKINTERP_NPM_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/vkinterp/npm}"
 
 # npm: Debian packages it apart from nodejs (a nodejs from elsewhere may carry its own).
-# colorjs.io: installed unless that version is there.
+# The npm packages: installed unless those versions are there.
+npm_packages_present() {
+  grep -qs "\"version\": \"$colorjs_version\"" "$npm_dir/node_modules/colorjs.io/package.json" &&
+    grep -qs "\"version\": \"$gltf_validator_version\"" "$npm_dir/node_modules/gltf-validator/package.json"
+}
 install_npm_packages() {
   if ! command -v npm >/dev/null 2>&1; then
     $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends npm
   fi
-  if ! grep -qs "\"version\": \"$colorjs_version\"" "$npm_dir/node_modules/colorjs.io/package.json"; then
-    echo "setup: installing colorjs.io $colorjs_version from the npm registry into $npm_dir"
+  if ! npm_packages_present; then
+    echo "setup: installing colorjs.io $colorjs_version and gltf-validator $gltf_validator_version from the npm registry into $npm_dir"
     mkdir -p "$npm_dir"
-    npm install --prefix "$npm_dir" --no-audit --no-fund --loglevel=error "colorjs.io@$colorjs_version"
+    npm install --prefix "$npm_dir" --no-audit --no-fund --loglevel=error "colorjs.io@$colorjs_version" \
+      "gltf-validator@$gltf_validator_version"
   fi
 }
 
@@ -61,8 +68,7 @@ if [ "$current" -eq 0 ]; then
   for p in $packages; do
     if ! printf '%s\n' "$present" | grep -qx "$p"; then missing="$missing $p"; fi
   done
-  if [ -z "$missing" ] && command -v npm >/dev/null 2>&1 &&
-    grep -qs "\"version\": \"$colorjs_version\"" "$npm_dir/node_modules/colorjs.io/package.json"; then
+  if [ -z "$missing" ] && command -v npm >/dev/null 2>&1 && npm_packages_present; then
     echo "setup: all packages present"
     exit 0
   fi

@@ -154,6 +154,14 @@ add_test(NAME css.InterpolationAgreesWithColorjs
                  --device cpu)
 set_tests_properties(css.InterpolationAgreesWithColorjs PROPERTIES TIMEOUT 300)
 
+# Surfaces through the command line: natural and B-spline surfaces against SciPy, the meshes
+# against the Khronos glTF-Validator (from the npm registry, which cmake/setup.sh installs) and a
+# PLY reader, on the device under the validation layer (the CPU reference under the sanitizers).
+add_test(NAME mesh.SurfaceOutputsAgreeWithScipyAndTheGltfValidator
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mesh/mesh_outputs.py $<TARGET_FILE:vkinterp_cli>
+                 --device ${css_device})
+set_tests_properties(mesh.SurfaceOutputsAgreeWithScipyAndTheGltfValidator PROPERTIES TIMEOUT 300)
+
 # The Python module's SciPy-shaped classes against SciPy (pytest), on the CPU reference and on
 # the device under the validation layer.
 if(VKINTERP_BUILD_PYTHON)

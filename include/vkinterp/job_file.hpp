@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "vkinterp/batch.hpp"
+#include "vkinterp/surface.hpp"
 
 namespace vkinterp {
 
@@ -26,6 +27,13 @@ validated_batch parse_job(std::string_view json_text, const std::filesystem::pat
 // Reads and parses the job file at `path`, its folder the base of the paths inside it; the
 // message is prefixed with the file name.
 validated_batch load_job(const std::filesystem::path& path, const job_read_options& options = {});
+
+// The surfaces of a job ("surfaces": [...], beside or instead of "curves"; docs/JOB_FORMAT.md),
+// each validated as it is read. Throws input_error naming the surface, the row, column and
+// field of the first problem.
+std::vector<surface> parse_surfaces(std::string_view json_text, const std::filesystem::path& base_dir,
+                                    const job_read_options& options = {});
+std::vector<surface> load_surfaces(const std::filesystem::path& path, const job_read_options& options = {});
 
 // The job file of `b` (points inline; floats in their shortest exact decimal form), which
 // parse_job reads back to the same batch.

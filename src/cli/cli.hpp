@@ -65,6 +65,13 @@ struct eval_args {
 };
 int run_eval(const common_options& common, const eval_args& args);
 
+struct surface_args {
+  std::string job, out;  // out: FILE.npy, FILE.glb or FILE.ply
+  int derivatives = 0;
+  bool normals = false;
+};
+int run_surface(const common_options& common, const surface_args& args);
+
 int run_devices(const common_options& common, bool json);
 
 struct demo_args {

@@ -267,6 +267,19 @@ int main(int argc, char** argv) {
                    "Bytes of buffer memory for the chunks in flight (0: automatic), at most 2^40")
       ->check(CLI::NonNegativeNumber & CLI::Range(0ull, 1ull << 40));
 
+  surface_args surf;
+  CLI::App* surface_cmd =
+      app.add_subcommand("surface", "Evaluate a job's surfaces into .npy arrays or a mesh (.glb, .ply)");
+  surface_cmd->add_option("--job", surf.job, "Job file with \"surfaces\" (JSON, see docs/JOB_FORMAT.md)")->required();
+  surface_cmd
+      ->add_option("--out", surf.out,
+                   "FILE.npy (positions; FILE.su.npy ... beside it), FILE.glb (glTF 2.0) or FILE.ply (mesh with "
+                   "normals)")
+      ->required();
+  surface_cmd->add_option("--derivatives", surf.derivatives, "0: positions; 1: also Su, Sv; 2: also Suu, Suv, Svv")
+      ->check(CLI::Range(0, 2));
+  surface_cmd->add_flag("--normals", surf.normals, "Also the unit normals (FILE.normal.npy; meshes always have them)");
+
   demo_args demo;
   CLI::App* demo_cmd =
       app.add_subcommand("demo",
@@ -426,6 +439,7 @@ int main(int argc, char** argv) {
       {devices, "vkinterp devices --json"},
       {eval_cmd, "vkinterp eval --job examples/jobs/parameterization.json --out rows.npy --derivatives 1"},
       {demo_cmd, "vkinterp demo --segments 200000 --out demo.svg"},
+      {surface_cmd, "vkinterp surface --job examples/jobs/surfaces.json --out surfaces.glb"},
       {plot_cmd, "vkinterp plot --job examples/jobs/parameterization.json --out curves.svg"},
       {basis_cmd, "vkinterp plot-basis --type cardinal --tension 0.5 --out basis.svg"},
       {replan_cmd,
@@ -567,6 +581,7 @@ int main(int argc, char** argv) {
   try {
     if (devices->parsed()) return run_devices(common, devices_json);
     if (eval_cmd->parsed()) return run_eval(common, eval);
+    if (surface_cmd->parsed()) return run_surface(common, surf);
     if (demo_cmd->parsed()) return run_demo(common, demo);
     if (plot_cmd->parsed()) return run_plot(common, plot);
     if (basis_cmd->parsed()) return run_plot_basis(common, basis);

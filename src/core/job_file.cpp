@@ -641,10 +641,8 @@ std::vector<curve> read_curves(const json& j, std::size_t index, const input_fol
   return out;
 }
 
-}  // namespace
-
-validated_batch parse_job(std::string_view json_text, const std::filesystem::path& base_dir,
-                          const job_read_options& options) {
+// The job document: JSON with no duplicated key and no NUL, an object.
+json parse_document(std::string_view json_text) {
   json doc;
   // nlohmann keeps the last of duplicated keys; a job file with two "points" is a mistake.
   std::vector<std::vector<std::string>> keys;
@@ -698,20 +696,34 @@ validated_batch parse_job(std::string_view json_text, const std::filesystem::pat
   if (!duplicated.empty())
     throw input_error(fmt::format("field \"{}\" appears twice in one object", detail::echo(duplicated)));
   if (!doc.is_object()) throw input_error(fmt::format("the job must be a JSON object, got {}", kind(doc)));
+  return doc;
+}
+
+}  // namespace
+
+validated_batch parse_job(std::string_view json_text, const std::filesystem::path& base_dir,
+                          const job_read_options& options) {
+  const json doc = parse_document(json_text);
   for (const auto& item : doc.items()) {
     const std::string& key = item.key();  // a plain reference: lambdas cannot capture bindings in clang 14
-    if (key == "curves") continue;
+    if (key == "curves" || key == "surfaces") continue;
     std::string hint;
     if (std::find_if(field_rules().begin(), field_rules().end(), [&](const field_rule& r) { return key == r.name; }) !=
         field_rules().end()) {
       hint = fmt::format(": \"{}\" belongs to a curve, inside \"curves\": {{\"curves\": [{{\"{}\": ...}}]}}", key, key);
-    } else if (detail::did_you_mean(key, std::vector<std::string_view>{"curves"}) == "curves") {
-      hint = "; did you mean \"curves\"?";
+    } else if (const std::string near = detail::did_you_mean(key, std::vector<std::string_view>{"curves", "surfaces"});
+               !near.empty()) {
+      hint = fmt::format("; did you mean \"{}\"?", near);
     }
     throw input_error(fmt::format("unknown top-level field \"{}\"{}", detail::echo(key), hint));
   }
   const auto it = doc.find("curves");
-  if (it == doc.end()) throw input_error("\"curves\" is missing");
+  if (it == doc.end()) {
+    if (doc.contains("surfaces")) {
+      throw input_error("\"curves\" is missing: the job has \"surfaces\" only, which `vkinterp surface` evaluates");
+    }
+    throw input_error("\"curves\" is missing");
+  }
   if (!it->is_array()) throw input_error(fmt::format("\"curves\" must be an array, got {}", kind(*it)));
   if (it->empty()) throw input_error("\"curves\" is empty");
   batch b;
@@ -828,7 +840,10 @@ std::vector<float> parse_points(std::string_view text, std::uint32_t components,
   return points;
 }
 
-validated_batch load_job(const std::filesystem::path& path, const job_read_options& options) {
+namespace {
+
+// The text of the job file at `path`.
+std::string read_job_text(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
     throw input_error(fmt::format("cannot read job file '{}': it is not a regular file", path.string()));
@@ -837,8 +852,236 @@ validated_batch load_job(const std::filesystem::path& path, const job_read_optio
   if (!in) throw input_error(fmt::format("cannot read job file '{}': {}", path.string(), std::strerror(errno)));
   std::ostringstream text;
   text << in.rdbuf();
+  return text.str();
+}
+
+// ---- surfaces ----
+
+[[noreturn]] void fail_surface(std::size_t surface, const std::string& what) {
+  throw input_error(fmt::format("surface {}: {}", surface, what));
+}
+
+constexpr std::string_view surface_fields[] = {
+    "type",     "grid",       "grid_npy",   "du",       "dv",        "duv",       "du_npy",
+    "dv_npy",   "duv_npy",    "closed_u",   "closed_v", "end_u",     "end_v",     "tension",
+    "exponent", "exponent_u", "exponent_v", "samples",  "samples_u", "samples_v", "at_uv"};
+
+// A grid field: inline rows of points ([[[x, y, z], ...], ...]), or "<field>_npy" of shape
+// (rows, cols, components). Sets rows, cols and components the first time; later grids must
+// match them.
+std::vector<float> read_grid(const json& j, std::size_t index, const char* field, const input_folder& folder,
+                             surface& s) {
+  const std::string npy_field = std::string(field) + "_npy";
+  const bool inline_grid = j.contains(field), npy = j.contains(npy_field);
+  if (inline_grid && npy) fail_surface(index, fmt::format("give \"{}\" or \"{}\", not both", field, npy_field));
+  std::uint32_t rows = 0, cols = 0, components = 0;
+  std::vector<float> values;
+  if (npy) {
+    const json& v = j[npy_field];
+    if (!v.is_string()) fail_surface(index, fmt::format("\"{}\" must be a file name, got {}", npy_field, kind(v)));
+    const std::string name = v.get<std::string>();
+    const std::filesystem::path path = folder.base / name;
+    if (folder.confine && !inside(folder.base, path)) {
+      fail_surface(index, fmt::format("\"{}\": '{}' is outside the job's folder '{}' (inputs are confined to it)",
+                                      npy_field, detail::echo(name), folder.base.empty() ? "." : folder.base.string()));
+    }
+    npy_array a;
+    try {
+      a = read_npy_array(path);
+    } catch (const input_error& e) {
+      fail_surface(index, fmt::format("\"{}\": {}", npy_field, e.what()));
+    }
+    if (a.shape.size() != 3 || a.shape[2] < 1 || a.shape[2] > 4 || a.shape[0] > max_surface_side ||
+        a.shape[1] > max_surface_side) {
+      std::string shape;
+      for (std::size_t k = 0; k < a.shape.size(); ++k) shape += fmt::format("{}{}", k ? ", " : "", a.shape[k]);
+      fail_surface(index, fmt::format("\"{}\": {} has shape ({}); a grid is (rows, columns, components) with 1 to "
+                                      "4 components and at most {} rows and columns",
+                                      npy_field, path.string(), shape, max_surface_side));
+    }
+    rows = static_cast<std::uint32_t>(a.shape[0]);
+    cols = static_cast<std::uint32_t>(a.shape[1]);
+    components = static_cast<std::uint32_t>(a.shape[2]);
+    values = std::move(a.values);
+  } else if (inline_grid) {
+    const json& g = j[field];
+    if (!g.is_array() || g.empty()) {
+      fail_surface(index, fmt::format("\"{}\" must be a non-empty array of rows of points, got {}", field,
+                                      g.is_array() ? "an empty array" : kind(g)));
+    }
+    for (std::size_t r = 0; r < g.size(); ++r) {
+      const json& row = g[r];
+      if (!row.is_array())
+        fail_surface(index, fmt::format("\"{}\" row {}: expected an array of points, got {}", field, r, kind(row)));
+      if (r == 0) cols = static_cast<std::uint32_t>(std::min<std::size_t>(row.size(), max_surface_side + 1));
+      if (row.size() != cols) {
+        fail_surface(index, fmt::format("\"{}\" row {}: has {} points, row 0 has {} (a grid's rows are all alike)",
+                                        field, r, row.size(), cols));
+      }
+      for (std::size_t c = 0; c < row.size(); ++c) {
+        const json& p = row[c];
+        const std::size_t n = p.is_array() ? p.size() : p.is_number() ? 1 : 0;
+        if (n < 1 || n > 4) {
+          fail_surface(index, fmt::format("\"{}\" row {}, column {}: expected a point of 1 to 4 numbers, got {}", field,
+                                          r, c, p.is_array() ? fmt::format("{} numbers", n) : kind(p)));
+        }
+        if (components == 0) components = static_cast<std::uint32_t>(n);
+        if (n != components) {
+          fail_surface(index, fmt::format("\"{}\" row {}, column {}: has {} components, earlier points have {}", field,
+                                          r, c, n, components));
+        }
+        for (std::size_t k = 0; k < n; ++k) {
+          const json& x = p.is_array() ? p[k] : p;
+          const std::string where =
+              fmt::format("\"{}\" row {}, column {}, coordinate {}", field, r, c, component_name[k]);
+          if (!x.is_number()) fail_surface(index, fmt::format("{}: expected a number, got {}", where, kind(x)));
+          const double d = x.get<double>();
+          if (!std::isfinite(d) || std::fabs(d) > std::numeric_limits<float>::max()) {
+            fail_surface(index, fmt::format("{}: {} is not a finite float32", where, d));
+          }
+          values.push_back(static_cast<float>(d));
+        }
+      }
+    }
+    rows = static_cast<std::uint32_t>(std::min<std::size_t>(g.size(), max_surface_side + 1));
+  } else {
+    return {};
+  }
+  if (s.components == 0) {
+    s.rows = rows;
+    s.cols = cols;
+    s.components = components;
+  } else if (rows != s.rows || cols != s.cols || components != s.components) {
+    fail_surface(index, fmt::format("\"{}\" is {} x {} x {}; the grid is {} x {} x {}", inline_grid ? field : npy_field,
+                                    rows, cols, components, s.rows, s.cols, s.components));
+  }
+  return values;
+}
+
+surface read_surface(const json& j, std::size_t index, const input_folder& folder) {
+  if (!j.is_object()) fail_surface(index, fmt::format("expected an object, got {}", kind(j)));
+  for (const auto& item : j.items()) {
+    const std::string& key = item.key();
+    if (std::find(std::begin(surface_fields), std::end(surface_fields), key) != std::end(surface_fields)) continue;
+    const std::string near = detail::did_you_mean(key, surface_fields);
+    fail_surface(index, fmt::format("unknown field \"{}\"{}", detail::echo(key),
+                                    near.empty() ? "" : fmt::format("; did you mean \"{}\"?", near)));
+  }
+  surface s;
+  s.components = 0;
+  if (!j.contains("type")) fail_surface(index, "\"type\" is missing");
+  if (!j["type"].is_string() || !parse_surface_type(j["type"].get<std::string>(), s.type)) {
+    fail_surface(index, fmt::format("\"type\" must be one of bspline, cardinal, bezier, hermite or natural, got {}",
+                                    j["type"].is_string() ? "\"" + detail::echo(j["type"].get<std::string>()) + "\""
+                                                          : std::string(kind(j["type"]))));
+  }
+  if (!j.contains("grid") && !j.contains("grid_npy")) fail_surface(index, "\"grid\" (or \"grid_npy\") is missing");
+  s.points = read_grid(j, index, "grid", folder, s);
+  s.du = read_grid(j, index, "du", folder, s);
+  s.dv = read_grid(j, index, "dv", folder, s);
+  s.duv = read_grid(j, index, "duv", folder, s);
+  const auto flag = [&](const char* name, bool& out) {
+    if (!j.contains(name)) return;
+    if (!j[name].is_boolean())
+      fail_surface(index, fmt::format("\"{}\" must be true or false, got {}", name, kind(j[name])));
+    out = j[name].get<bool>();
+  };
+  flag("closed_u", s.closed_u);
+  flag("closed_v", s.closed_v);
+  const auto end = [&](const char* name, end_condition& out) {
+    if (!j.contains(name)) return;
+    if (!j[name].is_string() || !parse_end_condition(j[name].get<std::string>(), out)) {
+      fail_surface(index, fmt::format("\"{}\" must be reflect, duplicate or natural, got {}", name,
+                                      j[name].is_string() ? "\"" + detail::echo(j[name].get<std::string>()) + "\""
+                                                          : std::string(kind(j[name]))));
+    }
+  };
+  end("end_u", s.end_u);
+  end("end_v", s.end_v);
+  const auto real = [&](const char* name, float& out) {
+    if (!j.contains(name)) return;
+    if (!j[name].is_number()) fail_surface(index, fmt::format("\"{}\" must be a number, got {}", name, kind(j[name])));
+    out = static_cast<float>(j[name].get<double>());
+  };
+  real("tension", s.tension);
+  if (j.contains("exponent") && (j.contains("exponent_u") || j.contains("exponent_v"))) {
+    fail_surface(index, "give \"exponent\" (both directions) or \"exponent_u\" and \"exponent_v\", not both");
+  }
+  real("exponent", s.exponent_u);
+  real("exponent", s.exponent_v);
+  real("exponent_u", s.exponent_u);
+  real("exponent_v", s.exponent_v);
+  const auto count = [&](const char* name, std::uint32_t& out) {
+    if (!j.contains(name)) return;
+    const json& v = j[name];
+    if (!v.is_number_integer() || v.get<std::int64_t>() < 1 || v.get<std::int64_t>() > max_surface_samples) {
+      fail_surface(index, fmt::format("\"{}\" must be a whole number from 1 to {}, got {}", name, max_surface_samples,
+                                      v.is_number() ? v.dump() : std::string(kind(v))));
+    }
+    out = static_cast<std::uint32_t>(v.get<std::int64_t>());
+  };
+  if (j.contains("samples") && (j.contains("samples_u") || j.contains("samples_v"))) {
+    fail_surface(index, "give \"samples\" (both directions) or \"samples_u\" and \"samples_v\", not both");
+  }
+  count("samples", s.samples_u);
+  count("samples", s.samples_v);
+  count("samples_u", s.samples_u);
+  count("samples_v", s.samples_v);
+  if (j.contains("at_uv")) {
+    const json& a = j["at_uv"];
+    if (!a.is_array() || a.empty()) fail_surface(index, "\"at_uv\" must be a non-empty array of [u, v] pairs");
+    for (std::size_t p = 0; p < a.size(); ++p) {
+      if (!a[p].is_array() || a[p].size() != 2 || !a[p][0].is_number() || !a[p][1].is_number()) {
+        fail_surface(index, fmt::format("\"at_uv\" pair {}: expected [u, v], two numbers", p));
+      }
+      s.at_uv.push_back(a[p][0].get<double>());
+      s.at_uv.push_back(a[p][1].get<double>());
+    }
+  }
+  validate(s, index);
+  return s;
+}
+
+}  // namespace
+
+std::vector<surface> parse_surfaces(std::string_view json_text, const std::filesystem::path& base_dir,
+                                    const job_read_options& options) {
+  const json doc = parse_document(json_text);
+  for (const auto& item : doc.items()) {
+    const std::string& key = item.key();
+    if (key == "curves" || key == "surfaces") continue;
+    const std::string near = detail::did_you_mean(key, std::vector<std::string_view>{"curves", "surfaces"});
+    throw input_error(fmt::format("unknown top-level field \"{}\"{}", detail::echo(key),
+                                  near.empty() ? "" : fmt::format("; did you mean \"{}\"?", near)));
+  }
+  const auto it = doc.find("surfaces");
+  if (it == doc.end()) {
+    throw input_error(doc.contains("curves")
+                          ? "\"surfaces\" is missing: the job has \"curves\" only, which `vkinterp eval` evaluates"
+                          : "\"surfaces\" is missing");
+  }
+  if (!it->is_array()) throw input_error(fmt::format("\"surfaces\" must be an array, got {}", kind(*it)));
+  if (it->empty()) throw input_error("\"surfaces\" is empty");
+  const input_folder folder{base_dir, options.confine_inputs};
+  std::vector<surface> out;
+  out.reserve(it->size());
+  for (std::size_t i = 0; i < it->size(); ++i) out.push_back(read_surface((*it)[i], i, folder));
+  return out;
+}
+
+std::vector<surface> load_surfaces(const std::filesystem::path& path, const job_read_options& options) {
+  const std::string text = read_job_text(path);
   try {
-    return parse_job(text.str(), path.parent_path(), options);
+    return parse_surfaces(text, path.parent_path(), options);
+  } catch (const input_error& e) {
+    throw input_error(fmt::format("{}: {}", path.string(), e.what()));
+  }
+}
+
+validated_batch load_job(const std::filesystem::path& path, const job_read_options& options) {
+  const std::string text = read_job_text(path);
+  try {
+    return parse_job(text, path.parent_path(), options);
   } catch (const input_error& e) {
     throw input_error(fmt::format("{}: {}", path.string(), e.what()));
   }

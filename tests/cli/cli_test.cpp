@@ -306,8 +306,8 @@ TEST_F(Cli, HelpForACommandAndAVersionForABugReport) {
 // Every command's --help ends with an example, and each example runs as printed (from the
 // source tree's examples) and succeeds.
 TEST_F(Cli, EveryCommandsHelpHasAnExampleThatWorks) {
-  for (const char* command : {"devices", "eval", "demo", "plot", "plot-basis", "replan", "length", "gradient",
-                              "upscale", "compare", "analyze"}) {
+  for (const char* command : {"devices", "eval", "surface", "demo", "plot", "plot-basis", "replan", "length",
+                              "gradient", "upscale", "compare", "analyze"}) {
     const result help = run(std::string(command) + " --help");
     ASSERT_EQ(help.status, 0) << command;
     const std::size_t at = help.output.find("Example:\n  vkinterp ");

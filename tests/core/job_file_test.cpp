@@ -622,5 +622,81 @@ TEST_F(JobFileWithFiles, AMissingJobFileIsAClearError) {
   }
 }
 
+TEST(JobFile, ReadsSurfacesInlineAndFromNpy) {
+  const std::vector<surface> inline_grid = parse_surfaces(
+      R"({"surfaces": [{"type": "cardinal", "grid": [[[0, 0, 0], [1, 0, 1]], [[0, 1, 0], [1, 1, 2]]],
+                        "closed_u": false, "exponent": 0.5, "tension": 0.25, "samples": 3, "end_v": "duplicate"}],
+          "curves": [{"points": [[0, 0], [1, 1]]}]})",
+      ".");
+  ASSERT_EQ(inline_grid.size(), 1u);
+  const surface& s = inline_grid[0];
+  EXPECT_EQ(s.type, surface_type::cardinal);
+  EXPECT_EQ(s.rows, 2u);
+  EXPECT_EQ(s.cols, 2u);
+  EXPECT_EQ(s.components, 3u);
+  EXPECT_EQ(s.points, (std::vector<float>{0, 0, 0, 1, 0, 1, 0, 1, 0, 1, 1, 2}));
+  EXPECT_EQ(s.exponent_u, 0.5f);
+  EXPECT_EQ(s.exponent_v, 0.5f);
+  EXPECT_EQ(s.tension, 0.25f);
+  EXPECT_EQ(s.samples_u, 3u);
+  EXPECT_EQ(s.samples_v, 3u);
+  EXPECT_EQ(s.end_v, end_condition::duplicate);
+
+  const fs::path dir = fs::temp_directory_path() / "vkinterp_surface_job";
+  fs::create_directories(dir);
+  {
+    std::ofstream f(dir / "grid.npy", std::ios::binary);
+    f << npy_header(std::vector<std::uint64_t>{3, 4, 2});
+    for (int i = 0; i < 24; ++i) {
+      const float v = static_cast<float>(i);
+      f.write(reinterpret_cast<const char*>(&v), 4);
+    }
+  }
+  const std::vector<surface> from_npy =
+      parse_surfaces(R"({"surfaces": [{"type": "natural", "grid_npy": "grid.npy", "at_uv": [[0.5, 1.5]]}]})", dir);
+  ASSERT_EQ(from_npy.size(), 1u);
+  EXPECT_EQ(from_npy[0].rows, 3u);
+  EXPECT_EQ(from_npy[0].cols, 4u);
+  EXPECT_EQ(from_npy[0].components, 2u);
+  EXPECT_EQ(from_npy[0].points[23], 23.0f);
+  EXPECT_EQ(from_npy[0].at_uv, (std::vector<double>{0.5, 1.5}));
+  fs::remove_all(dir);
+}
+
+TEST(JobFile, ABadSurfaceIsNamedWithItsRowAndColumn) {
+  const auto message = [](const std::string& json) {
+    try {
+      (void)parse_surfaces(json, ".");
+    } catch (const input_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string ok = R"({"type": "bspline", "grid": [[[0, 0, 0], [1, 0, 0]], [[0, 1, 0], [1, 1, 0]]]})";
+  EXPECT_EQ(message(R"({"surfaces": [)" + ok +
+                    R"(, {"type": "bspline", "grid": [[[0, 0, 0], [1, 0, 0]], [[0, 1, 0], [1, 1, "z"]]]}]})"),
+            "surface 1: \"grid\" row 1, column 1, coordinate z: expected a number, got a string");
+  EXPECT_EQ(message(R"({"surfaces": [{"type": "bspline", "gird": []}]})"),
+            "surface 0: unknown field \"gird\"; did you mean \"grid\"?");
+  EXPECT_EQ(message(R"({"surfaces": [{"type": "nurbs", "grid": []}]})"),
+            "surface 0: \"type\" must be one of bspline, cardinal, bezier, hermite or natural, got \"nurbs\"");
+  EXPECT_EQ(message(R"({"surfaces": [{"type": "hermite", "grid": [[[0, 0, 0], [1, 0, 0]], [[0, 1, 0], [1, 1, 0]]],
+                       "du": [[[0, 0, 0], [1, 0, 0]]], "dv": [[[0, 0, 0], [1, 0, 0]], [[0, 1, 0], [1, 1, 0]]]}]})"),
+            "surface 0: \"du\" is 1 x 2 x 3; the grid is 2 x 2 x 3");
+  EXPECT_EQ(message(R"({"surfaces": [{"type": "bspline", "grid_npy": "missing.npy"}]})")
+                .rfind("surface 0: \"grid_npy\": ", 0),
+            0u);
+  EXPECT_EQ(message(R"({"curves": [{"points": [[0, 0], [1, 1]]}]})"),
+            "\"surfaces\" is missing: the job has \"curves\" only, which `vkinterp eval` evaluates");
+  EXPECT_EQ(message(R"({"surfaces": [], "sufraces": 1})"),
+            "unknown top-level field \"sufraces\"; did you mean \"surfaces\"?");
+  try {
+    (void)parse_job(R"({"surfaces": [)" + ok + "]}", ".");
+    ADD_FAILURE() << "a job of surfaces only";
+  } catch (const input_error& e) {
+    EXPECT_STREQ(e.what(), "\"curves\" is missing: the job has \"surfaces\" only, which `vkinterp surface` evaluates");
+  }
+}
+
 }  // namespace
 }  // namespace vkinterp::test
