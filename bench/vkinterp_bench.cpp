@@ -924,6 +924,64 @@ void register_colour(const std::shared_ptr<context>& ctx) {
       "upscale_4x/imagemagick_read_only", [](benchmark::State& s) { run_imagemagick(s, 0, true); }, 1024);
 }
 
+// A seeded terrain of side x side control points: the surface_bspline workload.
+surface terrain(std::uint32_t side) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> d(-0.5f, 0.5f);
+  surface s;
+  s.type = surface_type::bspline;
+  s.rows = side;
+  s.cols = side;
+  s.points.reserve(std::uint64_t{side} * side * 3);
+  for (std::uint32_t r = 0; r < side; ++r) {
+    for (std::uint32_t c = 0; c < side; ++c) {
+      s.points.insert(s.points.end(),
+                      {static_cast<float>(c), static_cast<float>(r),
+                       std::sin(0.05f * static_cast<float>(c)) * std::cos(0.04f * static_cast<float>(r)) + d(rng)});
+    }
+  }
+  s.samples_u = 8;
+  s.samples_v = 8;
+  return s;
+}
+
+// The surface with normals, into one result kept between passes (the engine's reuse): samples
+// and bytes written (position and normal, vec4 each) per second, and the kernels' rate.
+void run_surface(benchmark::State& state, surface_engine& e) {
+  const std::vector<surface> surfaces{terrain(static_cast<std::uint32_t>(state.range(0)))};
+  const surface_options options{.derivatives = 0, .normals = true};
+  surface_samples out;
+  e.evaluate(surfaces, options, out);  // warm: pipelines, buffers, the result's first touch
+  double device_seconds = 0;
+  for (auto _ : state) {
+    e.evaluate(surfaces, options, out);
+    device_seconds += out.device_seconds;
+    benchmark::DoNotOptimize(out.position.data());
+  }
+  const std::uint64_t rows = out.first.back();
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * rows));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * rows * 32));
+  if (device_seconds > 0) {
+    state.counters["kernel_items_per_second"] =
+        benchmark::Counter(static_cast<double>(state.iterations() * rows) / device_seconds);
+  }
+}
+
+void register_surfaces(const std::shared_ptr<context>& ctx) {
+  const auto reg = [](const std::string& name, auto fn) {
+    benchmark::RegisterBenchmark(name.c_str(), fn)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+  };
+  auto cpu = std::shared_ptr<surface_engine>(make_cpu_surface_engine());
+  auto parallel =
+      std::shared_ptr<surface_engine>(make_cpu_surface_engine(std::max(1u, std::thread::hardware_concurrency())));
+  reg("surface_bspline/cpu_reference", [cpu](benchmark::State& s) { run_surface(s, *cpu); });
+  reg("surface_bspline/cpu_parallel", [parallel](benchmark::State& s) { run_surface(s, *parallel); });
+  if (ctx) {
+    auto gpu = std::shared_ptr<surface_engine>(make_gpu_surface_engine(ctx));
+    reg("surface_bspline/gpu", [gpu](benchmark::State& s) { run_surface(s, *gpu); });
+  }
+}
+
 void register_all() {
   const auto reg = [](const std::string& name, auto fn, std::int64_t arg) {
     benchmark::RegisterBenchmark(name.c_str(), fn)->Arg(arg)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -1083,6 +1141,7 @@ void register_all() {
         ->UseRealTime();
   }
   register_colour(gpu_context());
+  register_surfaces(gpu_context());
 }
 
 // The console output plus, at the end, each GPU run's throughput over every other back end's for

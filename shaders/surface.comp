@@ -1,8 +1,11 @@
 #version 450
-// Tensor-product bicubic surfaces (docs/SURFACES.md, docs/MATH.md section 13): one invocation per
-// sample finds its piece, its patch and its (u, v), and sums the patch's 16 Hermite-form vectors
-// with the Hermite basis along u, then along v. Every family comes in that form from the host
-// (src/surface/surface.cpp). CPU twin: src/cpu/surface.cpp.
+// Tensor-product bicubic surfaces (docs/SURFACES.md, docs/MATH.md section 13). On a grid, one
+// invocation takes one patch's samples along one row of the grid: it reads the patch's 16
+// Hermite-form vectors once, sums them with the Hermite basis along v, then each sample sums those
+// four along u. At at_uv pairs, one invocation per pair does the same. Every family comes in that
+// form from the host (src/surface/surface.cpp). Inputs are read through uniform texel buffers and
+// results written through storage texel buffers: on lavapipe, storage-buffer loads cost several
+// times more. CPU twin: src/cpu/surface.cpp.
 #extension GL_GOOGLE_include_directive : require
 #include "common/wire.h"
 layout(local_size_x_id = VKI_CONSTANT_LOCAL_SIZE) in;
@@ -11,39 +14,17 @@ layout(constant_id = VKI_SURFACE_CONSTANT_NORMALS) const uint NORMALS = 0u;
 // The orders the weights carry: normals need the first.
 const uint DERIVATIVES = (NORMALS != 0u && OUTPUT_DERIVATIVES == 0u) ? 1u : OUTPUT_DERIVATIVES;
 
-layout(std430, set = 0, binding = VKI_SURFACE_BINDING_PIECES) readonly buffer pieces_block {
-  uvec4 pieces[];
-};
-layout(std430, set = 0, binding = VKI_SURFACE_BINDING_GEOMETRY) readonly buffer geometry_block {
-  vec4 geometry[];
-};
-layout(std430, set = 0, binding = VKI_SURFACE_BINDING_PARAMETERS) readonly buffer parameters_block {
-  float parameters[];
-};
-layout(std430, set = 0, binding = VKI_SURFACE_BINDING_PAIRS) readonly buffer pairs_block {
-  uvec4 pairs[];
-};
-layout(std430, set = 0, binding = VKI_SURFACE_BINDING_POSITION) writeonly buffer position_block {
-  vec4 out_position[];
-};
-layout(std430, set = 0, binding = VKI_SURFACE_BINDING_SU) writeonly buffer su_block {
-  vec4 out_su[];
-};
-layout(std430, set = 0, binding = VKI_SURFACE_BINDING_SV) writeonly buffer sv_block {
-  vec4 out_sv[];
-};
-layout(std430, set = 0, binding = VKI_SURFACE_BINDING_SUU) writeonly buffer suu_block {
-  vec4 out_suu[];
-};
-layout(std430, set = 0, binding = VKI_SURFACE_BINDING_SUV) writeonly buffer suv_block {
-  vec4 out_suv[];
-};
-layout(std430, set = 0, binding = VKI_SURFACE_BINDING_SVV) writeonly buffer svv_block {
-  vec4 out_svv[];
-};
-layout(std430, set = 0, binding = VKI_SURFACE_BINDING_NORMAL) writeonly buffer normal_block {
-  vec4 out_normal[];
-};
+layout(set = 0, binding = VKI_SURFACE_BINDING_PIECES) uniform usamplerBuffer pieces;
+layout(set = 0, binding = VKI_SURFACE_BINDING_GEOMETRY) uniform samplerBuffer geometry;
+layout(set = 0, binding = VKI_SURFACE_BINDING_PARAMETERS) uniform samplerBuffer parameters;
+layout(set = 0, binding = VKI_SURFACE_BINDING_PAIRS) uniform usamplerBuffer pairs;
+layout(set = 0, binding = VKI_SURFACE_BINDING_POSITION, rgba32f) uniform writeonly imageBuffer out_position;
+layout(set = 0, binding = VKI_SURFACE_BINDING_SU, rgba32f) uniform writeonly imageBuffer out_su;
+layout(set = 0, binding = VKI_SURFACE_BINDING_SV, rgba32f) uniform writeonly imageBuffer out_sv;
+layout(set = 0, binding = VKI_SURFACE_BINDING_SUU, rgba32f) uniform writeonly imageBuffer out_suu;
+layout(set = 0, binding = VKI_SURFACE_BINDING_SUV, rgba32f) uniform writeonly imageBuffer out_suv;
+layout(set = 0, binding = VKI_SURFACE_BINDING_SVV, rgba32f) uniform writeonly imageBuffer out_svv;
+layout(set = 0, binding = VKI_SURFACE_BINDING_NORMAL, rgba32f) uniform writeonly imageBuffer out_normal;
 
 // clang-format off
 layout(push_constant) uniform surface_constants {
@@ -80,89 +61,118 @@ bool unit(vec4 n, out vec4 r) {
   return true;
 }
 
-void main() {
-  uint l = gl_GlobalInvocationID.y * pc.row_width + gl_GlobalInvocationID.x;
-  if (l >= pc.sample_count) return;
-  // The last piece that starts at or before l.
-  uint lo = 0u, hi = pc.piece_count - 1u;
-  while (lo < hi) {
-    uint mid = (lo + hi + 1u) >> 1;
-    if (pieces[VKI_PIECE_TEXELS * mid].x <= l) {
-      lo = mid;
-    } else {
-      hi = mid - 1u;
-    }
-  }
-  uvec4 t0 = pieces[VKI_PIECE_TEXELS * lo], t1 = pieces[VKI_PIECE_TEXELS * lo + 1u],
-        t2 = pieces[VKI_PIECE_TEXELS * lo + 2u];
-  uint q = l - t0.x;
-  uint pu = t0.z;
-  uint i, j;
-  float u, v;
-  if (t0.y == 0u) {  // at_uv pairs
-    uvec4 p = pairs[t2.y + t1.x + q];
-    j = p.x;
-    i = p.y;
-    u = uintBitsToFloat(p.z);
-    v = uintBitsToFloat(p.w);
-  } else {
-    uint r = t1.x + q / t0.y, c = q % t0.y;
-    j = min(c / t1.y, pu - 1u);
-    i = min(r / t1.z, t0.w - 1u);
-    u = parameters[t2.y + c - j * t1.y];
-    v = parameters[t2.y + t1.y + 1u + r - i * t1.z];
-    i -= t1.w;
-  }
-  uint g = t2.x + (i * pu + j) * 16u;
+// A patch summed along v: for each of its four columns a (u0, u1, du0, du1), the vectors b (v0,
+// v1, dv0, dv1) weighted by the basis at v (w), its derivative (d) and its second (e; also for a
+// degenerate normal).
+struct along_v {
+  vec4 w0, w1, w2, w3, d0, d1, d2, d3, e0, e1, e2, e3;
+};
 
-  bool first = DERIVATIVES >= 1u, second = DERIVATIVES >= 2u;
-  weights bu = hermite_weights(u), bv = hermite_weights(v);
-  vec4 qv[4], qd[4], qdd[4];
-  for (uint b = 0u; b < 4u; ++b) {
-    vec4 r0 = geometry[g + 4u * b], r1 = geometry[g + 4u * b + 1u], r2 = geometry[g + 4u * b + 2u],
-         r3 = geometry[g + 4u * b + 3u];
-    qv[b] = combine(bu.w, r0, r1, r2, r3);
-    qd[b] = first ? combine(bu.dw, r0, r1, r2, r3) : vec4(0.0);
-    qdd[b] = second ? combine(bu.ddw, r0, r1, r2, r3) : vec4(0.0);
+along_v sum_along_v(uint g, float v) {
+  weights bv = hermite_weights(v);
+  along_v r;
+  vec4 g00 = texelFetch(geometry, int(g)), g01 = texelFetch(geometry, int(g + 1u));
+  vec4 g02 = texelFetch(geometry, int(g + 2u)), g03 = texelFetch(geometry, int(g + 3u));
+  vec4 g10 = texelFetch(geometry, int(g + 4u)), g11 = texelFetch(geometry, int(g + 5u));
+  vec4 g12 = texelFetch(geometry, int(g + 6u)), g13 = texelFetch(geometry, int(g + 7u));
+  vec4 g20 = texelFetch(geometry, int(g + 8u)), g21 = texelFetch(geometry, int(g + 9u));
+  vec4 g22 = texelFetch(geometry, int(g + 10u)), g23 = texelFetch(geometry, int(g + 11u));
+  vec4 g30 = texelFetch(geometry, int(g + 12u)), g31 = texelFetch(geometry, int(g + 13u));
+  vec4 g32 = texelFetch(geometry, int(g + 14u)), g33 = texelFetch(geometry, int(g + 15u));
+  r.w0 = combine(bv.w, g00, g10, g20, g30);
+  r.w1 = combine(bv.w, g01, g11, g21, g31);
+  r.w2 = combine(bv.w, g02, g12, g22, g32);
+  r.w3 = combine(bv.w, g03, g13, g23, g33);
+  r.d0 = vec4(0.0);
+  r.d1 = vec4(0.0);
+  r.d2 = vec4(0.0);
+  r.d3 = vec4(0.0);
+  r.e0 = vec4(0.0);
+  r.e1 = vec4(0.0);
+  r.e2 = vec4(0.0);
+  r.e3 = vec4(0.0);
+  if (DERIVATIVES >= 1u) {
+    r.d0 = combine(bv.dw, g00, g10, g20, g30);
+    r.d1 = combine(bv.dw, g01, g11, g21, g31);
+    r.d2 = combine(bv.dw, g02, g12, g22, g32);
+    r.d3 = combine(bv.dw, g03, g13, g23, g33);
   }
-  out_position[l] = combine(bv.w, qv[0], qv[1], qv[2], qv[3]);
-  vec4 su = vec4(0.0), sv = vec4(0.0), suu = vec4(0.0), suv = vec4(0.0), svv = vec4(0.0);
-  if (first) {
-    su = combine(bv.w, qd[0], qd[1], qd[2], qd[3]);
-    sv = combine(bv.dw, qv[0], qv[1], qv[2], qv[3]);
+  if (DERIVATIVES >= 2u || NORMALS != 0u) {
+    vec4 e = DERIVATIVES >= 2u ? bv.ddw : hermite_second(v);
+    r.e0 = combine(e, g00, g10, g20, g30);
+    r.e1 = combine(e, g01, g11, g21, g31);
+    r.e2 = combine(e, g02, g12, g22, g32);
+    r.e3 = combine(e, g03, g13, g23, g33);
   }
-  if (second) {
-    suu = combine(bv.w, qdd[0], qdd[1], qdd[2], qdd[3]);
-    suv = combine(bv.dw, qd[0], qd[1], qd[2], qd[3]);
-    svv = combine(bv.ddw, qv[0], qv[1], qv[2], qv[3]);
+  return r;
+}
+
+// One sample at u of a patch summed along v, into row `row`.
+void emit(uint row, float u, along_v a) {
+  weights bu = hermite_weights(u);
+  imageStore(out_position, int(row), combine(bu.w, a.w0, a.w1, a.w2, a.w3));
+  vec4 su = vec4(0.0), sv = vec4(0.0);
+  if (DERIVATIVES >= 1u) {
+    su = combine(bu.dw, a.w0, a.w1, a.w2, a.w3);
+    sv = combine(bu.w, a.d0, a.d1, a.d2, a.d3);
   }
   if (OUTPUT_DERIVATIVES >= 1u) {
-    out_su[l] = su;
-    out_sv[l] = sv;
+    imageStore(out_su, int(row), su);
+    imageStore(out_sv, int(row), sv);
   }
   if (OUTPUT_DERIVATIVES >= 2u) {
-    out_suu[l] = suu;
-    out_suv[l] = suv;
-    out_svv[l] = svv;
+    imageStore(out_suu, int(row), combine(bu.ddw, a.w0, a.w1, a.w2, a.w3));
+    imageStore(out_suv, int(row), combine(bu.dw, a.d0, a.d1, a.d2, a.d3));
+    imageStore(out_svv, int(row), combine(bu.w, a.e0, a.e1, a.e2, a.e3));
   }
   if (NORMALS != 0u) {
     vec4 n;
     if (!unit(cross3(su, sv), n)) {
       // d/du + d/dv of Su x Sv: the limit direction at a pole or a cusp.
-      if (!second) {
-        vec4 ddu = hermite_second(u), ddv = hermite_second(v);
-        vec4 e[4];
-        for (uint b = 0u; b < 4u; ++b) {
-          e[b] = combine(ddu, geometry[g + 4u * b], geometry[g + 4u * b + 1u], geometry[g + 4u * b + 2u],
-                         geometry[g + 4u * b + 3u]);
-        }
-        suu = combine(bv.w, e[0], e[1], e[2], e[3]);
-        suv = combine(bv.dw, qd[0], qd[1], qd[2], qd[3]);
-        svv = combine(ddv, qv[0], qv[1], qv[2], qv[3]);
-      }
+      vec4 suu = combine(hermite_second(u), a.w0, a.w1, a.w2, a.w3);
+      vec4 suv = combine(bu.dw, a.d0, a.d1, a.d2, a.d3);
+      vec4 svv = combine(bu.w, a.e0, a.e1, a.e2, a.e3);
       precise vec4 f = cross3(suu, sv) + cross3(su, suv) + cross3(suv, sv) + cross3(su, svv);
       if (!unit(f, n)) n = vec4(0.0, 0.0, 1.0, 0.0);
     }
-    out_normal[l] = n;
+    imageStore(out_normal, int(row), n);
+  }
+}
+
+void main() {
+  uint l = gl_GlobalInvocationID.y * pc.row_width + gl_GlobalInvocationID.x;
+  if (l >= pc.invocation_count) return;
+  // The last piece whose first invocation is at or before l.
+  uint lo = 0u, hi = pc.piece_count - 1u;
+  while (lo < hi) {
+    uint mid = (lo + hi + 1u) >> 1;
+    if (texelFetch(pieces, int(VKI_PIECE_TEXELS * mid + 2u)).z <= l) {
+      lo = mid;
+    } else {
+      hi = mid - 1u;
+    }
+  }
+  uvec4 t0 = texelFetch(pieces, int(VKI_PIECE_TEXELS * lo)), t1 = texelFetch(pieces, int(VKI_PIECE_TEXELS * lo + 1u)),
+        t2 = texelFetch(pieces, int(VKI_PIECE_TEXELS * lo + 2u));
+  uint q = l - t2.z;
+  uint pu = t0.z;
+  if (t0.y == 0u) {  // at_uv pairs
+    uvec4 p = texelFetch(pairs, int(t2.y + q));
+    uint g = t2.x + (p.y * pu + p.x) * 16u;
+    emit(t0.x + q, uintBitsToFloat(p.z), sum_along_v(g, uintBitsToFloat(p.w)));
+    return;
+  }
+  // Grid row r of the surface, patch column j: samples k = 0 .. su - 1 of the patch, and the
+  // row's last sample (u = 1) in the last patch.
+  uint r = t1.x + q / pu, j = q % pu;
+  uint su = t1.y, sv = t1.z;
+  uint i = min(r / sv, t0.w - 1u);
+  float v = texelFetch(parameters, int(t2.y + su + 1u + r - i * sv)).x;
+  uint g = t2.x + ((i - t1.w) * pu + j) * 16u;
+  along_v a = sum_along_v(g, v);
+  uint row = t0.x + (r - t1.x) * t0.y + j * su;
+  uint count = j == pu - 1u ? su + 1u : su;
+  for (uint k = 0u; k < count; ++k) {
+    emit(row + k, texelFetch(parameters, int(t2.y + k)).x, a);
   }
 }

@@ -115,8 +115,9 @@ class surface_engine {
   virtual void run(const detail::surface_job& job, surface_samples& out) = 0;
 };
 
-// The scalar CPU reference, one thread: the twin of shaders/surface.comp.
-std::unique_ptr<surface_engine> make_cpu_surface_engine();
+// The scalar CPU reference: the twin of shaders/surface.comp, on one thread, or on `threads`
+// threads taking bands of about 65,536 samples in turn (the same bits).
+std::unique_ptr<surface_engine> make_cpu_surface_engine(unsigned threads = 1);
 // The Vulkan engine on `ctx`, in chunks of at most `chunk_bytes` of results and patches (0: 64
 // MiB; tests make it small to exercise the chunking).
 std::unique_ptr<surface_engine> make_gpu_surface_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes = 0);

@@ -177,9 +177,9 @@
   VKI_VEC2 ratio;
 
 // ---- the surface kernel (surface.comp; src/gpu/gpu_surface_engine.cpp) ----
-// Storage buffers of set 0: the chunk's pieces (3 uvec4 each), the patches' geometry (16 vec4 a
-// patch, src/surface/surface_job.hpp), the sample parameters (floats), the at_uv pairs (uvec4
-// each), then one vec4 a sample for each result.
+// Set 0: uniform texel buffers of the chunk's pieces (3 uvec4 each), the patches' geometry (16
+// vec4 a patch, src/surface/surface_job.hpp), the sample parameters (floats) and the at_uv pairs
+// (uvec4 each), then storage texel buffers of one vec4 a sample for each result.
 #define VKI_SURFACE_BINDING_PIECES 0
 #define VKI_SURFACE_BINDING_GEOMETRY 1
 #define VKI_SURFACE_BINDING_PARAMETERS 2
@@ -199,13 +199,14 @@
 // A piece: a band of one surface's sample rows, or a range of its at_uv pairs, in three uvec4:
 //   (first sample in the chunk, samples a row (0: pairs), patches along u, patches along v)
 //   (first row or pair of the piece, samples a patch along u, along v, first patch row uploaded)
-//   (first patch vector in the chunk, first parameter or pair, 0, 0)
+//   (first patch vector in the chunk, first parameter or pair, first invocation in the chunk, 0)
+// A piece's invocations: one a patch along each grid row (its samples along the row), or one a pair.
 #define VKI_PIECE_TEXELS 3u
-// Push constants of a surface dispatch: the chunk's pieces and samples, and the invocations of
-// one row of work groups (a dispatch is two-dimensional past the device's group count).
+// Push constants of a surface dispatch: the chunk's pieces and invocations, and the invocations
+// of one row of work groups (a dispatch is two-dimensional past the device's group count).
 #define VKI_SURFACE_CONSTANTS_BLOCK \
   VKI_UINT piece_count;             \
-  VKI_UINT sample_count;            \
+  VKI_UINT invocation_count;        \
   VKI_UINT row_width;
 
 #endif

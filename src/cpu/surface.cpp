@@ -1,8 +1,15 @@
 // CPU twin of shaders/surface.comp: the same operations in the same order, compiled without FMA
 // contraction, and the scalar CPU surface engine that runs it over every sample.
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include <glm/vec4.hpp>
 
@@ -36,103 +43,137 @@ struct sample_out {
   glm::vec4 position, su, sv, suu, suv, svv, normal;
 };
 
-// One sample of the patch whose 16 vectors start at g.
+// One sample of the patch whose 16 vectors start at g: summed along v for each column a, then
+// along u, as shaders/surface.comp does.
 sample_out evaluate_patch(const glm::vec4* g, float u, float v, int derivatives, bool normals) {
   // The orders the weights carry: normals need the first.
   const int orders = normals ? std::max(derivatives, 1) : derivatives;
-  const bool first = orders >= 1, second = orders >= 2;
-  const detail::cpu::weights bu = hermite_weights(u, orders), bv = hermite_weights(v, orders);
-  glm::vec4 q[4], qd[4], qdd[4];
-  for (int b = 0; b < 4; ++b) {
-    const glm::vec4* r = g + 4 * b;
-    q[b] = combine(bu.w, r[0], r[1], r[2], r[3]);
-    if (first) qd[b] = combine(bu.dw, r[0], r[1], r[2], r[3]);
-    if (second) qdd[b] = combine(bu.ddw, r[0], r[1], r[2], r[3]);
+  const detail::cpu::weights bv = hermite_weights(v, orders), bu = hermite_weights(u, orders);
+  glm::vec4 w[4], d[4], e[4];
+  const glm::vec4 ev = derivatives >= 2 ? bv.ddw : hermite_weights(v, 2).ddw;
+  for (int col = 0; col < 4; ++col) {
+    w[col] = combine(bv.w, g[col], g[4 + col], g[8 + col], g[12 + col]);
+    d[col] = orders >= 1 ? combine(bv.dw, g[col], g[4 + col], g[8 + col], g[12 + col]) : glm::vec4(0.0f);
+    e[col] = derivatives >= 2 || normals ? combine(ev, g[col], g[4 + col], g[8 + col], g[12 + col]) : glm::vec4(0.0f);
   }
   sample_out s{};
-  s.position = combine(bv.w, q[0], q[1], q[2], q[3]);
-  if (first) {
-    s.su = combine(bv.w, qd[0], qd[1], qd[2], qd[3]);
-    s.sv = combine(bv.dw, q[0], q[1], q[2], q[3]);
+  s.position = combine(bu.w, w[0], w[1], w[2], w[3]);
+  if (orders >= 1) {
+    s.su = combine(bu.dw, w[0], w[1], w[2], w[3]);
+    s.sv = combine(bu.w, d[0], d[1], d[2], d[3]);
   }
-  if (second) {
-    s.suu = combine(bv.w, qdd[0], qdd[1], qdd[2], qdd[3]);
-    s.suv = combine(bv.dw, qd[0], qd[1], qd[2], qd[3]);
-    s.svv = combine(bv.ddw, q[0], q[1], q[2], q[3]);
+  if (derivatives >= 2) {
+    s.suu = combine(bu.ddw, w[0], w[1], w[2], w[3]);
+    s.suv = combine(bu.dw, d[0], d[1], d[2], d[3]);
+    s.svv = combine(bu.w, e[0], e[1], e[2], e[3]);
   }
-  if (normals) {
-    if (!unit(cross3(s.su, s.sv), s.normal)) {
-      // d/du + d/dv of Su x Sv: the limit direction at a pole or a cusp.
-      glm::vec4 suu = s.suu, suv = s.suv, svv = s.svv;
-      if (!second) {
-        const glm::vec4 ddu = hermite_weights(u, 2).ddw, ddv = hermite_weights(v, 2).ddw;
-        glm::vec4 e[4];
-        for (int b = 0; b < 4; ++b) {
-          const glm::vec4* r = g + 4 * b;
-          e[b] = combine(ddu, r[0], r[1], r[2], r[3]);
-        }
-        suu = combine(bv.w, e[0], e[1], e[2], e[3]);
-        suv = combine(bv.dw, qd[0], qd[1], qd[2], qd[3]);
-        svv = combine(ddv, q[0], q[1], q[2], q[3]);
-      }
-      const glm::vec4 f = cross3(suu, s.sv) + cross3(s.su, suv) + cross3(suv, s.sv) + cross3(s.su, svv);
-      if (!unit(f, s.normal)) s.normal = glm::vec4(0.0f, 0.0f, 1.0f, 0.0f);
-    }
+  if (normals && !unit(cross3(s.su, s.sv), s.normal)) {
+    // d/du + d/dv of Su x Sv: the limit direction at a pole or a cusp.
+    const glm::vec4 suu = combine(hermite_weights(u, 2).ddw, w[0], w[1], w[2], w[3]);
+    const glm::vec4 suv = combine(bu.dw, d[0], d[1], d[2], d[3]);
+    const glm::vec4 svv = combine(bu.w, e[0], e[1], e[2], e[3]);
+    const glm::vec4 f = cross3(suu, s.sv) + cross3(s.su, suv) + cross3(suv, s.sv) + cross3(s.su, svv);
+    if (!unit(f, s.normal)) s.normal = glm::vec4(0.0f, 0.0f, 1.0f, 0.0f);
   }
   return s;
 }
 
+// Rows of one surface's output, [first, first + count): its grid rows, or its pairs.
+struct work_item {
+  std::size_t surface;
+  std::uint64_t first, count;
+};
+
 class cpu_surface_engine final : public surface_engine {
  public:
-  std::string name() const override { return "cpu reference"; }
+  explicit cpu_surface_engine(unsigned threads) : threads_(std::max(1u, threads)) {}
+  std::string name() const override {
+    return threads_ == 1 ? "cpu reference" : fmt::format("cpu reference ({} threads)", threads_);
+  }
 
  protected:
   void run(const detail::surface_job& job, surface_samples& out) override {
-    const int d = job.options.derivatives;
-    const bool normals = job.options.normals;
+    // Bands of about 64k samples, taken in turn by the threads.
+    std::vector<work_item> items;
     for (std::size_t index = 0; index < job.resolved.size(); ++index) {
       const detail::resolved_surface& r = job.resolved[index];
-      std::uint64_t row = job.first[index];
-      const auto store = [&](const sample_out& s) {
-        out.position[row] = s.position;
-        if (d >= 1) {
-          out.su[row] = s.su;
-          out.sv[row] = s.sv;
+      const std::uint64_t units = r.pairs.empty() ? r.rows : r.pairs.size();
+      const std::uint64_t per_unit = r.pairs.empty() ? r.cols : 1;
+      const std::uint64_t band = std::max<std::uint64_t>(1, (std::uint64_t{1} << 16) / per_unit);
+      for (std::uint64_t first = 0; first < units; first += band)
+        items.push_back({index, first, std::min(band, units - first)});
+    }
+    if (threads_ == 1 || items.size() == 1) {
+      for (const work_item& item : items) evaluate_item(job, item, out);
+      return;
+    }
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < std::min<std::size_t>(threads_, items.size()); ++t) {
+      pool.emplace_back([&] {
+        try {
+          for (std::size_t k = next++; k < items.size(); k = next++) evaluate_item(job, items[k], out);
+        } catch (...) {
+          const std::lock_guard lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+          next = items.size();
         }
-        if (d >= 2) {
-          out.suu[row] = s.suu;
-          out.suv[row] = s.suv;
-          out.svv[row] = s.svv;
-        }
-        if (normals) out.normal[row] = s.normal;
-        ++row;
-      };
-      if (!r.pairs.empty()) {
-        for (const glm::uvec4& p : r.pairs) {
-          const glm::vec4* g = r.geometry.data() + (std::uint64_t{p.y} * r.pu + p.x) * detail::patch_vectors;
-          store(evaluate_patch(g, std::bit_cast<float>(p.z), std::bit_cast<float>(p.w), d, normals));
-        }
-        continue;
+      });
+    }
+    for (std::thread& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+  }
+
+ private:
+  static void evaluate_item(const detail::surface_job& job, const work_item& item, surface_samples& out) {
+    detail::throw_if_cancelled(job.options.cancel);
+    const int d = job.options.derivatives;
+    const bool normals = job.options.normals;
+    const detail::resolved_surface& r = job.resolved[item.surface];
+    std::uint64_t row = job.first[item.surface] + item.first * (r.pairs.empty() ? r.cols : 1);
+    const auto store = [&](const sample_out& s) {
+      out.position[row] = s.position;
+      if (d >= 1) {
+        out.su[row] = s.su;
+        out.sv[row] = s.sv;
       }
-      for (std::uint64_t gr = 0; gr < r.rows; ++gr) {
-        detail::throw_if_cancelled(job.options.cancel);
-        const auto i = std::min(static_cast<std::uint32_t>(gr / r.sv), r.pv - 1);
-        const float v = r.parameters[r.su + 1 + (gr - std::uint64_t{i} * r.sv)];
-        for (std::uint64_t gc = 0; gc < r.cols; ++gc) {
-          const auto j = std::min(static_cast<std::uint32_t>(gc / r.su), r.pu - 1);
-          const float u = r.parameters[gc - std::uint64_t{j} * r.su];
-          const glm::vec4* g = r.geometry.data() + (std::uint64_t{i} * r.pu + j) * detail::patch_vectors;
-          store(evaluate_patch(g, u, v, d, normals));
-        }
+      if (d >= 2) {
+        out.suu[row] = s.suu;
+        out.suv[row] = s.suv;
+        out.svv[row] = s.svv;
+      }
+      if (normals) out.normal[row] = s.normal;
+      ++row;
+    };
+    if (!r.pairs.empty()) {
+      for (std::uint64_t k = item.first; k < item.first + item.count; ++k) {
+        const glm::uvec4& p = r.pairs[k];
+        const glm::vec4* g = r.geometry.data() + (std::uint64_t{p.y} * r.pu + p.x) * detail::patch_vectors;
+        store(evaluate_patch(g, std::bit_cast<float>(p.z), std::bit_cast<float>(p.w), d, normals));
+      }
+      return;
+    }
+    for (std::uint64_t gr = item.first; gr < item.first + item.count; ++gr) {
+      const auto i = std::min(static_cast<std::uint32_t>(gr / r.sv), r.pv - 1);
+      const float v = r.parameters[r.su + 1 + (gr - std::uint64_t{i} * r.sv)];
+      for (std::uint64_t gc = 0; gc < r.cols; ++gc) {
+        const auto j = std::min(static_cast<std::uint32_t>(gc / r.su), r.pu - 1);
+        const float u = r.parameters[gc - std::uint64_t{j} * r.su];
+        const glm::vec4* g = r.geometry.data() + (std::uint64_t{i} * r.pu + j) * detail::patch_vectors;
+        store(evaluate_patch(g, u, v, d, normals));
       }
     }
   }
+
+  unsigned threads_;
 };
 
 }  // namespace
 
-std::unique_ptr<surface_engine> make_cpu_surface_engine() {
-  return std::make_unique<cpu_surface_engine>();
+std::unique_ptr<surface_engine> make_cpu_surface_engine(unsigned threads) {
+  return std::make_unique<cpu_surface_engine>(threads);
 }
 
 }  // namespace vkinterp

@@ -1,6 +1,6 @@
 // The Vulkan back end of surfaces: the samples in chunks, each a list of pieces (a band of one
 // surface's sample rows, or a range of its at_uv pairs) with the patches they read, that fit
-// the chunk size and one storage-buffer binding each.
+// the chunk size and one texel-buffer binding each.
 #include <algorithm>
 #include <array>
 #include <cstring>
@@ -47,6 +47,14 @@ constexpr std::uint64_t vec4_bytes = 16;
 std::uint64_t element_size(std::uint32_t b) {
   return b == b_parameters ? 4 : 16;
 }
+// The inputs are uniform texel buffers, the results storage texel buffers.
+VkDescriptorType descriptor_type(std::uint32_t b) {
+  return b < b_position ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
+}
+VkFormat format_of(std::uint32_t b) {
+  if (b == b_parameters) return VK_FORMAT_R32_SFLOAT;
+  return b == b_pieces || b == b_pairs ? VK_FORMAT_R32G32B32A32_UINT : VK_FORMAT_R32G32B32A32_SFLOAT;
+}
 
 // A band of sample rows of one surface [start, start + count), or its pairs; with the patch rows
 // [patch_row0, patch_row0 + patch_rows) it reads.
@@ -60,7 +68,8 @@ struct chunk {
   std::vector<piece> pieces;
   std::uint64_t first = 0;  // global output row
   std::uint64_t samples = 0;
-  std::uint64_t vectors = 0;  // of geometry
+  std::uint64_t invocations = 0;  // a patch's samples along a grid row, or a pair, each
+  std::uint64_t vectors = 0;      // of geometry
   std::uint64_t parameters = 0;
   std::uint64_t pairs = 0;
 };
@@ -92,13 +101,15 @@ class vulkan_surface_engine final : public surface_engine {
 
   // The chunks of the job, in output order.
   std::vector<chunk> plan(const detail::surface_job& job) const {
-    const std::uint64_t range = st_.info.limits.max_storage_buffer_range;
+    // Every binding is a texel buffer of at most this many elements.
+    const std::uint64_t range = std::min<std::uint64_t>(st_.info.limits.max_texel_buffer_elements, 1ull << 31);
     const std::uint64_t per_sample = outputs(job) * vec4_bytes;
-    // The most samples one chunk takes: one binding of results, and one dispatch (32-bit indices).
-    const std::uint64_t max_samples =
-        std::min<std::uint64_t>(range / vec4_bytes, std::uint64_t{st_.info.limits.max_compute_work_group_count[0]} *
-                                                        local_size * st_.info.limits.max_compute_work_group_count[1]);
-    const std::uint64_t max_vectors = range / vec4_bytes;
+    // The most invocations one dispatch takes.
+    const std::uint64_t max_invocations =
+        std::min<std::uint64_t>(std::uint64_t{st_.info.limits.max_compute_work_group_count[0]} * local_size *
+                                    st_.info.limits.max_compute_work_group_count[1],
+                                1ull << 31);
+    const std::uint64_t max_samples = range, max_vectors = range;
     std::vector<chunk> chunks;
     chunk current;
     const auto bytes = [&](const chunk& c) {
@@ -138,14 +149,16 @@ class vulkan_surface_engine final : public surface_engine {
         const auto with = [&](const piece& p) {
           chunk c = current;
           c.samples += std::uint64_t{p.count} * per_unit;
+          c.invocations += std::uint64_t{p.count} * (pairs ? 1 : r.pu);
           c.vectors += std::uint64_t{p.patch_rows} * r.pu * detail::patch_vectors;
           c.parameters += r.parameters.size();
           c.pairs += pairs ? p.count : 0;
           return c;
         };
         const auto within_bindings = [&](const chunk& c) {
-          return c.samples <= max_samples && c.vectors <= max_vectors && c.pairs <= max_vectors &&
-                 c.parameters <= range / 4 && c.pieces.size() + 1 <= max_vectors / VKI_PIECE_TEXELS;
+          return c.samples <= max_samples && c.invocations <= max_invocations && c.vectors <= max_vectors &&
+                 c.pairs <= max_vectors && c.parameters <= range &&
+                 c.pieces.size() + 1 <= max_vectors / VKI_PIECE_TEXELS;
         };
         const auto fits = [&](std::uint64_t n) {
           const chunk c = with(make(n));
@@ -210,7 +223,7 @@ class vulkan_surface_engine final : public surface_engine {
       auto* geometry = static_cast<glm::vec4*>(buffers_[b_geometry].storage.mapped);
       auto* parameters = static_cast<float*>(buffers_[b_parameters].storage.mapped);
       auto* pairs = static_cast<glm::uvec4*>(buffers_[b_pairs].storage.mapped);
-      std::uint64_t sample = 0, vector = 0, parameter = 0, pair = 0;
+      std::uint64_t sample = 0, vector = 0, parameter = 0, pair = 0, invocation = 0;
       for (std::size_t k = 0; k < c.pieces.size(); ++k) {
         const piece& p = c.pieces[k];
         const detail::resolved_surface& r = job.resolved[p.surface];
@@ -233,16 +246,17 @@ class vulkan_surface_engine final : public surface_engine {
                                          p.patch_row0,
                                          static_cast<std::uint32_t>(vector),
                                          static_cast<std::uint32_t>(at_pairs ? pair : parameter),
-                                         0u,
+                                         static_cast<std::uint32_t>(invocation),
                                          0u};
         std::memcpy(table + 12 * k, words, sizeof(words));
         sample += std::uint64_t{p.count} * (at_pairs ? 1 : r.cols);
+        invocation += std::uint64_t{p.count} * (at_pairs ? 1 : r.pu);
         vector += patch_vectors;
         parameter += r.parameters.size();
         if (at_pairs) pair += p.count;
       }
       for (std::uint32_t b : {b_pieces, b_geometry, b_parameters, b_pairs}) detail::flush(st_, buffers_[b].storage);
-      dispatch(pipeline, static_cast<std::uint32_t>(c.pieces.size()), c.samples);
+      dispatch(pipeline, static_cast<std::uint32_t>(c.pieces.size()), c.invocations);
       for (std::uint32_t b : written) detail::invalidate(st_, buffers_[b].storage);
       const auto copy_out = [&](std::uint32_t b, std::vector<glm::vec4>& to) {
         std::memcpy(to.data() + c.first, buffers_[b].storage.mapped, c.samples * per_vec);
@@ -269,12 +283,12 @@ class vulkan_surface_engine final : public surface_engine {
     }
   }
 
-  void dispatch(VkPipeline pipeline, std::uint32_t piece_count, std::uint64_t samples) {
-    const std::uint64_t groups = (samples + local_size - 1) / local_size;
+  void dispatch(VkPipeline pipeline, std::uint32_t piece_count, std::uint64_t invocations) {
+    const std::uint64_t groups = (invocations + local_size - 1) / local_size;
     const std::uint32_t gx =
         static_cast<std::uint32_t>(std::min<std::uint64_t>(groups, st_.info.limits.max_compute_work_group_count[0]));
     const auto gy = static_cast<std::uint32_t>((groups + gx - 1) / gx);
-    const detail::wire::surface_constants pc{piece_count, static_cast<std::uint32_t>(samples), gx * local_size};
+    const detail::wire::surface_constants pc{piece_count, static_cast<std::uint32_t>(invocations), gx * local_size};
     check(vk_.vkResetCommandBuffer(commands_, 0), "vkResetCommandBuffer");
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
@@ -306,14 +320,15 @@ class vulkan_surface_engine final : public surface_engine {
 
   void create_objects() {
     std::array<VkDescriptorType, binding_count> types{};
-    types.fill(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    for (std::uint32_t b = 0; b < binding_count; ++b) types[b] = descriptor_type(b);
     set_layout_ = detail::make_set_layout(st_, types);
     pipeline_layout_ = detail::make_pipeline_layout(st_, set_layout_.get(), sizeof(detail::wire::surface_constants));
-    const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, binding_count};
+    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, b_position},
+                                          {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, binding_count - b_position}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = 1;
-    pool_info.poolSizeCount = 1;
-    pool_info.pPoolSizes = &size;
+    pool_info.poolSizeCount = 2;
+    pool_info.pPoolSizes = sizes;
     VkDescriptorPool pool = VK_NULL_HANDLE;
     check(vk_.vkCreateDescriptorPool(device_, &pool_info, nullptr, &pool), "vkCreateDescriptorPool");
     pool_ = {vk_, device_, pool};
@@ -360,22 +375,26 @@ class vulkan_surface_engine final : public surface_engine {
     // The new buffer is made before the old one goes: a failed allocation leaves the descriptor
     // pointing at a live buffer.
     buffer fresh;
-    fresh.storage =
-        detail::make_mapped_buffer(st_, elements * element_size(b), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, memory_type_);
+    const VkBufferUsageFlags usage = descriptor_type(b) == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
+                                         ? VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT
+                                         : VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT;
+    fresh.storage = detail::make_mapped_buffer(st_, elements * element_size(b), usage, memory_type_);
+    fresh.view = detail::make_view(st_, fresh.storage.buffer.get(), format_of(b), 0, elements * element_size(b));
     fresh.capacity = elements;
-    VkDescriptorBufferInfo info{fresh.storage.buffer.get(), 0, elements * element_size(b)};
+    const VkBufferView view = fresh.view.get();
     VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     write.dstSet = set_;
     write.dstBinding = b;
     write.descriptorCount = 1;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    write.pBufferInfo = &info;
+    write.descriptorType = descriptor_type(b);
+    write.pTexelBufferView = &view;
     vk_.vkUpdateDescriptorSets(device_, 1, &write, 0, nullptr);
     buffers_[b] = std::move(fresh);
   }
 
   struct buffer {
     detail::mapped_buffer storage;
+    detail::unique_buffer_view view;
     std::uint64_t capacity = 0;
   };
 

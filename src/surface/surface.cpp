@@ -57,116 +57,135 @@ struct line_rule {
   std::vector<double> delta;  // cardinal: knot intervals, one a segment
 };
 
-// Solves the natural spline's slopes (uniform knots): T[k-1] + 4 T[k] + T[k+1] = 3 (P[k+1] -
-// P[k-1]); open ends 2 T[0] + T[1] = 3 (P[1] - P[0]) and T[n-2] + 2 T[n-1] = 3 (P[n-1] - P[n-2]);
-// closed, the indices wrap (Sherman-Morrison on the cyclic system).
-void natural_slopes(const std::vector<double>& p, bool closed, std::vector<double>& t, std::vector<double>& scratch) {
-  const std::size_t n = p.size();
-  t.assign(n, 0.0);
-  scratch.assign(2 * n, 0.0);
-  double* c = scratch.data();  // the modified super-diagonal
-  double* d = scratch.data() + n;
-  // Thomas algorithm on (a = 1, b, c = 1) with the right side r, into x.
-  const auto thomas = [&](const std::vector<double>& b, const std::vector<double>& r, std::vector<double>& x) {
+// The rules below work on W lines at once: a line's value k is p[k * W + w] for line w, so that
+// one pass over a grid reads and writes it in memory order.
+
+// Solves the natural spline's slopes (uniform knots) of W lines of n values: T[k-1] + 4 T[k] +
+// T[k+1] = 3 (P[k+1] - P[k-1]); open ends 2 T[0] + T[1] = 3 (P[1] - P[0]) and T[n-2] + 2 T[n-1] =
+// 3 (P[n-1] - P[n-2]); closed, the indices wrap (Sherman-Morrison on the cyclic system).
+void natural_slopes(const std::vector<double>& p, std::size_t n, std::size_t W, bool closed, std::vector<double>& t) {
+  // Thomas algorithm on (1, b[k], 1) with right sides r (n x W), into x; the same matrix for every line.
+  const auto thomas = [&](const std::vector<double>& b, std::vector<double> r, std::vector<double>& x) {
+    std::vector<double> c(n);
     c[0] = 1.0 / b[0];
-    d[0] = r[0] / b[0];
+    for (std::size_t w = 0; w < W; ++w) r[w] /= b[0];
     for (std::size_t k = 1; k < n; ++k) {
       const double m = b[k] - c[k - 1];
       c[k] = 1.0 / m;
-      d[k] = (r[k] - d[k - 1]) / m;
+      for (std::size_t w = 0; w < W; ++w) r[k * W + w] = (r[k * W + w] - r[(k - 1) * W + w]) / m;
     }
-    x.assign(n, 0.0);
-    x[n - 1] = d[n - 1];
-    for (std::size_t k = n - 1; k-- > 0;) x[k] = d[k] - c[k] * x[k + 1];
+    x.assign(n * W, 0.0);
+    for (std::size_t w = 0; w < W; ++w) x[(n - 1) * W + w] = r[(n - 1) * W + w];
+    for (std::size_t k = n - 1; k-- > 0;) {
+      for (std::size_t w = 0; w < W; ++w) x[k * W + w] = r[k * W + w] - c[k] * x[(k + 1) * W + w];
+    }
   };
-  std::vector<double> b(n, 4.0), r(n);
+  std::vector<double> b(n, 4.0), r(n * W);
+  const auto at = [&](std::size_t k, std::size_t w) { return p[k * W + w]; };
   if (!closed) {
     b[0] = 2.0;
     b[n - 1] = 2.0;
-    r[0] = 3.0 * (p[1] - p[0]);
-    r[n - 1] = 3.0 * (p[n - 1] - p[n - 2]);
-    for (std::size_t k = 1; k + 1 < n; ++k) r[k] = 3.0 * (p[k + 1] - p[k - 1]);
-    thomas(b, r, t);
+    for (std::size_t w = 0; w < W; ++w) {
+      r[w] = 3.0 * (at(1, w) - at(0, w));
+      r[(n - 1) * W + w] = 3.0 * (at(n - 1, w) - at(n - 2, w));
+      for (std::size_t k = 1; k + 1 < n; ++k) r[k * W + w] = 3.0 * (at(k + 1, w) - at(k - 1, w));
+    }
+    thomas(b, std::move(r), t);
     return;
   }
-  for (std::size_t k = 0; k < n; ++k) r[k] = 3.0 * (p[(k + 1) % n] - p[(k + n - 1) % n]);
+  for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t w = 0; w < W; ++w) r[k * W + w] = 3.0 * (at((k + 1) % n, w) - at((k + n - 1) % n, w));
+  }
   // A = T + u w^T with the corners A[0][n-1] = A[n-1][0] = 1: u = (g, 0.., 1), w = (1, 0.., 1/g).
   const double g = -4.0;
   b[0] -= g;
   b[n - 1] -= 1.0 / g;
-  std::vector<double> y, z, e(n, 0.0);
-  thomas(b, r, y);
-  e[0] = g;
-  e[n - 1] = 1.0;
-  thomas(b, e, z);
-  const double f = (y[0] + y[n - 1] / g) / (1.0 + z[0] + z[n - 1] / g);
-  for (std::size_t k = 0; k < n; ++k) t[k] = y[k] - f * z[k];
+  std::vector<double> y, z, e(n * W, 0.0);
+  thomas(b, std::move(r), y);
+  for (std::size_t w = 0; w < W; ++w) {
+    e[w] = g;
+    e[(n - 1) * W + w] = 1.0;
+  }
+  thomas(b, std::move(e), z);
+  t.resize(n * W);
+  for (std::size_t w = 0; w < W; ++w) {
+    const double f = (y[w] + y[(n - 1) * W + w] / g) / (1.0 + z[w] + z[(n - 1) * W + w] / g);
+    for (std::size_t k = 0; k < n; ++k) t[k * W + w] = y[k * W + w] - f * z[k * W + w];
+  }
 }
 
-// Segments (y0, y1, m0, m1) of a line of n values.
-void apply(const line_rule& rule, const std::vector<double>& p, std::vector<double>& out,
-           std::vector<double>& scratch_t, std::vector<double>& scratch) {
-  const std::size_t n = p.size();
+// Segments (y0, y1, m0, m1) of W lines of n values: out[(segment * 4 + q) * W + w].
+void apply(const line_rule& rule, const std::vector<double>& p, std::size_t n, std::size_t W,
+           std::vector<double>& out) {
   if (rule.type == surface_type::bezier) {
     const std::size_t segments = (n - 1) / 3;
-    out.resize(4 * segments);
+    out.resize(4 * segments * W);
     for (std::size_t k = 0; k < segments; ++k) {
-      out[4 * k] = p[3 * k];
-      out[4 * k + 1] = p[3 * k + 3];
-      out[4 * k + 2] = 3.0 * (p[3 * k + 1] - p[3 * k]);
-      out[4 * k + 3] = 3.0 * (p[3 * k + 3] - p[3 * k + 2]);
+      for (std::size_t w = 0; w < W; ++w) {
+        const auto at = [&](std::size_t m) { return p[m * W + w]; };
+        out[(4 * k) * W + w] = at(3 * k);
+        out[(4 * k + 1) * W + w] = at(3 * k + 3);
+        out[(4 * k + 2) * W + w] = 3.0 * (at(3 * k + 1) - at(3 * k));
+        out[(4 * k + 3) * W + w] = 3.0 * (at(3 * k + 3) - at(3 * k + 2));
+      }
     }
     return;
   }
   const std::size_t segments = rule.closed ? n : n - 1;
-  // Node values Y and slopes T (per unit of the knots), nodes 0..n-1.
-  std::vector<double>& t = scratch_t;
-  std::vector<double> y;
   const bool duplicate = rule.end == end_condition::duplicate;
-  // The point at index k of the line, with its ends' ghost points.
-  const auto at = [&](std::ptrdiff_t k) {
+  // The point at index k of line w, with its ends' ghost points.
+  const auto at = [&](std::ptrdiff_t k, std::size_t w) {
     const auto m = static_cast<std::ptrdiff_t>(n);
-    if (rule.closed) return p[static_cast<std::size_t>(((k % m) + m) % m)];
-    if (k < 0) return duplicate ? p[0] : 2.0 * p[0] - p[1];
-    if (k >= m) return duplicate ? p[n - 1] : 2.0 * p[n - 1] - p[n - 2];
-    return p[static_cast<std::size_t>(k)];
+    const auto value = [&](std::size_t i) { return p[i * W + w]; };
+    if (rule.closed) return value(static_cast<std::size_t>(((k % m) + m) % m));
+    if (k < 0) return duplicate ? value(0) : 2.0 * value(0) - value(1);
+    if (k >= m) return duplicate ? value(n - 1) : 2.0 * value(n - 1) - value(n - 2);
+    return value(static_cast<std::size_t>(k));
   };
+  // Node values Y and slopes T (per unit of the knots), n x W.
+  std::vector<double> y, t;
   if (rule.type == surface_type::natural) {
-    natural_slopes(p, rule.closed, t, scratch);
+    natural_slopes(p, n, W, rule.closed, t);
     y = p;
   } else if (rule.type == surface_type::bspline) {
-    y.resize(n);
-    t.resize(n);
+    y.resize(n * W);
+    t.resize(n * W);
     for (std::size_t k = 0; k < n; ++k) {
       const auto i = static_cast<std::ptrdiff_t>(k);
-      y[k] = (at(i - 1) + 4.0 * at(i) + at(i + 1)) / 6.0;
-      t[k] = (at(i + 1) - at(i - 1)) / 2.0;
+      for (std::size_t w = 0; w < W; ++w) {
+        y[k * W + w] = (at(i - 1, w) + 4.0 * at(i, w) + at(i + 1, w)) / 6.0;
+        t[k * W + w] = (at(i + 1, w) - at(i - 1, w)) / 2.0;
+      }
     }
   } else {  // cardinal, on the direction's knots
     y = p;
-    t.resize(n);
+    t.resize(n * W);
     const double two_a = 2.0 * rule.tension;
     const auto& dl = rule.delta;
     for (std::size_t k = 0; k < n; ++k) {
       const auto i = static_cast<std::ptrdiff_t>(k);
-      if (!rule.closed && (k == 0 || k == n - 1)) {
-        const double d = k == 0 ? (p[1] - p[0]) / dl[0] : (p[n - 1] - p[n - 2]) / dl[n - 2];
-        t[k] = (duplicate ? rule.tension : two_a) * d;
-        continue;
+      for (std::size_t w = 0; w < W; ++w) {
+        if (!rule.closed && (k == 0 || k == n - 1)) {
+          const double d = k == 0 ? (at(1, w) - at(0, w)) / dl[0] : (at(i, w) - at(i - 1, w)) / dl[n - 2];
+          t[k * W + w] = (duplicate ? rule.tension : two_a) * d;
+          continue;
+        }
+        const double before = dl[k == 0 ? segments - 1 : k - 1], after = dl[k];
+        t[k * W + w] = two_a * ((at(i, w) - at(i - 1, w)) / before - (at(i + 1, w) - at(i - 1, w)) / (before + after) +
+                                (at(i + 1, w) - at(i, w)) / after);
       }
-      const double before = dl[k == 0 ? segments - 1 : k - 1], after = dl[k];
-      t[k] = two_a *
-             ((at(i) - at(i - 1)) / before - (at(i + 1) - at(i - 1)) / (before + after) + (at(i + 1) - at(i)) / after);
     }
   }
-  out.resize(4 * segments);
+  out.resize(4 * segments * W);
   for (std::size_t k = 0; k < segments; ++k) {
     const std::size_t k1 = (k + 1) % n;
     const double h = rule.type == surface_type::cardinal ? rule.delta[k] : 1.0;
-    out[4 * k] = y[k];
-    out[4 * k + 1] = y[k1];
-    out[4 * k + 2] = h * t[k];
-    out[4 * k + 3] = h * t[k1];
+    for (std::size_t w = 0; w < W; ++w) {
+      out[(4 * k) * W + w] = y[k * W + w];
+      out[(4 * k + 1) * W + w] = y[k1 * W + w];
+      out[(4 * k + 2) * W + w] = h * t[k * W + w];
+      out[(4 * k + 3) * W + w] = h * t[k1 * W + w];
+    }
   }
 }
 
@@ -213,36 +232,30 @@ line_rule rule_of(const surface& s, int direction, std::uint64_t index) {
   return r;
 }
 
-// Geometry of a linear family: the v rule on every column, then the u rule on every row of
-// those results (the tensor product of the two linear maps).
+// Geometry of a linear family: the v rule on every column at once, then the u rule on every row
+// of those results (the tensor product of the two linear maps).
 void linear_geometry(const surface& s, std::uint64_t index, detail::resolved_surface& out) {
   const line_rule ru = rule_of(s, 0, index), rv = rule_of(s, 1, index);
   const std::uint32_t pu = out.pu, pv = out.pv, K = s.components;
-  // A[(i * 4 + b) * cols + col][k]: the v rule's result b of segment i, per column.
-  std::vector<double> a(std::size_t{pv} * 4 * s.cols * K);
-  std::vector<double> line, seg, t, scratch;
-  for (std::uint32_t col = 0; col < s.cols; ++col) {
-    for (std::uint32_t k = 0; k < K; ++k) {
-      line.resize(s.rows);
-      for (std::uint32_t r = 0; r < s.rows; ++r) line[r] = s.points[(std::size_t{r} * s.cols + col) * K + k];
-      apply(rv, line, seg, t, scratch);
-      for (std::uint32_t i = 0; i < pv; ++i) {
-        for (int b = 0; b < 4; ++b) a[((std::size_t{i} * 4 + b) * s.cols + col) * K + k] = seg[4 * i + b];
-      }
-    }
-  }
+  // The grid as rows lines of cols * K values, then the v rule's results: a[((i * 4 + b) * cols
+  // + col) * K + k] for segment i along v.
+  const std::vector<double> grid(s.points.begin(), s.points.end());
+  std::vector<double> a, row, seg;
+  apply(rv, grid, s.rows, std::size_t{s.cols} * K, a);
   out.geometry.assign(std::size_t{pu} * pv * detail::patch_vectors, glm::vec4(0.0f));
+  const std::size_t width = std::size_t{s.cols} * K;
   for (std::uint32_t i = 0; i < pv; ++i) {
     for (int b = 0; b < 4; ++b) {
-      for (std::uint32_t k = 0; k < K; ++k) {
-        line.resize(s.cols);
-        for (std::uint32_t col = 0; col < s.cols; ++col)
-          line[col] = a[((std::size_t{i} * 4 + b) * s.cols + col) * K + k];
-        apply(ru, line, seg, t, scratch);
-        for (std::uint32_t j = 0; j < pu; ++j) {
-          for (int aa = 0; aa < 4; ++aa) {
-            out.geometry[(std::size_t{i} * pu + j) * detail::patch_vectors + 4 * b + aa][static_cast<int>(k)] =
-                static_cast<float>(seg[4 * j + aa]);
+      const auto first =
+          a.begin() + static_cast<std::ptrdiff_t>((std::size_t{i} * 4 + static_cast<std::size_t>(b)) * width);
+      row.assign(first, first + static_cast<std::ptrdiff_t>(width));
+      apply(ru, row, s.cols, K, seg);  // seg[(j * 4 + aa) * K + k]
+      for (std::uint32_t j = 0; j < pu; ++j) {
+        glm::vec4* g = out.geometry.data() + (std::size_t{i} * pu + j) * detail::patch_vectors + 4 * b;
+        for (int aa = 0; aa < 4; ++aa) {
+          for (std::uint32_t k = 0; k < K; ++k) {
+            g[aa][static_cast<int>(k)] =
+                static_cast<float>(seg[(std::size_t{j} * 4 + static_cast<std::size_t>(aa)) * K + k]);
           }
         }
       }
