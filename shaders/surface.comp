@@ -1,5 +1,5 @@
 #version 450
-// Tensor-product bicubic surfaces (docs/SURFACES.md, docs/MATH.md section 13). On a grid, one
+// Tensor-product bicubic surfaces (docs/SURFACES.md, docs/MATH.md section 15). On a grid, one
 // invocation takes one patch's samples along one row of the grid: it reads the patch's 16
 // Hermite-form vectors once, sums them with the Hermite basis along v, then each sample sums those
 // four along u. At at_uv pairs, one invocation per pair does the same. Every family comes in that

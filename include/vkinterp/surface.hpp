@@ -1,6 +1,6 @@
 #pragma once
 // Tensor-product bicubic surfaces over grids of control points, on either back end
-// (docs/SURFACES.md; the formulas are in docs/MATH.md section 13).
+// (docs/SURFACES.md; the formulas are in docs/MATH.md section 15).
 
 #include <atomic>
 #include <cstdint>

@@ -88,6 +88,8 @@ struct plot_args {
   std::uint32_t samples = 0;  // 0: the job's own sampling
 };
 int run_plot(const common_options& common, const plot_args& args);
+// plot --out FILE.png: a shaded view of the job's surfaces.
+int run_plot_surfaces(const common_options& common, const plot_args& args);
 
 struct basis_args {
   std::string type = "cardinal", out, matrix;

@@ -3,6 +3,7 @@
 // on interpolation splines).
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -86,6 +87,10 @@ constexpr std::size_t legend_entries = 12;
 }  // namespace
 
 int run_plot(const common_options& common, const plot_args& args) {
+  if (std::filesystem::path(args.out).extension() == ".png") {
+    if (!args.curves.empty() || args.samples) throw input_error("--curves and --samples draw curves, into FILE.svg");
+    return run_plot_surfaces(common, args);
+  }
   check_extension("--out", args.out, ".svg", "the picture");
   const validated_batch job = read_job(args.job, common);
   std::vector<std::size_t> chosen;

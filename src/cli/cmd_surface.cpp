@@ -1,5 +1,7 @@
 // vkinterp surface: the surfaces of a job file into .npy arrays, or a mesh (.glb, .ply).
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -11,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli.hpp"
+#include "cli/raster.hpp"
 #include "core/replace_file.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/job_file.hpp"
@@ -209,6 +212,92 @@ void write_npy(replacement_file& file, const std::vector<surface>& surfaces, con
   }
 }
 
+// A shaded view of the surfaces: an orthographic camera from azimuth 235 degrees and elevation 35
+// degrees above the x-y plane, triangles filled with a depth buffer, their vertex normals
+// interpolated and lit from the upper left, both sides alike, one colour a surface.
+raster render_view(const std::vector<surface>& surfaces, const surface_samples& r, std::uint32_t width,
+                   std::uint32_t height) {
+  const double az = 235.0 * 3.14159265358979 / 180, el = 35.0 * 3.14159265358979 / 180;
+  const std::array<double, 3> toward = {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+  const std::array<double, 3> right = {-std::sin(az), std::cos(az), 0.0};
+  const std::array<double, 3> up = {toward[1] * right[2] - toward[2] * right[1],
+                                    toward[2] * right[0] - toward[0] * right[2],
+                                    toward[0] * right[1] - toward[1] * right[0]};
+  const auto dot = [](const std::array<double, 3>& a, const glm::vec4& b) {
+    return a[0] * b.x + a[1] * b.y + a[2] * b.z;
+  };
+  const std::uint64_t n = r.first.back();
+  std::vector<double> sx(n), sy(n), depth(n);
+  double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    sx[k] = dot(right, r.position[k]);
+    sy[k] = dot(up, r.position[k]);
+    depth[k] = dot(toward, r.position[k]);
+    lo_x = std::min(lo_x, sx[k]);
+    hi_x = std::max(hi_x, sx[k]);
+    lo_y = std::min(lo_y, sy[k]);
+    hi_y = std::max(hi_y, sy[k]);
+  }
+  const double margin = 0.06;
+  const double scale = std::min(width * (1 - 2 * margin) / std::max(hi_x - lo_x, 1e-30),
+                                height * (1 - 2 * margin) / std::max(hi_y - lo_y, 1e-30));
+  const double cx = (lo_x + hi_x) / 2, cy = (lo_y + hi_y) / 2;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    sx[k] = width / 2.0 + (sx[k] - cx) * scale;
+    sy[k] = height / 2.0 - (sy[k] - cy) * scale;
+  }
+  raster image{width, height, 8, std::vector<std::uint16_t>(std::uint64_t{width} * height * 4, 255)};
+  std::vector<double> z(std::uint64_t{width} * height, -1e300);
+  const std::array<std::array<double, 3>, 6> palette = {{{0.30, 0.55, 0.85},
+                                                         {0.90, 0.55, 0.25},
+                                                         {0.35, 0.70, 0.40},
+                                                         {0.80, 0.35, 0.45},
+                                                         {0.60, 0.50, 0.80},
+                                                         {0.75, 0.70, 0.30}}};
+  // The light: from the camera's upper left.
+  std::array<double, 3> light{};
+  for (int c = 0; c < 3; ++c) light[c] = 0.6 * toward[c] + 0.5 * up[c] - 0.45 * right[c];
+  const double light_length = std::sqrt(light[0] * light[0] + light[1] * light[1] + light[2] * light[2]);
+  for (double& c : light) c /= light_length;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const std::vector<std::uint32_t> tri = triangles(surfaces, i, r.first[i]);
+    const auto& colour = palette[i % palette.size()];
+    for (std::size_t t = 0; t < tri.size(); t += 3) {
+      const std::uint32_t a = tri[t], b = tri[t + 1], c = tri[t + 2];
+      const double area = (sx[b] - sx[a]) * (sy[c] - sy[a]) - (sx[c] - sx[a]) * (sy[b] - sy[a]);
+      if (area == 0) continue;
+      const auto x0 = static_cast<std::int64_t>(std::max(0.0, std::floor(std::min({sx[a], sx[b], sx[c]}))));
+      const auto x1 = static_cast<std::int64_t>(std::min(width - 1.0, std::ceil(std::max({sx[a], sx[b], sx[c]}))));
+      const auto y0 = static_cast<std::int64_t>(std::max(0.0, std::floor(std::min({sy[a], sy[b], sy[c]}))));
+      const auto y1 = static_cast<std::int64_t>(std::min(height - 1.0, std::ceil(std::max({sy[a], sy[b], sy[c]}))));
+      for (std::int64_t y = y0; y <= y1; ++y) {
+        for (std::int64_t x = x0; x <= x1; ++x) {
+          const double px = x + 0.5, py = y + 0.5;
+          const double wa = ((sx[b] - px) * (sy[c] - py) - (sx[c] - px) * (sy[b] - py)) / area;
+          const double wb = ((sx[c] - px) * (sy[a] - py) - (sx[a] - px) * (sy[c] - py)) / area;
+          const double wc = 1 - wa - wb;
+          if (wa < 0 || wb < 0 || wc < 0) continue;
+          const double d = wa * depth[a] + wb * depth[b] + wc * depth[c];
+          const std::uint64_t at = static_cast<std::uint64_t>(y) * width + static_cast<std::uint64_t>(x);
+          if (d <= z[at]) continue;
+          z[at] = d;
+          double nl = 0;
+          for (int k = 0; k < 3; ++k) {
+            const double nk = wa * r.normal[a][k] + wb * r.normal[b][k] + wc * r.normal[c][k];
+            nl += nk * light[static_cast<std::size_t>(k)];
+          }
+          const double shade = 0.25 + 0.75 * std::abs(nl);  // both sides lit alike
+          for (int k = 0; k < 3; ++k) {
+            image.rgba[at * 4 + static_cast<std::uint64_t>(k)] = static_cast<std::uint16_t>(
+                std::lround(255 * std::min(1.0, colour[static_cast<std::size_t>(k)] * shade)));
+          }
+        }
+      }
+    }
+  }
+  return image;
+}
+
 }  // namespace
 
 int run_surface(const common_options& common, const surface_args& args) {
@@ -275,6 +364,35 @@ int run_surface(const common_options& common, const surface_args& args) {
     const std::string kernels = r.device_seconds >= 0 ? fmt::format(" (kernels {:.3f} s)", r.device_seconds) : "";
     fmt::print(stderr, "vkinterp: {} samples of {} surface{} on {} in {:.3f} s{} -> {}\n", r.first.back(),
                surfaces.size(), surfaces.size() == 1 ? "" : "s", be.description, r.wall_seconds, kernels, args.out);
+  }
+  return exit_ok;
+}
+
+int run_plot_surfaces(const common_options& common, const plot_args& args) {
+  job_read_options read;
+  read.confine_inputs = common.confine_inputs;
+  std::vector<surface> surfaces;
+  try {
+    surfaces = load_surfaces(args.job, read);
+  } catch (const input_error& e) {
+    if (std::string_view(e.what()).find("\"surfaces\" is missing") == std::string_view::npos) throw;
+    throw input_error(
+        fmt::format("--out '{}': a PNG is a shaded view of a job's surfaces, and '{}' has none "
+                    "(its curves are drawn into FILE.svg)",
+                    args.out, args.job));
+  }
+  check_meshable(surfaces);
+  replacement_file file(args.out);
+  backend be = open_backend(common);
+  const std::unique_ptr<surface_engine> engine = be.ctx ? make_gpu_surface_engine(be.ctx) : make_cpu_surface_engine();
+  surface_samples r;
+  engine->evaluate(surfaces, {.derivatives = 0, .normals = true, .cancel = &interrupted}, r);
+  if (report_validation(be)) return exit_validation;
+  write_png(file, render_view(surfaces, r, 960, 720));
+  file.commit();
+  if (!common.quiet) {
+    fmt::print(stderr, "vkinterp: {} surface{} ({} samples) on {}, shaded -> {}\n", surfaces.size(),
+               surfaces.size() == 1 ? "" : "s", r.first.back(), be.description, args.out);
   }
   return exit_ok;
 }

@@ -303,9 +303,10 @@ int main(int argc, char** argv) {
           "UINT64"));
 
   plot_args plot;
-  CLI::App* plot_cmd = app.add_subcommand("plot", "Draw the curves of a job with their control points (SVG)");
+  CLI::App* plot_cmd = app.add_subcommand(
+      "plot", "Draw the curves of a job with their control points (SVG), or its surfaces shaded (PNG)");
   plot_cmd->add_option("--job", plot.job, "Job file, or - for standard input")->required();
-  plot_cmd->add_option("--out", plot.out, "Picture: FILE.svg")->required();
+  plot_cmd->add_option("--out", plot.out, "Picture: FILE.svg (curves) or FILE.png (surfaces, 960 x 720)")->required();
   plot_cmd->add_option("--samples", plot.samples, "Samples per segment for every curve (default: the job's)")
       ->check(CLI::Range(1u, vkinterp::max_samples_per_segment));
   plot_cmd->add_option("--curves", plot.curves, "Which curves to draw, e.g. 0,3,5-9 (default: all)");

@@ -1,5 +1,5 @@
 // Surfaces: validation, and the patches of every family in bicubic Hermite form (docs/MATH.md
-// section 13), shared by both back ends.
+// section 15), shared by both back ends.
 #include "vkinterp/surface.hpp"
 
 #include <algorithm>

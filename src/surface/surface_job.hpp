@@ -1,7 +1,7 @@
 #pragma once
 // A batch of surfaces resolved for the kernels, shared by both back ends: every patch in
 // bicubic Hermite form, computed from the family's control grid in double precision and
-// rounded once (docs/MATH.md section 13).
+// rounded once (docs/MATH.md section 15).
 
 #include <cstdint>
 #include <vector>

@@ -2,10 +2,12 @@
 // one clear message (and nothing left behind) per bad input.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "cli/raster.hpp"
 #include "support/cli_fixture.hpp"
+#include "support/sanitizers.hpp"
 #include "vkinterp/colour.hpp"
 
 namespace vkinterp::test {
@@ -257,9 +259,11 @@ TEST_F(ColourCli, AGivenCentreIsUsedEvenAtTheOrigin) {
 }
 
 TEST_F(ColourCli, AnInterruptedRenderLeavesNoFile) {
-  // A 4096 x 4096 CPU render takes seconds: interrupted while it runs, then while it writes.
+  // A 4096 x 4096 CPU render takes seconds: interrupted while it runs, then while it writes
+  // (2048 x 2048 under the sanitizers, which make it as slow).
   const std::string args =
-      "--device cpu gradient --stops 0:#000000,1:#ffffff --size 4096x4096 --out big.png --raw big.npy";
+      fmt::format("--device cpu gradient --stops 0:#000000,1:#ffffff --size {0}x{0} --out big.png --raw big.npy",
+                  reduced_sweeps ? 2048 : 4096);
   const int early = run_and_signal(
       args, SIGINT, [] { return false; }, 1.0);
   EXPECT_TRUE(early == 130 || early == 128 + SIGINT) << early;
@@ -277,6 +281,29 @@ TEST_F(ColourCli, AnUpscaleTooLargeIsRefusedBeforeAnyWork) {
   EXPECT_NE(r.output.find("upscale: scale 2000: the output would be 128000 x 128000 pixels"), std::string::npos)
       << r.output;
   expect_only({"small.png"});
+}
+
+// plot --out FILE.png: a shaded view of a job's surfaces, one colour a surface, lit by the normals.
+TEST_F(ColourCli, SurfacesArePlottedShaded) {
+  const std::string job = std::string(VKINTERP_SOURCE_DIR) + "/examples/jobs/surfaces.json";
+  ASSERT_EQ(run("-q plot --job " + job + " --out view.png").status, 0);
+  const cli::raster v = cli::read_png(dir_ / "view.png");
+  ASSERT_EQ(v.width, 960u);
+  ASSERT_EQ(v.height, 720u);
+  std::uint64_t blue = 0, orange = 0, levels = 0;
+  std::vector<bool> seen(256, false);
+  for (std::uint64_t i = 0; i < std::uint64_t{v.width} * v.height; ++i) {
+    const int r = v.rgba[4 * i], g = v.rgba[4 * i + 1], b = v.rgba[4 * i + 2];
+    if (r == 255 && g == 255 && b == 255) continue;
+    blue += b > r;
+    orange += r > b;
+    if (!seen[static_cast<std::size_t>(r)]) ++levels;
+    seen[static_cast<std::size_t>(r)] = true;
+  }
+  // Both surfaces drawn, each over a sizeable area, and shaded (many levels, not flat fills).
+  EXPECT_GT(blue, 960u * 720u / 20) << "the terrain";
+  EXPECT_GT(orange, 960u * 720u / 40) << "the vase";
+  EXPECT_GT(levels, 40u);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "support/gpu_fixture.hpp"
+#include "support/sanitizers.hpp"
 #include "vkinterp/colour.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/image.hpp"
@@ -86,6 +87,7 @@ TEST_F(ColourGpu, GradientsMatchTheCpuInEveryConfiguration) {
       for (std::size_t space = 0; space < colour_space_count; ++space) {
         // srgb, srgb-linear and oklab with every set; each other space with one of them.
         if (space >= 3 && (space + static_cast<std::size_t>(set)) % std::size(stop_sets) != 0) continue;
+        if (reduced_sweeps && (m + space + static_cast<std::size_t>(set)) % 3 != 0) continue;
         gradient_spec g;
         g.stops = parse_stops(stops);
         g.method = static_cast<colour_method>(m);
@@ -130,6 +132,7 @@ TEST_F(ColourGpu, UpscalesMatchTheCpuInEveryConfiguration) {
     for (int m = 0; m < 4; ++m) {
       for (std::size_t space = 0; space < colour_space_count; ++space) {
         if (is_polar(static_cast<colour_space>(space))) continue;  // refused: pixels have no hue order
+        if (reduced_sweeps && (static_cast<std::size_t>(m + bits / 8) + space) % 2 != 0) continue;
         // Kept, even and uneven factors, and per axis (the spaces after the first three: one).
         int factors = 0;
         for (const auto& [scale, scale_y] : {std::pair{3.5f, 0.0f}, std::pair{4.0f, 1.3f}, std::pair{1.0f, 0.0f},

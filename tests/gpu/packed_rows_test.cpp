@@ -12,6 +12,7 @@
 #include "gpu/context_state.hpp"
 #include "support/gpu_fixture.hpp"
 #include "support/random_batch.hpp"
+#include "support/sanitizers.hpp"
 #include "vkinterp/error.hpp"
 
 namespace vkinterp::test {
@@ -128,6 +129,7 @@ TEST_F(PackedRows, EqualTheVec4RowsOnEveryPath) {
         const samples reference_rows = cpu->evaluate(b, o);
         for (const std::uint64_t chunk : {0ull, 7ull}) {
           for (const bool offer : {false, true}) {
+            if (reduced_sweeps && offer != (chunk == 0)) continue;  // offered arrays whole, engine buffers chunked
             o.max_chunk_segments = chunk;
             const std::string what =
                 fmt::format("path {}, {} components, derivatives {}, chunks of {}, {}", static_cast<int>(path),

@@ -9,3 +9,15 @@
 #define VKINTERP_TEST_ASAN 1
 #endif
 #endif
+
+namespace vkinterp::test {
+// Under AddressSanitizer (the sanitize preset) the largest conformance sweeps take a rotating part
+// of their configurations, each method, space and path still among them: the default preset runs
+// every one, and the sanitizers look for memory errors, which the code paths of a configuration
+// show whatever its numbers. It keeps the README's test command well within CI's time.
+#if defined(VKINTERP_TEST_ASAN)
+inline constexpr bool reduced_sweeps = true;
+#else
+inline constexpr bool reduced_sweeps = false;
+#endif
+}  // namespace vkinterp::test
