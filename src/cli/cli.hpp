@@ -10,6 +10,7 @@
 #include "vkinterp/batch.hpp"
 #include "vkinterp/context.hpp"
 #include "vkinterp/evaluator.hpp"
+#include "vkinterp/surface.hpp"
 
 namespace vkinterp::cli {
 
@@ -33,6 +34,8 @@ struct common_options {
 // The job file at `path` ("-": standard input, its inputs relative to the current folder), as
 // load_job reads it, with --confine-inputs.
 validated_batch read_job(const std::string& path, const common_options& common);
+// The same for the job's surfaces (load_surfaces).
+std::vector<surface> read_surfaces(const std::string& path, const common_options& common);
 
 // Set by SIGINT / SIGTERM; evaluations stop between chunks when it is.
 extern std::atomic<bool> interrupted;

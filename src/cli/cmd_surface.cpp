@@ -301,9 +301,7 @@ raster render_view(const std::vector<surface>& surfaces, const surface_samples& 
 }  // namespace
 
 int run_surface(const common_options& common, const surface_args& args) {
-  job_read_options read;
-  read.confine_inputs = common.confine_inputs;
-  const std::vector<surface> surfaces = load_surfaces(args.job, read);
+  const std::vector<surface> surfaces = read_surfaces(args.job, common);
   const surface_format format = format_of(args.out);
   surface_options options;
   options.derivatives = args.derivatives;
@@ -369,11 +367,9 @@ int run_surface(const common_options& common, const surface_args& args) {
 }
 
 int run_plot_surfaces(const common_options& common, const plot_args& args) {
-  job_read_options read;
-  read.confine_inputs = common.confine_inputs;
   std::vector<surface> surfaces;
   try {
-    surfaces = load_surfaces(args.job, read);
+    surfaces = read_surfaces(args.job, common);
   } catch (const input_error& e) {
     if (std::string_view(e.what()).find("\"surfaces\" is missing") == std::string_view::npos) throw;
     throw input_error(

@@ -121,18 +121,34 @@ std::string describe(const device_info& d) {
   return fmt::format("{} [{}]", d.name, extra);
 }
 
-validated_batch read_job(const std::string& path, const common_options& common) {
-  const job_read_options options{.confine_inputs = common.confine_inputs};
-  if (path != "-") return load_job(path, options);
+namespace {
+
+// The job's text from standard input, and its parse with errors prefixed "standard input: ".
+template <class Parse>
+auto parse_standard_input(Parse parse) -> decltype(parse(std::string())) {
   std::ostringstream text;
   text << std::cin.rdbuf();
   if (std::cin.bad())
     throw input_error(fmt::format("cannot read the job from standard input: {}", std::strerror(errno)));
   try {
-    return parse_job(text.str(), ".", options);
+    return parse(text.str());
   } catch (const input_error& e) {
     throw input_error(fmt::format("standard input: {}", e.what()));
   }
+}
+
+}  // namespace
+
+validated_batch read_job(const std::string& path, const common_options& common) {
+  const job_read_options options{.confine_inputs = common.confine_inputs};
+  if (path != "-") return load_job(path, options);
+  return parse_standard_input([&](const std::string& text) { return parse_job(text, ".", options); });
+}
+
+std::vector<surface> read_surfaces(const std::string& path, const common_options& common) {
+  const job_read_options options{.confine_inputs = common.confine_inputs};
+  if (path != "-") return load_surfaces(path, options);
+  return parse_standard_input([&](const std::string& text) { return parse_surfaces(text, ".", options); });
 }
 
 backend open_backend(const common_options& common, bool allow_cpu) {
@@ -270,7 +286,10 @@ int main(int argc, char** argv) {
   surface_args surf;
   CLI::App* surface_cmd =
       app.add_subcommand("surface", "Evaluate a job's surfaces into .npy arrays or a mesh (.glb, .ply)");
-  surface_cmd->add_option("--job", surf.job, "Job file with \"surfaces\" (JSON, see docs/JOB_FORMAT.md)")->required();
+  surface_cmd
+      ->add_option("--job", surf.job,
+                   "Job file with \"surfaces\" (JSON, see docs/JOB_FORMAT.md), or - for standard input")
+      ->required();
   surface_cmd
       ->add_option("--out", surf.out,
                    "FILE.npy (positions; FILE.su.npy ... beside it), FILE.glb (glTF 2.0) or FILE.ply (mesh with "

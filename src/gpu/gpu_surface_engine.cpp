@@ -183,7 +183,7 @@ class vulkan_surface_engine final : public surface_engine {
           n = 1;  // one unit over the chunk size: it still fits the device
         } else {
           throw input_error(
-              fmt::format("surface {}: {} exceeds what device '{}' holds in one binding ({} bytes)", index,
+              fmt::format("surface {}: {} exceeds what device '{}' holds in one binding ({} texels)", index,
                           pairs ? fmt::format("its {} x {} patches ({} bytes), which an at_uv sample may read,", r.pu,
                                               r.pv, std::uint64_t{r.pu} * r.pv * detail::patch_vectors * vec4_bytes)
                                 : fmt::format("one row of its samples ({} samples, {} patches)", r.cols, r.pu),
