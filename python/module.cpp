@@ -34,6 +34,7 @@ struct engine {
   std::shared_ptr<context> ctx;
   std::unique_ptr<evaluator> eval;
   std::unique_ptr<image_engine> images;
+  std::unique_ptr<surface_engine> surfaces;
   std::string description;
   std::mutex busy;
 };
@@ -53,6 +54,7 @@ std::shared_ptr<engine> engine_for(const std::string& asked) {
   auto e = std::make_shared<engine>();
   if (device == "cpu") {
     e->images = make_cpu_image_engine();
+    e->surfaces = make_cpu_surface_engine();
     e->eval = make_cpu_evaluator();
     e->description = "cpu reference (one thread)";
   } else {
@@ -77,9 +79,11 @@ std::shared_ptr<engine> engine_for(const std::string& asked) {
       engine_options.pipeline_cache = default_pipeline_cache();
       e->eval = make_gpu_evaluator(e->ctx, engine_options);
       e->images = make_gpu_image_engine(e->ctx);
+      e->surfaces = make_gpu_surface_engine(e->ctx);
       e->description = e->ctx->device().name;
     } else if (device == "auto") {
       e->images = make_cpu_image_engine();
+      e->surfaces = make_cpu_surface_engine();
       e->eval = make_cpu_evaluator();
       e->description = "cpu reference (one thread; no Vulkan device: " + why + ")";
     } else {
@@ -377,6 +381,79 @@ std::pair<py::array_t<float>, py::array_t<float>> replan_curve(const std::string
   return {p, t};
 }
 
+// surface(grid (rows, cols, k) float32, type, ...) -> {"position": (R, C, k), "su": ..., "normal":
+// (R, C, 3)}: the sample grid of one surface (or (pairs, k) at at_uv), each array as asked.
+py::dict evaluate_surface(array<float> grid, const std::string& type, std::uint32_t samples_u, std::uint32_t samples_v,
+                          bool closed_u, bool closed_v, const std::string& end_u, const std::string& end_v,
+                          float tension, float exponent_u, float exponent_v, std::optional<array<float>> du,
+                          std::optional<array<float>> dv, std::optional<array<float>> duv,
+                          std::optional<array<double>> at_uv, int derivatives, bool normals,
+                          const std::string& device) {
+  if (grid.ndim() != 3) throw input_error("the grid must be (rows, cols, components)");
+  surface s;
+  if (!parse_surface_type(type, s.type)) {
+    throw input_error("type '" + type + "' is not one of bspline, cardinal, bezier, hermite or natural");
+  }
+  s.rows = static_cast<std::uint32_t>(grid.shape(0));
+  s.cols = static_cast<std::uint32_t>(grid.shape(1));
+  s.components = static_cast<std::uint32_t>(grid.shape(2));
+  s.points.assign(grid.data(), grid.data() + grid.size());
+  const auto field = [&](const std::optional<array<float>>& a, const char* name) {
+    if (!a) return std::vector<float>{};
+    if (a->ndim() != 3 || a->shape(0) != grid.shape(0) || a->shape(1) != grid.shape(1) ||
+        a->shape(2) != grid.shape(2)) {
+      throw input_error(std::string(name) + " must have the grid's shape (rows, cols, components)");
+    }
+    return std::vector<float>(a->data(), a->data() + a->size());
+  };
+  s.du = field(du, "du");
+  s.dv = field(dv, "dv");
+  s.duv = field(duv, "duv");
+  s.samples_u = samples_u;
+  s.samples_v = samples_v;
+  s.closed_u = closed_u;
+  s.closed_v = closed_v;
+  for (const auto& [text, out] : {std::pair{&end_u, &s.end_u}, std::pair{&end_v, &s.end_v}}) {
+    if (!text->empty() && !parse_end_condition(*text, *out)) throw input_error("end '" + *text + "' is not an end");
+  }
+  s.tension = tension;
+  s.exponent_u = exponent_u;
+  s.exponent_v = exponent_v;
+  if (at_uv) {
+    if (at_uv->ndim() != 2 || at_uv->shape(1) != 2) throw input_error("at_uv must be (pairs, 2)");
+    s.at_uv.assign(at_uv->data(), at_uv->data() + at_uv->size());
+  }
+  const std::shared_ptr<engine> e = engine_for(device);
+  surface_samples r;
+  const std::vector<surface> one{s};
+  run_cancellable(*e, [&](const std::atomic<bool>& cancel) {
+    e->surfaces->evaluate(one, {.derivatives = derivatives, .normals = normals, .cancel = &cancel}, r);
+  });
+  const std::vector<py::ssize_t> shape =
+      s.at_uv.empty()
+          ? std::vector<py::ssize_t>{static_cast<py::ssize_t>(s.grid_rows()), static_cast<py::ssize_t>(s.grid_cols())}
+          : std::vector<py::ssize_t>{static_cast<py::ssize_t>(s.grid_rows())};
+  const auto to_array = [&](const std::vector<glm::vec4>& v, std::uint32_t k) {
+    std::vector<py::ssize_t> dims = shape;
+    dims.push_back(static_cast<py::ssize_t>(k));
+    py::array_t<float> out(dims);
+    float* to = out.mutable_data();
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      for (std::uint32_t c = 0; c < k; ++c) to[i * k + c] = v[i][static_cast<int>(c)];
+    }
+    return out;
+  };
+  py::dict out;
+  out["position"] = to_array(r.position, s.components);
+  const std::pair<const char*, const std::vector<glm::vec4>*> partials[] = {
+      {"su", &r.su}, {"sv", &r.sv}, {"suu", &r.suu}, {"suv", &r.suv}, {"svv", &r.svv}};
+  for (const auto& [name, values] : partials) {
+    if (!values->empty()) out[name] = to_array(*values, s.components);
+  }
+  if (normals) out["normal"] = to_array(r.normal, 3);
+  return out;
+}
+
 // gradient(stops or css, width, height, ...) -> (height, width, 4) uint8 / uint16, or float32 raw.
 py::array gradient(const std::string& stops, const std::string& css, std::uint32_t width, std::uint32_t height,
                    const std::string& method, const std::string& space, const std::string& hue,
@@ -482,6 +559,12 @@ PYBIND11_MODULE(_vkinterp, m) {
         py::arg("end_tangents") = py::none(), py::arg("at") = 0.0, py::arg("new_points") = py::none(),
         py::arg("duration_ratio") = 1.0, py::arg("device") = "auto",
         "The curve that leaves one curve at s = at, C1, through new points: (points, end tangents).");
+  m.def("surface", &evaluate_surface, py::arg("grid"), py::arg("type") = "bspline", py::arg("samples_u") = 8,
+        py::arg("samples_v") = 8, py::arg("closed_u") = false, py::arg("closed_v") = false, py::arg("end_u") = "",
+        py::arg("end_v") = "", py::arg("tension") = 0.5f, py::arg("exponent_u") = 0.0f, py::arg("exponent_v") = 0.0f,
+        py::arg("du") = std::nullopt, py::arg("dv") = std::nullopt, py::arg("duv") = std::nullopt,
+        py::arg("at_uv") = std::nullopt, py::arg("derivatives") = 0, py::arg("normals") = false,
+        py::arg("device") = "auto");
   m.def("gradient", &gradient, py::arg("stops") = "", py::arg("css") = "", py::arg("width") = 256,
         py::arg("height") = 1, py::arg("method") = "", py::arg("space") = "oklab", py::arg("hue") = "shorter",
         py::arg("gamut") = "clip", py::arg("bits") = 8, py::arg("raw") = false, py::arg("device") = "auto");

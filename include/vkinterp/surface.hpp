@@ -108,7 +108,8 @@ class surface_engine {
   // Evaluates every surface. Throws input_error naming the surface and the row, column or field
   // before any work; cancelled_error when cancelled; vulkan_error when a Vulkan call fails.
   surface_samples evaluate(const std::vector<surface>& surfaces, const surface_options& options = {});
-  // The same into `out`, reusing its storage.
+  // The same into `out`, reusing its storage. Invalid input throws before `out` is touched; after
+  // a later error (cancelled, a device limit, a lost device) its contents are unspecified.
   void evaluate(const std::vector<surface>& surfaces, const surface_options& options, surface_samples& out);
 
  protected:

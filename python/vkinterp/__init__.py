@@ -24,7 +24,8 @@ import numpy as np
 from . import _vkinterp
 
 __all__ = ["CubicSpline", "PchipInterpolator", "Akima1DInterpolator", "CubicHermiteSpline", "Monotone", "CatmullRom",
-           "KochanekBartels", "BSpline", "NaturalSpline", "gradient", "upscale", "device_name"]
+           "KochanekBartels", "BSpline", "NaturalSpline", "surface", "gradient", "upscale",
+           "device_name"]
 
 
 def device_name(device="auto"):
@@ -476,6 +477,37 @@ class KochanekBartels(_Curves):
         if tcb.ndim > 1 and tcb.shape[:-1] != p.shape[:-1][-tcb.ndim + 1:]:
             tcb = np.broadcast_to(tcb, p.shape[:-1] + (3,))
         super().__init__(points, closed, device, tcb=tcb)
+
+
+def surface(grid, type="bspline", samples=8, samples_u=None, samples_v=None, closed_u=False, closed_v=False,
+            end_u=None, end_v=None, tension=0.5, exponent=0.0, exponent_u=None, exponent_v=None, du=None, dv=None,
+            duv=None, at_uv=None, derivatives=0, normals=False, device="auto"):
+    """A tensor-product bicubic surface over grid (rows, cols, components), float32 (docs/SURFACES.md).
+
+    type: bspline (approximating, C2), cardinal (tension; exponent per direction: 0 uniform, 0.5
+    centripetal, 1 chordal), bezier (4 x 4 nets sharing their edges), hermite (du, dv and
+    optionally duv, each of the grid's shape) or natural (C2). u runs along a row, v down a column;
+    each direction open (end_u, end_v: reflect or duplicate; natural) or closed. Returns a dict of
+    float32 arrays: "position" of shape (pv * samples_v + 1, pu * samples_u + 1, components) on the
+    sample grid, or (pairs, components) at at_uv, an array of (u, v) global parameters; with
+    derivatives 1 also "su" and "sv", with 2 also "suu", "suv" and "svv"; with normals=True
+    "normal", unit, 3 components."""
+    grid = np.ascontiguousarray(grid, dtype=np.float32)
+    if grid.ndim != 3:
+        raise ValueError("surface: the grid must be (rows, cols, components)")
+    fields = {}
+    for name, value in (("du", du), ("dv", dv), ("duv", duv)):
+        if value is not None:
+            fields[name] = np.ascontiguousarray(value, dtype=np.float32)
+    if at_uv is not None:
+        at_uv = np.ascontiguousarray(at_uv, dtype=np.float64).reshape(-1, 2)
+    return _vkinterp.surface(
+        grid, type=type, samples_u=int(samples if samples_u is None else samples_u),
+        samples_v=int(samples if samples_v is None else samples_v), closed_u=bool(closed_u),
+        closed_v=bool(closed_v), end_u=end_u or "", end_v=end_v or "", tension=float(tension),
+        exponent_u=float(exponent if exponent_u is None else exponent_u),
+        exponent_v=float(exponent if exponent_v is None else exponent_v), at_uv=at_uv,
+        derivatives=int(derivatives), normals=bool(normals), device=device, **fields)
 
 
 def gradient(stops=None, width=256, height=1, method=None, space=None, hue=None, gamut="clip", css=None,

@@ -222,3 +222,27 @@ def test_natural_spline_is_scipys_cubic_spline_at_integer_parameters(closed, end
     assert np.allclose(c(np.arange(float(n)))[:, :n], p, atol=1e-5)  # through the points
     with pytest.raises(ValueError, match="NaturalSpline takes"):
         vkinterp.NaturalSpline(p, end="clamped", device=DEVICE)
+
+
+def test_surface_is_scipys_natural_spline_along_each_axis():
+    rng = np.random.default_rng(5)
+    grid = rng.uniform(-1, 1, (5, 6, 3)).astype(np.float32)
+    s = vkinterp.surface(grid, type="natural", samples_u=4, samples_v=3, derivatives=2, normals=True, device=DEVICE)
+    u = np.arange(5 * 4 + 1) / 4
+    v = np.arange(4 * 3 + 1) / 3
+
+    def expected(nu, nv):
+        along_u = si.CubicSpline(np.arange(6), grid.astype(np.float64), axis=1, bc_type="natural")(u, nu)
+        return si.CubicSpline(np.arange(5), along_u, axis=0, bc_type="natural")(v, nv)
+
+    for name, (nu, nv) in {"position": (0, 0), "su": (1, 0), "sv": (0, 1), "suu": (2, 0), "suv": (1, 1),
+                           "svv": (0, 2)}.items():
+        assert s[name].shape == (13, 21, 3) and s[name].dtype == np.float32
+        np.testing.assert_allclose(s[name], expected(nu, nv), atol=2e-5, err_msg=name)
+    n = np.cross(expected(1, 0), expected(0, 1))
+    np.testing.assert_allclose(s["normal"], n / np.linalg.norm(n, axis=-1, keepdims=True), atol=2e-5)
+    # At (u, v) pairs: the grid's own samples.
+    pairs = vkinterp.surface(grid, type="natural", at_uv=[[0.25, 1 / 3], [5, 4]], device=DEVICE)["position"]
+    np.testing.assert_array_equal(pairs, s["position"][[1, 12], [1, 20]])
+    with pytest.raises(ValueError, match="surface 0: 6 columns: an open bezier surface needs 3m \\+ 1"):
+        vkinterp.surface(grid, type="bezier", device=DEVICE)
