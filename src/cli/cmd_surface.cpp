@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
@@ -272,7 +273,7 @@ raster render_view(const std::vector<surface>& surfaces, const surface_samples& 
       const auto y1 = static_cast<std::int64_t>(std::min(height - 1.0, std::ceil(std::max({sy[a], sy[b], sy[c]}))));
       for (std::int64_t y = y0; y <= y1; ++y) {
         for (std::int64_t x = x0; x <= x1; ++x) {
-          const double px = x + 0.5, py = y + 0.5;
+          const double px = static_cast<double>(x) + 0.5, py = static_cast<double>(y) + 0.5;
           const double wa = ((sx[b] - px) * (sy[c] - py) - (sx[c] - px) * (sy[b] - py)) / area;
           const double wb = ((sx[c] - px) * (sy[a] - py) - (sx[a] - px) * (sy[c] - py)) / area;
           const double wc = 1 - wa - wb;
@@ -323,23 +324,19 @@ int run_surface(const common_options& common, const surface_args& args) {
   }
   // Every output is created before any work, so that an unwritable one fails first.
   replacement_file file(args.out);
-  std::vector<std::pair<std::unique_ptr<replacement_file>, const std::vector<glm::vec4>* (*)(const surface_samples&)>>
-      extra;
+  // The arrays beside FILE.npy, each with the result it takes once evaluated.
   surface_samples r;
+  std::vector<std::pair<std::unique_ptr<replacement_file>, const std::vector<glm::vec4>*>> extra;
   if (format == surface_format::npy) {
-    const std::pair<const char*, const std::vector<glm::vec4>* (*)(const surface_samples&)> fields[] = {
-        {"su", [](const surface_samples& s) { return &s.su; }},
-        {"sv", [](const surface_samples& s) { return &s.sv; }},
-        {"suu", [](const surface_samples& s) { return &s.suu; }},
-        {"suv", [](const surface_samples& s) { return &s.suv; }},
-        {"svv", [](const surface_samples& s) { return &s.svv; }},
-        {"normal", [](const surface_samples& s) { return &s.normal; }}};
-    for (std::size_t f = 0; f < std::size(fields); ++f) {
-      const bool wanted = f < 2 ? args.derivatives >= 1 : f < 5 ? args.derivatives >= 2 : options.normals;
+    const std::tuple<const char*, const std::vector<glm::vec4>*, bool> fields[] = {
+        {"su", &r.su, args.derivatives >= 1},   {"sv", &r.sv, args.derivatives >= 1},
+        {"suu", &r.suu, args.derivatives >= 2}, {"suv", &r.suv, args.derivatives >= 2},
+        {"svv", &r.svv, args.derivatives >= 2}, {"normal", &r.normal, options.normals}};
+    for (const auto& [suffix, values, wanted] : fields) {
       if (!wanted) continue;
-      extra.emplace_back(std::make_unique<replacement_file>(std::filesystem::path(args.out).replace_extension(
-                             fmt::format(".{}.npy", fields[f].first))),
-                         fields[f].second);
+      extra.emplace_back(std::make_unique<replacement_file>(
+                             std::filesystem::path(args.out).replace_extension(fmt::format(".{}.npy", suffix))),
+                         values);
     }
   }
   backend be = open_backend(common);
@@ -352,7 +349,7 @@ int run_surface(const common_options& common, const surface_args& args) {
     write_ply(file, surfaces, r);
   } else {
     write_npy(file, surfaces, r.position, components);
-    for (auto& [f, field] : extra) write_npy(*f, surfaces, *field(r), field(r) == &r.normal ? 3 : components);
+    for (auto& [f, values] : extra) write_npy(*f, surfaces, *values, values == &r.normal ? 3 : components);
   }
   file.finish();
   for (auto& e : extra) e.first->finish();

@@ -45,17 +45,34 @@ struct sample_out {
 
 // One sample of the patch whose 16 vectors start at g: summed along v for each column a, then
 // along u, as shaders/surface.comp does.
-sample_out evaluate_patch(const glm::vec4* g, float u, float v, int derivatives, bool normals) {
+// A patch summed along v for each of its four columns a (u0, u1, du0, du1): with the basis at v
+// (w), its derivative (d) and its second (e; also for a degenerate normal). A grid's samples
+// along one row of one patch share it, as in the kernel.
+struct along_v {
+  glm::vec4 w[4], d[4], e[4];
+};
+
+along_v sum_along_v(const glm::vec4* g, float v, int derivatives, bool normals) {
   // The orders the weights carry: normals need the first.
   const int orders = normals ? std::max(derivatives, 1) : derivatives;
-  const detail::cpu::weights bv = hermite_weights(v, orders), bu = hermite_weights(u, orders);
-  glm::vec4 w[4], d[4], e[4];
-  const glm::vec4 ev = derivatives >= 2 ? bv.ddw : hermite_weights(v, 2).ddw;
+  const detail::cpu::weights bv = hermite_weights(v, orders);
+  const glm::vec4 ev = derivatives >= 2 ? bv.ddw : normals ? hermite_weights(v, 2).ddw : glm::vec4(0.0f);
+  along_v a;
   for (int col = 0; col < 4; ++col) {
-    w[col] = combine(bv.w, g[col], g[4 + col], g[8 + col], g[12 + col]);
-    d[col] = orders >= 1 ? combine(bv.dw, g[col], g[4 + col], g[8 + col], g[12 + col]) : glm::vec4(0.0f);
-    e[col] = derivatives >= 2 || normals ? combine(ev, g[col], g[4 + col], g[8 + col], g[12 + col]) : glm::vec4(0.0f);
+    a.w[col] = combine(bv.w, g[col], g[4 + col], g[8 + col], g[12 + col]);
+    a.d[col] = orders >= 1 ? combine(bv.dw, g[col], g[4 + col], g[8 + col], g[12 + col]) : glm::vec4(0.0f);
+    a.e[col] = derivatives >= 2 || normals ? combine(ev, g[col], g[4 + col], g[8 + col], g[12 + col]) : glm::vec4(0.0f);
   }
+  return a;
+}
+
+// One sample at u of a patch summed along v, as shaders/surface.comp's emit().
+sample_out evaluate_at(const along_v& a, float u, int derivatives, bool normals) {
+  const int orders = normals ? std::max(derivatives, 1) : derivatives;
+  const detail::cpu::weights bu = hermite_weights(u, orders);
+  const glm::vec4(&w)[4] = a.w;
+  const glm::vec4(&d)[4] = a.d;
+  const glm::vec4(&e)[4] = a.e;
   sample_out s{};
   s.position = combine(bu.w, w[0], w[1], w[2], w[3]);
   if (orders >= 1) {
@@ -151,18 +168,20 @@ class cpu_surface_engine final : public surface_engine {
       for (std::uint64_t k = item.first; k < item.first + item.count; ++k) {
         const glm::uvec4& p = r.pairs[k];
         const glm::vec4* g = r.geometry.data() + (std::uint64_t{p.y} * r.pu + p.x) * detail::patch_vectors;
-        store(evaluate_patch(g, std::bit_cast<float>(p.z), std::bit_cast<float>(p.w), d, normals));
+        store(
+            evaluate_at(sum_along_v(g, std::bit_cast<float>(p.w), d, normals), std::bit_cast<float>(p.z), d, normals));
       }
       return;
     }
     for (std::uint64_t gr = item.first; gr < item.first + item.count; ++gr) {
       const auto i = std::min(static_cast<std::uint32_t>(gr / r.sv), r.pv - 1);
       const float v = r.parameters[r.su + 1 + (gr - std::uint64_t{i} * r.sv)];
-      for (std::uint64_t gc = 0; gc < r.cols; ++gc) {
-        const auto j = std::min(static_cast<std::uint32_t>(gc / r.su), r.pu - 1);
-        const float u = r.parameters[gc - std::uint64_t{j} * r.su];
-        const glm::vec4* g = r.geometry.data() + (std::uint64_t{i} * r.pu + j) * detail::patch_vectors;
-        store(evaluate_patch(g, u, v, d, normals));
+      for (std::uint32_t j = 0; j < r.pu; ++j) {
+        const along_v a =
+            sum_along_v(r.geometry.data() + (std::uint64_t{i} * r.pu + j) * detail::patch_vectors, v, d, normals);
+        // The patch's samples along the row; the last patch's include u = 1.
+        const std::uint32_t count = j == r.pu - 1 ? r.su + 1 : r.su;
+        for (std::uint32_t k = 0; k < count; ++k) store(evaluate_at(a, r.parameters[k], d, normals));
       }
     }
   }

@@ -207,18 +207,20 @@ class vulkan_surface_engine final : public surface_engine {
     const std::array<std::uint32_t, VKI_SURFACE_CONSTANTS> values = {
         local_size, static_cast<std::uint32_t>(job.options.derivatives), job.options.normals ? 1u : 0u};
     const VkPipeline pipeline = get_pipeline(values);
-    const std::uint64_t per_vec = vec4_bytes;
-    std::vector<std::uint32_t> written = {b_position};
-    if (job.options.derivatives >= 1) written.insert(written.end(), {b_su, b_sv});
-    if (job.options.derivatives >= 2) written.insert(written.end(), {b_suu, b_suv, b_svv});
-    if (job.options.normals) written.push_back(b_normal);
+    // The results asked for: the arrays evaluate() sized, and their bindings.
+    std::vector<std::pair<std::uint32_t, std::vector<glm::vec4>*>> written;
+    for (const auto& [b, to] : {std::pair{b_position, &out.position}, std::pair{b_su, &out.su},
+                                std::pair{b_sv, &out.sv}, std::pair{b_suu, &out.suu}, std::pair{b_suv, &out.suv},
+                                std::pair{b_svv, &out.svv}, std::pair{b_normal, &out.normal}}) {
+      if (!to->empty()) written.emplace_back(b, to);
+    }
     for (const chunk& c : plan(job)) {
       detail::throw_if_cancelled(job.options.cancel);
       ensure(b_pieces, c.pieces.size() * VKI_PIECE_TEXELS);
       ensure(b_geometry, c.vectors);
       ensure(b_parameters, c.parameters);
       ensure(b_pairs, c.pairs);
-      for (std::uint32_t b : written) ensure(b, c.samples);
+      for (const auto& w : written) ensure(w.first, c.samples);
       auto* table = static_cast<std::uint32_t*>(buffers_[b_pieces].storage.mapped);
       auto* geometry = static_cast<glm::vec4*>(buffers_[b_geometry].storage.mapped);
       auto* parameters = static_cast<float*>(buffers_[b_parameters].storage.mapped);
@@ -257,21 +259,10 @@ class vulkan_surface_engine final : public surface_engine {
       }
       for (std::uint32_t b : {b_pieces, b_geometry, b_parameters, b_pairs}) detail::flush(st_, buffers_[b].storage);
       dispatch(pipeline, static_cast<std::uint32_t>(c.pieces.size()), c.invocations);
-      for (std::uint32_t b : written) detail::invalidate(st_, buffers_[b].storage);
-      const auto copy_out = [&](std::uint32_t b, std::vector<glm::vec4>& to) {
-        std::memcpy(to.data() + c.first, buffers_[b].storage.mapped, c.samples * per_vec);
-      };
-      copy_out(b_position, out.position);
-      if (job.options.derivatives >= 1) {
-        copy_out(b_su, out.su);
-        copy_out(b_sv, out.sv);
+      for (const auto& [b, to] : written) {
+        detail::invalidate(st_, buffers_[b].storage);
+        std::memcpy(to->data() + c.first, buffers_[b].storage.mapped, c.samples * vec4_bytes);
       }
-      if (job.options.derivatives >= 2) {
-        copy_out(b_suu, out.suu);
-        copy_out(b_suv, out.suv);
-        copy_out(b_svv, out.svv);
-      }
-      if (job.options.normals) copy_out(b_normal, out.normal);
       if (timestamps_) {
         std::uint64_t ticks[2] = {};
         check(vk_.vkGetQueryPoolResults(device_, timestamps_.get(), 0, 2, sizeof(ticks), ticks, sizeof(ticks[0]),
