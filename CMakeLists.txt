@@ -93,6 +93,7 @@ add_library(vkinterp
   src/core/batch.cpp
   src/core/chunking.cpp
   src/core/evaluator.cpp
+  src/core/frames.cpp
   src/core/replace_file.cpp
   src/core/replan.cpp
   ${vkinterp_twin_sources}

@@ -16,6 +16,7 @@
 #include "vkinterp/devices.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/evaluator.hpp"
+#include "vkinterp/frames.hpp"
 #include "vkinterp/gpu_evaluator.hpp"
 #include "vkinterp/image.hpp"
 #include "vkinterp/replan.hpp"
