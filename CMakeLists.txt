@@ -158,14 +158,15 @@ if(VKINTERP_BUILD_CLI)
   find_package(Freetype REQUIRED)
   # Pictures (PNG files, text drawing, SVG plots), with the atomic output files they are written
   # through.
-  add_library(vkinterp_raster STATIC src/cli/raster.cpp src/cli/svg.cpp src/cli/output.cpp)
+  add_library(vkinterp_raster STATIC src/cli/raster.cpp src/cli/svg.cpp src/cli/output.cpp src/cli/mesh.cpp)
   target_link_libraries(vkinterp_raster PUBLIC vkinterp::vkinterp vkinterp::jobs vkinterp_internal
-                                        PRIVATE fmt::fmt PNG::PNG Freetype::Freetype vkinterp_warnings)
+                                        PRIVATE fmt::fmt PNG::PNG Freetype::Freetype nlohmann_json::nlohmann_json vkinterp_warnings)
   add_executable(vkinterp_cli
     src/cli/main.cpp
     src/cli/cmd_devices.cpp
     src/cli/cmd_eval.cpp
     src/cli/cmd_surface.cpp
+    src/cli/cmd_frames.cpp
     src/cli/cmd_demo.cpp
     src/cli/cmd_colour.cpp
     src/cli/cmd_plot.cpp

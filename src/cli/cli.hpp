@@ -75,6 +75,28 @@ struct surface_args {
 };
 int run_surface(const common_options& common, const surface_args& args);
 
+// The frame options frames and sweep share.
+struct frame_args {
+  std::string type = "rmf";  // rmf (rotation-minimizing) or frenet
+  std::string up;            // "X,Y,Z"; empty: +z
+  double twist_degrees = 0;
+  bool close_loops = false;
+};
+
+struct frames_args {
+  std::string job, out;           // out: FILE.npy (FILE.position.npy ... beside it) or FILE.csv
+  std::string as = "quaternion";  // quaternion (rows, 4) or matrix (rows, 3, 3)
+  frame_args frame;
+};
+int run_frames(const common_options& common, const frames_args& args);
+
+struct sweep_args {
+  std::string job, out, profile;  // out: FILE.glb, FILE.ply or FILE.png
+  bool caps = false;
+  frame_args frame;
+};
+int run_sweep(const common_options& common, const sweep_args& args);
+
 int run_devices(const common_options& common, bool json);
 
 struct demo_args {

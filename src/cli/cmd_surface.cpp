@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli.hpp"
+#include "cli/mesh.hpp"
 #include "cli/raster.hpp"
 #include "core/replace_file.hpp"
 #include "vkinterp/error.hpp"
@@ -58,15 +59,15 @@ void check_meshable(const std::vector<surface>& surfaces) {
   }
 }
 
-// Two triangles a cell of surface i's grid, wound so that their normal is Su x Sv; its first
-// vertex is `base`.
-std::vector<std::uint32_t> triangles(const std::vector<surface>& surfaces, std::size_t i, std::uint64_t base) {
+// Two triangles a cell of surface i's grid, wound so that their normal is Su x Sv, indexing the
+// surface's own vertices.
+std::vector<std::uint32_t> triangles(const std::vector<surface>& surfaces, std::size_t i) {
   std::vector<std::uint32_t> out;
   const std::uint64_t rows = surfaces[i].grid_rows(), cols = surfaces[i].grid_cols();
   out.reserve((rows - 1) * (cols - 1) * 6);
   for (std::uint64_t y = 0; y + 1 < rows; ++y) {
     for (std::uint64_t x = 0; x + 1 < cols; ++x) {
-      const auto v00 = static_cast<std::uint32_t>(base + y * cols + x), v01 = v00 + 1;
+      const auto v00 = static_cast<std::uint32_t>(y * cols + x), v01 = v00 + 1;
       const auto v10 = static_cast<std::uint32_t>(v00 + cols), v11 = v10 + 1;
       out.insert(out.end(), {v00, v01, v11, v00, v11, v10});
     }
@@ -74,9 +75,20 @@ std::vector<std::uint32_t> triangles(const std::vector<surface>& surfaces, std::
   return out;
 }
 
-void append(std::vector<char>& bytes, const void* data, std::size_t n) {
-  const auto* p = static_cast<const char*>(data);
-  bytes.insert(bytes.end(), p, p + n);
+// The surfaces' samples as a mesh, one part a surface.
+mesh mesh_of(const std::vector<surface>& surfaces, const surface_samples& r) {
+  mesh m;
+  const std::uint64_t vertices = r.first.back();
+  m.position.reserve(vertices);
+  m.normal.reserve(vertices);
+  for (std::uint64_t k = 0; k < vertices; ++k) {
+    m.position.emplace_back(r.position[k]);
+    m.normal.emplace_back(r.normal[k]);
+  }
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    m.parts.push_back({r.first[i], r.first[i + 1] - r.first[i], triangles(surfaces, i)});
+  }
+  return m;
 }
 
 std::vector<float> xyz(const std::vector<glm::vec4>& v, std::uint64_t first, std::uint64_t count,
@@ -87,114 +99,6 @@ std::vector<float> xyz(const std::vector<glm::vec4>& v, std::uint64_t first, std
     for (std::uint32_t c = 0; c < components; ++c) out.push_back(v[k][static_cast<int>(c)]);
   }
   return out;
-}
-
-// glTF 2.0 binary: one mesh, one triangle primitive a surface, positions and normals.
-void write_glb(replacement_file& file, const std::vector<surface>& surfaces, const surface_samples& r) {
-  using json = nlohmann::json;
-  std::vector<char> bin;
-  const std::uint64_t vertices = r.first.back();
-  const std::vector<float> positions = xyz(r.position, 0, vertices, 3), normals = xyz(r.normal, 0, vertices, 3);
-  append(bin, positions.data(), positions.size() * 4);
-  append(bin, normals.data(), normals.size() * 4);
-  const std::size_t indices_at = bin.size();
-  json accessors = json::array(), primitives = json::array();
-  for (std::size_t i = 0; i < surfaces.size(); ++i) {
-    const std::uint64_t first = r.first[i], count = r.first[i + 1] - first;
-    std::array<float, 3> lo, hi;
-    lo.fill(std::numeric_limits<float>::infinity());
-    hi.fill(-std::numeric_limits<float>::infinity());
-    for (std::uint64_t k = first; k < first + count; ++k) {
-      for (int c = 0; c < 3; ++c) {
-        lo[c] = std::min(lo[c], r.position[k][c]);
-        hi[c] = std::max(hi[c], r.position[k][c]);
-      }
-    }
-    const std::vector<std::uint32_t> tri = triangles(surfaces, i, 0);  // from the primitive's accessors
-    const std::size_t index_offset = bin.size() - indices_at;
-    append(bin, tri.data(), tri.size() * 4);
-    const auto a = accessors.size();
-    accessors.push_back({{"bufferView", 0},
-                         {"byteOffset", first * 12},
-                         {"componentType", 5126},
-                         {"count", count},
-                         {"type", "VEC3"},
-                         {"min", {lo[0], lo[1], lo[2]}},
-                         {"max", {hi[0], hi[1], hi[2]}}});
-    accessors.push_back(
-        {{"bufferView", 1}, {"byteOffset", first * 12}, {"componentType", 5126}, {"count", count}, {"type", "VEC3"}});
-    accessors.push_back({{"bufferView", 2},
-                         {"byteOffset", index_offset},
-                         {"componentType", 5125},
-                         {"count", tri.size()},
-                         {"type", "SCALAR"}});
-    primitives.push_back({{"attributes", {{"POSITION", a}, {"NORMAL", a + 1}}}, {"indices", a + 2}, {"mode", 4}});
-  }
-  const json doc = {
-      {"asset", {{"version", "2.0"}, {"generator", fmt::format("vkinterp {}", version_string)}}},
-      {"scene", 0},
-      {"scenes", {{{"nodes", {0}}}}},
-      {"nodes", {{{"mesh", 0}}}},
-      {"meshes", {{{"primitives", primitives}}}},
-      {"buffers", {{{"byteLength", bin.size()}}}},
-      {"bufferViews",
-       {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", positions.size() * 4}, {"byteStride", 12}, {"target", 34962}},
-        {{"buffer", 0},
-         {"byteOffset", positions.size() * 4},
-         {"byteLength", normals.size() * 4},
-         {"byteStride", 12},
-         {"target", 34962}},
-        {{"buffer", 0}, {"byteOffset", indices_at}, {"byteLength", bin.size() - indices_at}, {"target", 34963}}}},
-      {"accessors", accessors}};
-  std::string text = doc.dump();
-  text.resize((text.size() + 3) / 4 * 4, ' ');
-  bin.resize((bin.size() + 3) / 4 * 4, '\0');
-  const auto word = [&](std::uint32_t w) { file.write(&w, 4); };
-  word(0x46546C67u);  // "glTF"
-  word(2);
-  word(static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
-  word(static_cast<std::uint32_t>(text.size()));
-  word(0x4E4F534Au);  // "JSON"
-  file.write(text);
-  word(static_cast<std::uint32_t>(bin.size()));
-  word(0x004E4942u);  // "BIN\0"
-  file.write(bin.data(), bin.size());
-}
-
-// PLY, binary little-endian: vertices with normals, triangles.
-void write_ply(replacement_file& file, const std::vector<surface>& surfaces, const surface_samples& r) {
-  std::vector<std::vector<std::uint32_t>> faces;
-  std::uint64_t face_count = 0;
-  for (std::size_t i = 0; i < surfaces.size(); ++i) {
-    faces.push_back(triangles(surfaces, i, r.first[i]));
-    face_count += faces.back().size() / 3;
-  }
-  const std::uint64_t vertices = r.first.back();
-  file.write(
-      fmt::format("ply\nformat binary_little_endian 1.0\ncomment vkinterp {}\nelement vertex {}\n"
-                  "property float x\nproperty float y\nproperty float z\n"
-                  "property float nx\nproperty float ny\nproperty float nz\n"
-                  "element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
-                  version_string, vertices, face_count));
-  std::vector<char> bytes;
-  for (std::uint64_t k = 0; k < vertices; ++k) {
-    const float v[6] = {r.position[k].x, r.position[k].y, r.position[k].z, r.normal[k].x, r.normal[k].y, r.normal[k].z};
-    append(bytes, v, sizeof(v));
-    if (bytes.size() >= (1u << 20)) {
-      file.write(bytes.data(), bytes.size());
-      bytes.clear();
-    }
-  }
-  for (const auto& tri : faces) {
-    for (std::size_t t = 0; t < tri.size(); t += 3) {
-      const std::uint8_t three = 3;
-      append(bytes, &three, 1);
-      append(bytes, &tri[t], 12);
-    }
-    file.write(bytes.data(), bytes.size());
-    bytes.clear();
-  }
-  file.write(bytes.data(), bytes.size());
 }
 
 // An array in .npy: (rows, cols, components) for one surface on a grid, else (samples, components).
@@ -211,92 +115,6 @@ void write_npy(replacement_file& file, const std::vector<surface>& surfaces, con
     const std::vector<float> part = xyz(v, first, std::min(step, total - first), components);
     file.write(part.data(), part.size() * 4);
   }
-}
-
-// A shaded view of the surfaces: an orthographic camera from azimuth 235 degrees and elevation 35
-// degrees above the x-y plane, triangles filled with a depth buffer, their vertex normals
-// interpolated and lit from the upper left, both sides alike, one colour a surface.
-raster render_view(const std::vector<surface>& surfaces, const surface_samples& r, std::uint32_t width,
-                   std::uint32_t height) {
-  const double az = 235.0 * 3.14159265358979 / 180, el = 35.0 * 3.14159265358979 / 180;
-  const std::array<double, 3> toward = {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
-  const std::array<double, 3> right = {-std::sin(az), std::cos(az), 0.0};
-  const std::array<double, 3> up = {toward[1] * right[2] - toward[2] * right[1],
-                                    toward[2] * right[0] - toward[0] * right[2],
-                                    toward[0] * right[1] - toward[1] * right[0]};
-  const auto dot = [](const std::array<double, 3>& a, const glm::vec4& b) {
-    return a[0] * b.x + a[1] * b.y + a[2] * b.z;
-  };
-  const std::uint64_t n = r.first.back();
-  std::vector<double> sx(n), sy(n), depth(n);
-  double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
-  for (std::uint64_t k = 0; k < n; ++k) {
-    sx[k] = dot(right, r.position[k]);
-    sy[k] = dot(up, r.position[k]);
-    depth[k] = dot(toward, r.position[k]);
-    lo_x = std::min(lo_x, sx[k]);
-    hi_x = std::max(hi_x, sx[k]);
-    lo_y = std::min(lo_y, sy[k]);
-    hi_y = std::max(hi_y, sy[k]);
-  }
-  const double margin = 0.06;
-  const double scale = std::min(width * (1 - 2 * margin) / std::max(hi_x - lo_x, 1e-30),
-                                height * (1 - 2 * margin) / std::max(hi_y - lo_y, 1e-30));
-  const double cx = (lo_x + hi_x) / 2, cy = (lo_y + hi_y) / 2;
-  for (std::uint64_t k = 0; k < n; ++k) {
-    sx[k] = width / 2.0 + (sx[k] - cx) * scale;
-    sy[k] = height / 2.0 - (sy[k] - cy) * scale;
-  }
-  raster image{width, height, 8, std::vector<std::uint16_t>(std::uint64_t{width} * height * 4, 255)};
-  std::vector<double> z(std::uint64_t{width} * height, -1e300);
-  const std::array<std::array<double, 3>, 6> palette = {{{0.30, 0.55, 0.85},
-                                                         {0.90, 0.55, 0.25},
-                                                         {0.35, 0.70, 0.40},
-                                                         {0.80, 0.35, 0.45},
-                                                         {0.60, 0.50, 0.80},
-                                                         {0.75, 0.70, 0.30}}};
-  // The light: from the camera's upper left.
-  std::array<double, 3> light{};
-  for (int c = 0; c < 3; ++c) light[c] = 0.6 * toward[c] + 0.5 * up[c] - 0.45 * right[c];
-  const double light_length = std::sqrt(light[0] * light[0] + light[1] * light[1] + light[2] * light[2]);
-  for (double& c : light) c /= light_length;
-  for (std::size_t i = 0; i < surfaces.size(); ++i) {
-    const std::vector<std::uint32_t> tri = triangles(surfaces, i, r.first[i]);
-    const auto& colour = palette[i % palette.size()];
-    for (std::size_t t = 0; t < tri.size(); t += 3) {
-      const std::uint32_t a = tri[t], b = tri[t + 1], c = tri[t + 2];
-      const double area = (sx[b] - sx[a]) * (sy[c] - sy[a]) - (sx[c] - sx[a]) * (sy[b] - sy[a]);
-      if (area == 0) continue;
-      const auto x0 = static_cast<std::int64_t>(std::max(0.0, std::floor(std::min({sx[a], sx[b], sx[c]}))));
-      const auto x1 = static_cast<std::int64_t>(std::min(width - 1.0, std::ceil(std::max({sx[a], sx[b], sx[c]}))));
-      const auto y0 = static_cast<std::int64_t>(std::max(0.0, std::floor(std::min({sy[a], sy[b], sy[c]}))));
-      const auto y1 = static_cast<std::int64_t>(std::min(height - 1.0, std::ceil(std::max({sy[a], sy[b], sy[c]}))));
-      for (std::int64_t y = y0; y <= y1; ++y) {
-        for (std::int64_t x = x0; x <= x1; ++x) {
-          const double px = static_cast<double>(x) + 0.5, py = static_cast<double>(y) + 0.5;
-          const double wa = ((sx[b] - px) * (sy[c] - py) - (sx[c] - px) * (sy[b] - py)) / area;
-          const double wb = ((sx[c] - px) * (sy[a] - py) - (sx[a] - px) * (sy[c] - py)) / area;
-          const double wc = 1 - wa - wb;
-          if (wa < 0 || wb < 0 || wc < 0) continue;
-          const double d = wa * depth[a] + wb * depth[b] + wc * depth[c];
-          const std::uint64_t at = static_cast<std::uint64_t>(y) * width + static_cast<std::uint64_t>(x);
-          if (d <= z[at]) continue;
-          z[at] = d;
-          double nl = 0;
-          for (int k = 0; k < 3; ++k) {
-            const double nk = wa * r.normal[a][k] + wb * r.normal[b][k] + wc * r.normal[c][k];
-            nl += nk * light[static_cast<std::size_t>(k)];
-          }
-          const double shade = 0.25 + 0.75 * std::abs(nl);  // both sides lit alike
-          for (int k = 0; k < 3; ++k) {
-            image.rgba[at * 4 + static_cast<std::uint64_t>(k)] = static_cast<std::uint16_t>(
-                std::lround(255 * std::min(1.0, colour[static_cast<std::size_t>(k)] * shade)));
-          }
-        }
-      }
-    }
-  }
-  return image;
 }
 
 }  // namespace
@@ -344,9 +162,9 @@ int run_surface(const common_options& common, const surface_args& args) {
   engine->evaluate(surfaces, options, r);
   if (report_validation(be)) return exit_validation;
   if (format == surface_format::glb) {
-    write_glb(file, surfaces, r);
+    write_glb(file, mesh_of(surfaces, r));
   } else if (format == surface_format::ply) {
-    write_ply(file, surfaces, r);
+    write_ply(file, mesh_of(surfaces, r));
   } else {
     write_npy(file, surfaces, r.position, components);
     for (auto& [f, values] : extra) write_npy(*f, surfaces, *values, values == &r.normal ? 3 : components);
@@ -381,7 +199,7 @@ int run_plot_surfaces(const common_options& common, const plot_args& args) {
   surface_samples r;
   engine->evaluate(surfaces, {.derivatives = 0, .normals = true, .cancel = &interrupted}, r);
   if (report_validation(be)) return exit_validation;
-  write_png(file, render_view(surfaces, r, 960, 720));
+  write_png(file, render_view(mesh_of(surfaces, r), 960, 720));
   file.commit();
   if (!common.quiet) {
     fmt::print(stderr, "vkinterp: {} surface{} ({} samples) on {}, shaded -> {}\n", surfaces.size(),

@@ -299,6 +299,49 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 2));
   surface_cmd->add_flag("--normals", surf.normals, "Also the unit normals (FILE.normal.npy; meshes always have them)");
 
+  // The frame options of frames and sweep.
+  const auto add_frame_options = [&](CLI::App* cmd, frame_args& f) {
+    cmd->add_option("--frame", f.type, "rmf: rotation-minimizing (default); frenet: toward the centre of curvature")
+        ->check(CLI::IsMember({"rmf", "frenet"}));
+    cmd->add_option("--up", f.up,
+                    "X,Y,Z: where each curve's first normal points (its part across the tangent; "
+                    "default 0,0,1)");
+    cmd->add_option("--twist", f.twist_degrees, "Degrees turned about the tangent along each curve (default 0)")
+        ->check(float32_number);
+  };
+  frames_args frames;
+  CLI::App* frames_cmd = app.add_subcommand(
+      "frames", "A frame per sample of a job's curves (quaternions or 3x3), with curvature and torsion");
+  frames_cmd->add_option("--job", frames.job, "Job file with 2- or 3-component curves, or - for standard input")
+      ->required();
+  frames_cmd
+      ->add_option("--out", frames.out,
+                   "FILE.npy (frames; FILE.position.npy, FILE.tangent.npy, FILE.curvature.npy, FILE.torsion.npy "
+                   "beside it) or FILE.csv (one table)")
+      ->required();
+  frames_cmd
+      ->add_option("--as", frames.as,
+                   "In FILE.npy: quaternion (rows, 4: x, y, z, w; default) or matrix "
+                   "(rows, 3, 3: columns tangent, normal, binormal)")
+      ->check(CLI::IsMember({"quaternion", "matrix"}));
+  add_frame_options(frames_cmd, frames.frame);
+  frames_cmd->add_flag("--close-loops", frames.frame.close_loops,
+                       "Closed curves: turn the frames so that the last meets the first");
+
+  sweep_args sweep;
+  CLI::App* sweep_cmd = app.add_subcommand("sweep",
+                                           "Sweep a profile along a job's curves into a mesh (.glb, .ply) "
+                                           "or a shaded view (.png)");
+  sweep_cmd->add_option("--job", sweep.job, "Job file with 2- or 3-component curves, or - for standard input")
+      ->required();
+  sweep_cmd
+      ->add_option("--profile", sweep.profile,
+                   "circle:R[:SIDES], ellipse:A,B[:SIDES], rectangle:W,H, line:W (a ribbon) or polygon:X,Y;X,Y;X,Y...")
+      ->required();
+  sweep_cmd->add_option("--out", sweep.out, "FILE.glb (glTF 2.0), FILE.ply or FILE.png (960 x 720)")->required();
+  sweep_cmd->add_flag("--caps", sweep.caps, "Close the ends of open curves' tubes");
+  add_frame_options(sweep_cmd, sweep.frame);
+
   demo_args demo;
   CLI::App* demo_cmd =
       app.add_subcommand("demo",
@@ -460,6 +503,8 @@ int main(int argc, char** argv) {
       {eval_cmd, "vkinterp eval --job examples/jobs/parameterization.json --out rows.npy --derivatives 1"},
       {demo_cmd, "vkinterp demo --segments 200000 --out demo.svg"},
       {surface_cmd, "vkinterp surface --job examples/jobs/surfaces.json --out surfaces.glb"},
+      {frames_cmd, "vkinterp frames --job examples/jobs/tubes.json --out frames.npy --frame rmf"},
+      {sweep_cmd, "vkinterp sweep --job examples/jobs/tubes.json --profile circle:0.15 --out tubes.glb"},
       {plot_cmd, "vkinterp plot --job examples/jobs/parameterization.json --out curves.svg"},
       {basis_cmd, "vkinterp plot-basis --type cardinal --tension 0.5 --out basis.svg"},
       {replan_cmd,
@@ -602,6 +647,8 @@ int main(int argc, char** argv) {
     if (devices->parsed()) return run_devices(common, devices_json);
     if (eval_cmd->parsed()) return run_eval(common, eval);
     if (surface_cmd->parsed()) return run_surface(common, surf);
+    if (frames_cmd->parsed()) return run_frames(common, frames);
+    if (sweep_cmd->parsed()) return run_sweep(common, sweep);
     if (demo_cmd->parsed()) return run_demo(common, demo);
     if (plot_cmd->parsed()) return run_plot(common, plot);
     if (basis_cmd->parsed()) return run_plot_basis(common, basis);
