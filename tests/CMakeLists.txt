@@ -53,7 +53,8 @@ add_executable(vkinterp_gpu_tests
   gpu/embedding_test.cpp
   gpu/pipeline_cache_test.cpp
   gpu/packed_rows_test.cpp
-  gpu/surface_conformance_test.cpp)
+  gpu/surface_conformance_test.cpp
+  gpu/frames_conformance_test.cpp)
 target_link_libraries(vkinterp_gpu_tests PRIVATE vkinterp::vkinterp vkinterp_internal GTest::gtest GTest::gtest_main
                                                  vkinterp_test_flags vkinterp_warnings vkinterp_executable)
 # The engine tests reach into the context's internals.
@@ -162,6 +163,14 @@ add_test(NAME mesh.SurfaceOutputsAgreeWithScipyAndTheGltfValidator
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mesh/mesh_outputs.py $<TARGET_FILE:vkinterp_cli>
                  --device ${css_device})
 set_tests_properties(mesh.SurfaceOutputsAgreeWithScipyAndTheGltfValidator PROPERTIES TIMEOUT 300)
+
+# Frames and sweeps through the command line: Frenet frames, curvature and torsion against numpy's
+# cubics, rotation-minimizing frames against a numpy-integrated frame, tubes on their circles with
+# outward normals, and every profile's mesh through the Khronos glTF-Validator.
+add_test(NAME mesh.FramesAndSweepsAgreeWithNumpyAndTheGltfValidator
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mesh/sweep_outputs.py $<TARGET_FILE:vkinterp_cli>
+                 --device ${css_device})
+set_tests_properties(mesh.FramesAndSweepsAgreeWithNumpyAndTheGltfValidator PROPERTIES TIMEOUT 300)
 
 # The Python module's SciPy-shaped classes against SciPy (pytest), on the CPU reference and on
 # the device under the validation layer.

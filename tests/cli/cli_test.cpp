@@ -142,7 +142,7 @@ INSTANTIATE_TEST_SUITE_P(
         bad_run{good, "eval --job job.json --out out.csv --max-chunk-segments 99999999999999999999", 2,
                 "--max-chunk-segments"},
         bad_run{nullptr, "frobnicate", 2,
-                "unknown command 'frobnicate' (expected one of devices, eval, surface, demo, plot"},
+                "unknown command 'frobnicate' (expected one of devices, eval, surface, frames, sweep, demo, plot"},
         bad_run{good, "replan --job job.json --at 1.5 --points [[2,2]] --out new.json", 1,
                 "--at 1.5 is beyond curve 0, whose parameter runs over [0, 1]"},
         bad_run{good, "replan --job job.json --at 0.5 --points [] --out new.json", 1, "--points: no points"},
@@ -307,8 +307,8 @@ TEST_F(Cli, HelpForACommandAndAVersionForABugReport) {
 // Every command's --help ends with an example, and each example runs as printed (from the
 // source tree's examples) and succeeds.
 TEST_F(Cli, EveryCommandsHelpHasAnExampleThatWorks) {
-  for (const char* command : {"devices", "eval", "surface", "demo", "plot", "plot-basis", "replan", "length",
-                              "gradient", "upscale", "compare", "analyze"}) {
+  for (const char* command : {"devices", "eval", "surface", "frames", "sweep", "demo", "plot", "plot-basis", "replan",
+                              "length", "gradient", "upscale", "compare", "analyze"}) {
     const result help = run(std::string(command) + " --help");
     ASSERT_EQ(help.status, 0) << command;
     const std::size_t at = help.output.find("Example:\n  vkinterp ");
