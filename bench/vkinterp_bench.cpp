@@ -982,6 +982,49 @@ void register_surfaces(const std::shared_ptr<context>& ctx) {
   }
 }
 
+// The frames workload: 200 random-walk cardinal curves of 1,001 points, 50 samples a segment
+// (10,000,200 rows), rotation-minimizing frames with curvature and torsion, on `threads` host
+// threads after the evaluator's rows.
+void run_frames(benchmark::State& state, evaluator& e, unsigned threads) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> d(-1.0f, 1.0f);
+  batch b;
+  for (int i = 0; i < 200; ++i) {
+    curve c;
+    c.samples_per_segment = 50;
+    std::vector<float> p;
+    float x = 0, y = 0, z = 0;
+    for (int k = 0; k < 1001; ++k) {
+      x += d(rng), y += d(rng), z += d(rng);
+      p.insert(p.end(), {x, y, z});
+    }
+    c.points = std::move(p);
+    b.curves.push_back(std::move(c));
+  }
+  const validated_batch vb(std::move(b));
+  std::uint64_t rows = 0;
+  for (auto _ : state) {
+    const curve_frames f = compute_frames(e, vb, {.threads = threads});
+    rows = f.tangent.size();
+    benchmark::DoNotOptimize(f.normal.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * rows));
+}
+
+void register_frames(const std::shared_ptr<context>& ctx) {
+  const auto reg = [](const std::string& name, auto fn) {
+    benchmark::RegisterBenchmark(name.c_str(), fn)->Unit(benchmark::kMillisecond)->UseRealTime();
+  };
+  auto cpu = std::shared_ptr<evaluator>(make_cpu_evaluator());
+  const unsigned all = std::max(1u, std::thread::hardware_concurrency());
+  reg("frames_rmf/cpu_reference_1thread", [cpu](benchmark::State& s) { run_frames(s, *cpu, 1); });
+  reg("frames_rmf/cpu_reference", [cpu, all](benchmark::State& s) { run_frames(s, *cpu, all); });
+  if (ctx) {
+    auto gpu = std::shared_ptr<evaluator>(make_gpu_evaluator(ctx));
+    reg("frames_rmf/gpu", [gpu, all](benchmark::State& s) { run_frames(s, *gpu, all); });
+  }
+}
+
 void register_all() {
   const auto reg = [](const std::string& name, auto fn, std::int64_t arg) {
     benchmark::RegisterBenchmark(name.c_str(), fn)->Arg(arg)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -1142,6 +1185,7 @@ void register_all() {
   }
   register_colour(gpu_context());
   register_surfaces(gpu_context());
+  register_frames(gpu_context());
 }
 
 // The console output plus, at the end, each GPU run's throughput over every other back end's for

@@ -42,6 +42,8 @@ struct frame_options {
   // along it (the whole turn at its last row).
   double twist = 0;
   const std::atomic<bool>* cancel = nullptr;
+  // Host threads carrying the frames, a curve each at a time; 0: one per hardware thread.
+  unsigned threads = 0;
 };
 
 // One row per sample row of the batch, in the rows' order (batch_layout). The frame is the

@@ -3,8 +3,12 @@
 #include "vkinterp/frames.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
@@ -282,10 +286,30 @@ curve_frames compute_frames(evaluator& e, const batch& b, const frame_options& o
   out.torsion.resize(rows);
   out.first.resize(b.curves.size() + 1);
   for (std::size_t i = 0; i <= b.curves.size(); ++i) out.first[i] = layout.first_sample(i);
-  for (std::size_t i = 0; i < b.curves.size(); ++i) {
-    if (o.cancel && o.cancel->load(std::memory_order_relaxed)) throw cancelled_error();
-    frames_of_curve(b.curves[i], jerk[i], in, {out.first[i], out.first[i + 1] - out.first[i]}, o, out);
-  }
+  // Curves are independent: threads take them in turn, each writing its own rows.
+  const std::size_t threads =
+      std::min<std::size_t>(b.curves.size(), o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stopped{false};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto work = [&] {
+    try {
+      for (std::size_t i = next++; i < b.curves.size() && !stopped; i = next++) {
+        if (o.cancel && o.cancel->load(std::memory_order_relaxed)) throw cancelled_error();
+        frames_of_curve(b.curves[i], jerk[i], in, {out.first[i], out.first[i + 1] - out.first[i]}, o, out);
+      }
+    } catch (...) {
+      const std::lock_guard lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      stopped = true;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
