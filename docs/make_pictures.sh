@@ -13,3 +13,4 @@ $v -q demo --segments 20000 --out docs/images/demo.svg
 $v -q compare --stops "0:#1a2a6c,0.3:#b21f1f,0.35:#fdbb2d,0.7:#22c1c3,1:#fdfdfd" --out docs/images/compare.png
 $v -q compare --in examples/images/small.png --scale 16 --out docs/images/compare-upscale.png
 $v -q plot --job examples/jobs/surfaces.json --out docs/images/surfaces.png
+$v -q sweep --job examples/jobs/tubes.json --profile circle:0.22:48 --caps --out docs/images/tubes.png
