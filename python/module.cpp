@@ -352,6 +352,63 @@ std::pair<std::vector<double>, std::vector<double>> arc_lengths(const std::strin
   return out;
 }
 
+// frames(family, points (batch, n, k), ..., type, up, close_loops, twist) -> {"position": (batch,
+// rows, 3), "tangent", "normal", "binormal", "quaternion": (batch, rows, 4), "curvature": (batch,
+// rows), "torsion"}: a frame per row (vkinterp/frames.hpp), sampled as evaluate_curves samples.
+py::dict frames_of_curves(const std::string& family, array<float> points, bool closed, float tension, float exponent,
+                          std::optional<array<float>> tcb, const std::string& end, std::optional<array<double>> at,
+                          std::uint32_t samples_per_segment, std::uint32_t arc_length_samples,
+                          std::optional<array<float>> end_tangents, const std::string& type,
+                          std::optional<std::vector<float>> up, bool close_loops, double twist,
+                          const std::string& device) {
+  const batch b = curves_of(family, points, closed, tension, exponent, tcb, end, at, samples_per_segment,
+                            arc_length_samples, end_tangents);
+  frame_options o;
+  if (type == "frenet") {
+    o.type = frame_type::frenet;
+  } else if (type != "rmf") {
+    throw input_error("type '" + type + "': frames are 'rmf' (rotation-minimizing) or 'frenet'");
+  }
+  if (up) {
+    if (up->size() != 3) throw input_error("up must be 3 numbers (x, y, z)");
+    o.up = glm::vec3((*up)[0], (*up)[1], (*up)[2]);
+  }
+  o.close_loops = close_loops;
+  o.twist = twist;
+  if (at && at->size() == 0) throw input_error("no parameters to evaluate at");
+  if (!at && arc_length_samples == 0 && samples_per_segment == 0) throw input_error("0 samples a segment");
+  const std::shared_ptr<engine> e = engine_for(device);
+  curve_frames f;
+  run_cancellable(*e, [&](const std::atomic<bool>& cancel) {
+    o.cancel = &cancel;
+    f = compute_frames(*e->eval, b, o);
+  });
+  const auto curves = static_cast<py::ssize_t>(b.curves.size());
+  const auto rows = static_cast<py::ssize_t>(b.curves.empty() ? 0 : b.curves[0].sample_count());
+  const auto vectors = [&](const std::vector<glm::vec3>& v) {
+    py::array_t<float> a({curves, rows, static_cast<py::ssize_t>(3)});
+    std::memcpy(a.mutable_data(), v.data(), v.size() * sizeof(glm::vec3));
+    return a;
+  };
+  const auto scalars = [&](const std::vector<float>& v) {
+    py::array_t<float> a({curves, rows});
+    std::memcpy(a.mutable_data(), v.data(), v.size() * sizeof(float));
+    return a;
+  };
+  const std::vector<glm::vec4> q = frame_quaternions(f);
+  py::array_t<float> quaternion({curves, rows, static_cast<py::ssize_t>(4)});
+  std::memcpy(quaternion.mutable_data(), q.data(), q.size() * sizeof(glm::vec4));
+  py::dict out;
+  out["position"] = vectors(f.position);
+  out["tangent"] = vectors(f.tangent);
+  out["normal"] = vectors(f.normal);
+  out["binormal"] = vectors(f.binormal);
+  out["quaternion"] = quaternion;
+  out["curvature"] = scalars(f.curvature);
+  out["torsion"] = scalars(f.torsion);
+  return out;
+}
+
 // replan(curve, at, new points, ratio) -> (points (n2, k), end tangents (2, k)): the curve that
 // leaves the old one at s = at, C1, through the new points (the same family, open, its end
 // tangents given).
@@ -554,6 +611,12 @@ PYBIND11_MODULE(_vkinterp, m) {
         py::arg("tension") = 0.5f, py::arg("exponent") = 0.0f, py::arg("tcb") = py::none(), py::arg("end") = "",
         py::arg("end_tangents") = py::none(), py::arg("device") = "auto",
         "Each curve's arc length and a bound on its error.");
+  m.def("frames", &frames_of_curves, py::arg("family"), py::arg("points"), py::arg("closed") = false,
+        py::arg("tension") = 0.5f, py::arg("exponent") = 0.0f, py::arg("tcb") = py::none(), py::arg("end") = "",
+        py::arg("at") = py::none(), py::arg("samples_per_segment") = 16, py::arg("arc_length_samples") = 0,
+        py::arg("end_tangents") = py::none(), py::arg("type") = "rmf", py::arg("up") = py::none(),
+        py::arg("close_loops") = false, py::arg("twist") = 0.0, py::arg("device") = "auto",
+        "A frame per row of each curve of points (curves, n, k), k 2 or 3: a dict of float32 arrays.");
   m.def("replan", &replan_curve, py::arg("family"), py::arg("points"), py::arg("closed") = false,
         py::arg("tension") = 0.5f, py::arg("exponent") = 0.0f, py::arg("tcb") = py::none(), py::arg("end") = "",
         py::arg("end_tangents") = py::none(), py::arg("at") = 0.0, py::arg("new_points") = py::none(),

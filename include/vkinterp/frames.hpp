@@ -23,7 +23,8 @@ enum class frame_type : std::uint8_t {
   // O(h^4) per step).
   rotation_minimizing,
   // Frenet: normal toward the centre of curvature, binormal T x N. Undefined where the curve is
-  // straight (r' x r'' vanishes); such rows take the frame of the row before them turned onto
+  // straight (the part of r'' across the tangent is below 1e-5 of the curve's largest |r''|); such rows take the frame
+  // of the row before them turned onto
   // their tangent, or, before the first defined row, the first defined frame (docs/FRAMES.md).
   frenet,
 };
@@ -54,7 +55,7 @@ struct curve_frames {
   std::vector<glm::vec3> tangent, normal, binormal;
   // Curvature |r' x r''| / |r'|^3 and torsion (r' x r'') . r''' / |r' x r''|^2, per unit
   // length (of the curve's abscissa parameter where it has abscissae: the same values, as
-  // both are intrinsic). Torsion is 0 where r' x r'' vanishes, as on a 2-component curve.
+  // both are intrinsic). Torsion is 0 where the Frenet frame is undefined, and on a 2-component curve.
   std::vector<float> curvature, torsion;
   // Row k of curve c is first[c] + k; first.back() is the row count.
   std::vector<std::uint64_t> first;

@@ -400,6 +400,34 @@ class _Curves:
         return (lengths, np.asarray(bounds).reshape(self._shape)) if error_bound else lengths
 
 
+    def frames(self, samples_per_segment=16, s=None, count=None, type="rmf", up=None, close_loops=False,
+               twist=0.0):
+        """A frame per sample of 2- or 3-component curves (docs/FRAMES.md): samples_per_segment
+        a segment, or at global parameters s, or count equally along the arc. type "rmf"
+        (rotation-minimizing, double reflection; its first normal from up, default +z) or
+        "frenet"; close_loops turns a closed curve's frames so that the last meets the first;
+        twist radians turn them about the tangent along each curve. A dict of float32 arrays
+        shaped as the batch: "position", "tangent", "normal", "binormal" (..., rows, 3),
+        "quaternion" (..., rows, 4: x, y, z, w, rotating x, y, z onto tangent, normal,
+        binormal), "curvature" and "torsion" (..., rows)."""
+        if self._lazy is not None:
+            raise ValueError("frames take curves in memory; compute the Dask array's blocks first")
+        sampling = {}
+        if s is not None:
+            sampling["at"] = np.ascontiguousarray(np.asarray(s, dtype=np.float64).ravel())
+        elif count is not None:
+            if int(count) < 1:
+                raise ValueError(f"frames: {count} samples; at least 1")
+            sampling["arc_length_samples"] = int(count)
+        else:
+            if int(samples_per_segment) < 1:
+                raise ValueError(f"frames: {samples_per_segment} samples a segment; at least 1")
+            sampling["samples_per_segment"] = int(samples_per_segment)
+        out = _vkinterp.frames(self._family, self._points, device=self.device, type=type,
+                               up=None if up is None else [float(v) for v in up], close_loops=bool(close_loops),
+                               twist=float(twist), **self._params, **sampling)
+        return {name: a.reshape(self._shape + a.shape[1:]) for name, a in out.items()}
+
     def replan(self, at, points, duration_ratio=1.0):
         """Changes the ongoing motion at s = at (Ogniewski's obstacle example): a curve of the same
         family that starts at this one's point there with its velocity times duration_ratio (C1)

@@ -171,7 +171,9 @@ dvec3 carry(const dvec3& x0, const dvec3& t0, const dvec3& r, const dvec3& x1, c
   return next != dvec3(0) ? next : first_normal(t1, glm::vec3(0));
 }
 
-// Rows of r' and r'' closer to parallel than this (the sine of their angle) leave the Frenet frame undefined.
+// The Frenet frame is undefined at a row where the part of r'' across the tangent is below this
+// much of the curve's largest |r''| (so r' and r'' are nearly parallel too): there it is the
+// rows' rounding, not the curve's turn.
 constexpr double frenet_threshold = 1e-5;
 
 struct curve_rows {
@@ -184,6 +186,8 @@ void frames_of_curve(const curve& c, const std::vector<dvec3>& jerk, const frame
   std::vector<dvec3> x(n), t(n), nrm(n);
   std::vector<double> distance(n, 0.0);
   dvec3 previous_t(0);
+  double largest_second = 0;
+  for (std::uint64_t k = 0; k < n; ++k) largest_second = std::max(largest_second, glm::length(xyz(in.second[f + k])));
   for (std::uint64_t k = 0; k < n; ++k) {
     const std::uint64_t r = f + k;
     x[k] = xyz(in.position[r]);
@@ -204,10 +208,9 @@ void frames_of_curve(const curve& c, const std::vector<dvec3>& jerk, const frame
     const double bn = glm::length(b);
     out.curvature[r] = speed > 0 ? static_cast<float>(bn / (speed * speed * speed)) : 0.0f;
     const std::uint32_t s = std::min<std::uint32_t>(in.segment[r], static_cast<std::uint32_t>(jerk.size() - 1));
-    out.torsion[r] = bn > frenet_threshold * speed * glm::length(d2) && bn > 0
-                         ? static_cast<float>(glm::dot(b, jerk[s]) / (bn * bn))
-                         : 0.0f;
-    if (o.type == frame_type::frenet && bn > frenet_threshold * speed * glm::length(d2) && bn > 0) {
+    const bool turns = bn > 0 && bn > frenet_threshold * speed * largest_second;
+    out.torsion[r] = turns ? static_cast<float>(glm::dot(b, jerk[s]) / (bn * bn)) : 0.0f;
+    if (o.type == frame_type::frenet && turns) {
       nrm[k] = glm::cross(b / bn, tk);
     }
     if (k > 0) distance[k] = distance[k - 1] + glm::length(x[k] - x[k - 1]);

@@ -425,6 +425,32 @@ TEST(Frames, AStraightLineTakesTheDocumentedStart) {
   EXPECT_LT(distance(up.normal[0], glm::normalize(dvec3(0, 3, 1))), 1e-7);
 }
 
+TEST(Frames, ANaturalSplinesEndsHaveNoFrenetFrame) {
+  // r'' is 0 at a natural spline's ends; the float rows hold only rounding there, which must not
+  // give a frame or a torsion.
+  curve c;
+  c.type = curve_type::natural;
+  c.samples_per_segment = 5;
+  std::vector<float> points;
+  for (int i = 0; i < 10; ++i) {
+    const double t = 0.9 * i;
+    points.insert(points.end(),
+                  {static_cast<float>(std::cos(t)), static_cast<float>(std::sin(t)), static_cast<float>(0.3 * t)});
+  }
+  c.points = points;
+  batch bt;
+  bt.curves.push_back(c);
+  const auto cpu = make_cpu_evaluator();
+  const curve_frames f = compute_frames(*cpu, bt, {.type = frame_type::frenet});
+  const std::uint64_t last = f.tangent.size() - 1;
+  EXPECT_EQ(f.torsion[0], 0.0f);
+  EXPECT_EQ(f.torsion[last], 0.0f);
+  // Their frames are the neighbours' turned onto their tangents: close to the neighbours'.
+  EXPECT_GT(glm::dot(f.normal[0], f.normal[1]), 0.9f);
+  EXPECT_GT(glm::dot(f.normal[last], f.normal[last - 1]), 0.9f);
+  for (std::uint64_t r = 1; r < last; ++r) EXPECT_LT(std::fabs(f.torsion[r]), 10.0f) << r;
+}
+
 TEST(Frames, BadInputNamesTheCurve) {
   const auto cpu = make_cpu_evaluator();
   batch bt;

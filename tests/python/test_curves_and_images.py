@@ -246,3 +246,59 @@ def test_surface_is_scipys_natural_spline_along_each_axis():
     np.testing.assert_array_equal(pairs, s["position"][[1, 12], [1, 20]])
     with pytest.raises(ValueError, match="surface 0: 6 columns: an open bezier surface needs 3m \\+ 1"):
         vkinterp.surface(grid, type="bezier", device=DEVICE)
+
+
+def test_frames_are_scipys_frenet_frames():
+    # A natural spline's frames against SciPy's CubicSpline, whose derivatives (to the third)
+    # give the Frenet frame, curvature and torsion; rotation-minimizing frames are orthonormal,
+    # start from +z across the tangent and turn less about the tangent than the Frenet frames.
+    rng = np.random.default_rng(9)
+    t = np.linspace(0, 3 * np.pi, 10)
+    p = np.stack([np.cos(t), np.sin(t), 0.25 * t], axis=1) + 0.05 * rng.uniform(-1, 1, (10, 3))
+    p = np.stack([p, p[:, [1, 0, 2]]]).astype(np.float32)  # a batch of two
+    c = vkinterp.NaturalSpline(p, device=DEVICE)
+    f = c.frames(6, type="frenet")
+    s = np.arange(9 * 6 + 1) / 6
+    for i in range(2):
+        ref = si.CubicSpline(np.arange(10), p[i].astype(np.float64), bc_type="natural")
+        d1, d2, d3 = ref(s, 1), ref(s, 2), ref(s, 3)
+        cross = np.cross(d1, d2)
+        tangent = d1 / np.linalg.norm(d1, axis=1, keepdims=True)
+        # The natural ends have r'' = 0: no Frenet frame there (docs/FRAMES.md says what they take).
+        inner = np.linalg.norm(cross, axis=1) > 1e-3 * np.linalg.norm(d1, axis=1) ** 2
+        assert inner.sum() == len(s) - 2
+        binormal = cross[inner] / np.linalg.norm(cross[inner], axis=1, keepdims=True)
+        np.testing.assert_allclose(f["position"][i], ref(s), atol=2e-6)
+        np.testing.assert_allclose(f["tangent"][i], tangent, atol=1e-5)
+        np.testing.assert_allclose(f["binormal"][i][inner], binormal, atol=1e-4)
+        np.testing.assert_allclose(f["normal"][i][inner], np.cross(binormal, tangent[inner]), atol=1e-4)
+        kappa = np.linalg.norm(cross, axis=1) / np.linalg.norm(d1, axis=1) ** 3
+        tau = np.einsum("ij,ij->i", cross[inner], d3[inner]) / np.einsum("ij,ij->i", cross[inner], cross[inner])
+        np.testing.assert_allclose(f["curvature"][i], kappa, rtol=1e-4, atol=1e-6)
+        np.testing.assert_allclose(f["torsion"][i][inner], tau, atol=2e-3 * np.abs(tau).max())
+        np.testing.assert_array_equal(f["torsion"][i][~inner], 0)
+    assert f["quaternion"].shape == (2, 55, 4) and f["quaternion"].dtype == np.float32
+    # The quaternions rotate x, y, z onto the columns.
+    q = f["quaternion"][0].astype(np.float64)
+    x, y, z, w = q.T
+    rotated_x = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w)], axis=1)
+    np.testing.assert_allclose(rotated_x, f["tangent"][0], atol=2e-6)
+    r = c.frames(6)
+    np.testing.assert_allclose(r["tangent"], f["tangent"], atol=0)
+    start = np.array([0.0, 0.0, 1.0]) - r["tangent"][0, 0, 2] * r["tangent"][0, 0]
+    np.testing.assert_allclose(r["normal"][0, 0], start / np.linalg.norm(start), atol=1e-6)
+    frame = np.stack([r["tangent"], r["normal"], r["binormal"]], axis=-1)
+    np.testing.assert_allclose(np.einsum("...ji,...jk->...ik", frame, frame), np.broadcast_to(np.eye(3), frame.shape),
+                               atol=1e-6)
+
+    def turn(fr):  # the angle each step turns about the tangent
+        return np.abs(np.einsum("ij,ij->i", fr["normal"][0][1:], fr["binormal"][0][:-1])).sum()
+
+    assert turn(r) < 0.1 * turn(f)
+    # At given parameters: the same frames as on the grid.
+    at = c.frames(s=[0.5, 3.0], type="frenet")
+    np.testing.assert_allclose(at["normal"][:, 1], f["normal"][:, 18], atol=1e-6)
+    with pytest.raises(ValueError, match="curve 0: frames are for curves of 2 or 3 components"):
+        vkinterp.CatmullRom(p[0, :, :1], device=DEVICE).frames()
+    with pytest.raises(ValueError, match="frames are 'rmf'"):
+        c.frames(type="bishop")
