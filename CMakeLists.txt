@@ -130,17 +130,18 @@ target_link_libraries(vkinterp
   PRIVATE fmt::fmt $<BUILD_INTERFACE:vkinterp_internal> $<BUILD_INTERFACE:vkinterp_warnings>
           $<BUILD_INTERFACE:vkinterp_fp>)
 vkinterp_compile_shaders(vkinterp INCLUDE_DIR "${PROJECT_SOURCE_DIR}/shaders" SOURCES ${vkinterp_shader_sources})
-# The curve kernels again, writing their results through storage buffers instead of storage
-# texel buffers (shaders/common/chunk.glsl); the engine measures which is fastest per device.
+# The curve kernels and the surface kernel again, writing their results through storage buffers
+# instead of storage texel buffers (shaders/common/chunk.glsl); the engine measures which is
+# fastest per device.
 vkinterp_compile_shaders(vkinterp
   INCLUDE_DIR "${PROJECT_SOURCE_DIR}/shaders"
   SUFFIX _storage DEFINES VKINTERP_STORAGE_OUTPUT=1
-  SOURCES ${vkinterp_curve_shader_sources})
+  SOURCES ${vkinterp_curve_shader_sources} shaders/surface.comp)
 # And writing each row as two 64-bit words.
 vkinterp_compile_shaders(vkinterp
   INCLUDE_DIR "${PROJECT_SOURCE_DIR}/shaders"
   SUFFIX _storage64 DEFINES VKINTERP_STORAGE_OUTPUT=1 VKINTERP_STORE_64=1
-  SOURCES ${vkinterp_curve_shader_sources})
+  SOURCES ${vkinterp_curve_shader_sources} shaders/surface.comp)
 
 # The tool layer: job files and .npy arrays (vkinterp/job_file.hpp, vkinterp/npy.hpp), so that
 # the embeddable library needs no JSON library.

@@ -7,6 +7,9 @@
 // results written through storage texel buffers: on lavapipe, storage-buffer loads cost several
 // times more. CPU twin: src/cpu/surface.cpp.
 #extension GL_GOOGLE_include_directive : require
+#ifdef VKINTERP_STORE_64
+#extension GL_ARB_gpu_shader_int64 : require
+#endif
 #include "common/wire.h"
 layout(local_size_x_id = VKI_CONSTANT_LOCAL_SIZE) in;
 layout(constant_id = VKI_SURFACE_CONSTANT_DERIVATIVES) const uint OUTPUT_DERIVATIVES = 0u;
@@ -18,6 +21,28 @@ layout(set = 0, binding = VKI_SURFACE_BINDING_PIECES) uniform usamplerBuffer pie
 layout(set = 0, binding = VKI_SURFACE_BINDING_GEOMETRY) uniform samplerBuffer geometry;
 layout(set = 0, binding = VKI_SURFACE_BINDING_PARAMETERS) uniform samplerBuffer parameters;
 layout(set = 0, binding = VKI_SURFACE_BINDING_PAIRS) uniform usamplerBuffer pairs;
+// The results: storage texel buffers, or (VKINTERP_STORAGE_OUTPUT) storage buffers, written a
+// vec4 a row or (also VKINTERP_STORE_64) two 64-bit words a row with the same bits, as the curve
+// kernels' builds (shaders/common/chunk.glsl); the engine takes the build its context measured.
+#ifdef VKINTERP_STORAGE_OUTPUT
+#ifdef VKINTERP_STORE_64
+#define ROW u64vec2
+#define ROW_VALUE(v) u64vec2(packUint2x32(floatBitsToUint((v).xy)), packUint2x32(floatBitsToUint((v).zw)))
+#else
+#define ROW vec4
+#define ROW_VALUE(v) (v)
+#endif
+#define OUTPUT(binding_, name) \
+  layout(set = 0, binding = binding_) writeonly buffer name##_rows { ROW rows[]; } name
+OUTPUT(VKI_SURFACE_BINDING_POSITION, out_position);
+OUTPUT(VKI_SURFACE_BINDING_SU, out_su);
+OUTPUT(VKI_SURFACE_BINDING_SV, out_sv);
+OUTPUT(VKI_SURFACE_BINDING_SUU, out_suu);
+OUTPUT(VKI_SURFACE_BINDING_SUV, out_suv);
+OUTPUT(VKI_SURFACE_BINDING_SVV, out_svv);
+OUTPUT(VKI_SURFACE_BINDING_NORMAL, out_normal);
+#define STORE(out, row, value) out.rows[row] = ROW_VALUE(value)
+#else
 layout(set = 0, binding = VKI_SURFACE_BINDING_POSITION, rgba32f) uniform writeonly imageBuffer out_position;
 layout(set = 0, binding = VKI_SURFACE_BINDING_SU, rgba32f) uniform writeonly imageBuffer out_su;
 layout(set = 0, binding = VKI_SURFACE_BINDING_SV, rgba32f) uniform writeonly imageBuffer out_sv;
@@ -25,6 +50,8 @@ layout(set = 0, binding = VKI_SURFACE_BINDING_SUU, rgba32f) uniform writeonly im
 layout(set = 0, binding = VKI_SURFACE_BINDING_SUV, rgba32f) uniform writeonly imageBuffer out_suv;
 layout(set = 0, binding = VKI_SURFACE_BINDING_SVV, rgba32f) uniform writeonly imageBuffer out_svv;
 layout(set = 0, binding = VKI_SURFACE_BINDING_NORMAL, rgba32f) uniform writeonly imageBuffer out_normal;
+#define STORE(out, row, value) imageStore(out, int(row), (value))
+#endif
 
 // clang-format off
 layout(push_constant) uniform surface_constants {
@@ -110,20 +137,20 @@ along_v sum_along_v(uint g, float v) {
 // One sample at u of a patch summed along v, into row `row`.
 void emit(uint row, float u, along_v a) {
   weights bu = hermite_weights(u);
-  imageStore(out_position, int(row), combine(bu.w, a.w0, a.w1, a.w2, a.w3));
+  STORE(out_position, row, combine(bu.w, a.w0, a.w1, a.w2, a.w3));
   vec4 su = vec4(0.0), sv = vec4(0.0);
   if (DERIVATIVES >= 1u) {
     su = combine(bu.dw, a.w0, a.w1, a.w2, a.w3);
     sv = combine(bu.w, a.d0, a.d1, a.d2, a.d3);
   }
   if (OUTPUT_DERIVATIVES >= 1u) {
-    imageStore(out_su, int(row), su);
-    imageStore(out_sv, int(row), sv);
+    STORE(out_su, row, su);
+    STORE(out_sv, row, sv);
   }
   if (OUTPUT_DERIVATIVES >= 2u) {
-    imageStore(out_suu, int(row), combine(bu.ddw, a.w0, a.w1, a.w2, a.w3));
-    imageStore(out_suv, int(row), combine(bu.dw, a.d0, a.d1, a.d2, a.d3));
-    imageStore(out_svv, int(row), combine(bu.w, a.e0, a.e1, a.e2, a.e3));
+    STORE(out_suu, row, combine(bu.ddw, a.w0, a.w1, a.w2, a.w3));
+    STORE(out_suv, row, combine(bu.dw, a.d0, a.d1, a.d2, a.d3));
+    STORE(out_svv, row, combine(bu.w, a.e0, a.e1, a.e2, a.e3));
   }
   if (NORMALS != 0u) {
     vec4 n;
@@ -135,7 +162,7 @@ void emit(uint row, float u, along_v a) {
       precise vec4 f = cross3(suu, sv) + cross3(su, suv) + cross3(suv, sv) + cross3(su, svv);
       if (!unit(f, n)) n = vec4(0.0, 0.0, 1.0, 0.0);
     }
-    imageStore(out_normal, int(row), n);
+    STORE(out_normal, row, n);
   }
 }
 

@@ -12,6 +12,7 @@
 #include <glm/vec4.hpp>
 
 #include "vkinterp/curve.hpp"
+#include "vkinterp/gpu_evaluator.hpp"
 
 namespace vkinterp {
 
@@ -120,8 +121,12 @@ class surface_engine {
 // threads taking bands of about 65,536 samples in turn (the same bits).
 std::unique_ptr<surface_engine> make_cpu_surface_engine(unsigned threads = 1);
 // The Vulkan engine on `ctx`, in chunks of at most `chunk_bytes` of results and patches (0: 64
-// MiB; tests make it small to exercise the chunking).
-std::unique_ptr<surface_engine> make_gpu_surface_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes = 0);
+// MiB; tests make it small to exercise the chunking). Its results go out through the build of
+// the kernel `output` names; measured (the default): the one the context measured for its curve
+// kernels (gpu_options::output_binding), measuring it now if no engine has (docs/EMBEDDING.md,
+// "Output path"). Throws input_error for storage_buffer_64 on a device without shaderInt64.
+std::unique_ptr<surface_engine> make_gpu_surface_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes = 0,
+                                                        output_binding output = output_binding::measured);
 
 std::string_view to_string(surface_type t) noexcept;
 bool parse_surface_type(std::string_view name, surface_type& out) noexcept;

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/replace_file.hpp"
+#include "gpu/output_path.hpp"
 #include "gpu/vulkan_evaluator.hpp"
 #include "vkinterp/error.hpp"
 
@@ -164,35 +165,9 @@ std::unique_ptr<gpu_evaluator> make_gpu_evaluator(std::shared_ptr<context> ctx, 
     // Read once: its tuning may decide the path, its data goes to the driver.
     detail::cache_file file =
         options.pipeline_cache.empty() ? detail::cache_file{} : detail::read_cache_file(st, options.pipeline_cache);
-    detail::output_binding path = detail::output_binding::texel_buffer;
-    switch (options.output_binding) {
-      case output_binding::texel_buffer:
-        break;
-      case output_binding::storage_buffer:
-        path = detail::output_binding::storage_buffer;
-        break;
-      case output_binding::storage_buffer_64:
-        if (!st.int64) {
-          throw input_error(
-              fmt::format("make_gpu_evaluator: output_binding storage_buffer_64 needs the shaderInt64 "
-                          "feature, which device '{}' {}",
-                          st.info.name, st.borrowed ? "was not created with" : "does not have"));
-        }
-        path = detail::output_binding::storage_buffer_64;
-        break;
-      case output_binding::measured: {
-        std::lock_guard lock(st.tuning_mutex);
-        // A path this context cannot run (64-bit words without shaderInt64) is measured again.
-        if (st.measured_output == 0 && !file.data.empty() &&
-            (file.tuning != detail::tuning_of(detail::output_binding::storage_buffer_64) || st.int64)) {
-          st.measured_output = static_cast<std::uint8_t>(file.tuning);
-        }
-        if (st.measured_output == 0)
-          st.measured_output = static_cast<std::uint8_t>(detail::tuning_of(gpu::measure_output(ctx)));
-        path = detail::binding_of_tuning(st.measured_output);
-        break;
-      }
-    }
+    const detail::output_binding path =
+        gpu::chosen_output(ctx, options.output_binding, "make_gpu_evaluator",
+                           file.data.empty() ? 0u : static_cast<std::uint32_t>(file.tuning));
     return std::make_unique<gpu::vulkan_evaluator>(ctx, options, path, std::move(file));
   });
 }

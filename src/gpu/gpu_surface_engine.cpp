@@ -12,6 +12,7 @@
 #include "core/wire.hpp"
 #include "gpu/context_state.hpp"
 #include "gpu/handles.hpp"
+#include "gpu/output_path.hpp"
 #include "gpu/resources.hpp"
 #include "gpu/shaders.hpp"
 #include "surface/surface_job.hpp"
@@ -47,9 +48,11 @@ constexpr std::uint64_t vec4_bytes = 16;
 std::uint64_t element_size(std::uint32_t b) {
   return b == b_parameters ? 4 : 16;
 }
-// The inputs are uniform texel buffers, the results storage texel buffers.
-VkDescriptorType descriptor_type(std::uint32_t b) {
-  return b < b_position ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
+// The inputs are uniform texel buffers, the results storage texel buffers or storage buffers.
+VkDescriptorType descriptor_type(std::uint32_t b, detail::output_binding output) {
+  if (b < b_position) return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+  return output == detail::output_binding::texel_buffer ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER
+                                                        : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
 }
 VkFormat format_of(std::uint32_t b) {
   if (b == b_parameters) return VK_FORMAT_R32_SFLOAT;
@@ -76,12 +79,13 @@ struct chunk {
 
 class vulkan_surface_engine final : public surface_engine {
  public:
-  vulkan_surface_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes)
+  vulkan_surface_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes, detail::output_binding output)
       : ctx_(std::move(ctx)),
         st_(detail::state_of(*ctx_)),
         vk_(st_.vk),
         device_(st_.device),
-        chunk_bytes_(chunk_bytes ? chunk_bytes : default_chunk_bytes) {
+        chunk_bytes_(chunk_bytes ? chunk_bytes : default_chunk_bytes),
+        output_(output) {
     memory_type_ = detail::choose_memory_type(st_, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
     create_objects();
   }
@@ -101,15 +105,20 @@ class vulkan_surface_engine final : public surface_engine {
 
   // The chunks of the job, in output order.
   std::vector<chunk> plan(const detail::surface_job& job) const {
-    // Every binding is a texel buffer of at most this many elements.
+    // Every input is a texel buffer of at most this many elements; the results' bindings, storage
+    // buffers on those paths, hold at most maxStorageBufferRange bytes.
     const std::uint64_t range = std::min<std::uint64_t>(st_.info.limits.max_texel_buffer_elements, 1ull << 31);
+    const std::uint64_t result_range =
+        output_ == detail::output_binding::texel_buffer
+            ? range
+            : std::min<std::uint64_t>(range, st_.info.limits.max_storage_buffer_range / vec4_bytes);
     const std::uint64_t per_sample = outputs(job) * vec4_bytes;
     // The most invocations one dispatch takes.
     const std::uint64_t max_invocations =
         std::min<std::uint64_t>(std::uint64_t{st_.info.limits.max_compute_work_group_count[0]} * local_size *
                                     st_.info.limits.max_compute_work_group_count[1],
                                 1ull << 31);
-    const std::uint64_t max_samples = range, max_vectors = range;
+    const std::uint64_t max_samples = result_range, max_vectors = range;
     std::vector<chunk> chunks;
     chunk current;
     const auto bytes = [&](const chunk& c) {
@@ -187,7 +196,7 @@ class vulkan_surface_engine final : public surface_engine {
                           pairs ? fmt::format("its {} x {} patches ({} bytes), which an at_uv sample may read,", r.pu,
                                               r.pv, std::uint64_t{r.pu} * r.pv * detail::patch_vectors * vec4_bytes)
                                 : fmt::format("one row of its samples ({} samples, {} patches)", r.cols, r.pu),
-                          st_.info.name, range));
+                          st_.info.name, pairs ? range : max_samples));
         }
         const piece p = make(n);
         chunk c = with(p);
@@ -311,11 +320,11 @@ class vulkan_surface_engine final : public surface_engine {
 
   void create_objects() {
     std::array<VkDescriptorType, binding_count> types{};
-    for (std::uint32_t b = 0; b < binding_count; ++b) types[b] = descriptor_type(b);
+    for (std::uint32_t b = 0; b < binding_count; ++b) types[b] = descriptor_type(b, output_);
     set_layout_ = detail::make_set_layout(st_, types);
     pipeline_layout_ = detail::make_pipeline_layout(st_, set_layout_.get(), sizeof(detail::wire::surface_constants));
     const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, b_position},
-                                          {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, binding_count - b_position}};
+                                          {descriptor_type(b_position, output_), binding_count - b_position}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = 1;
     pool_info.poolSizeCount = 2;
@@ -352,7 +361,7 @@ class vulkan_surface_engine final : public surface_engine {
 
   VkPipeline get_pipeline(const std::array<std::uint32_t, VKI_SURFACE_CONSTANTS>& values) {
     if (auto it = pipelines_.find(values); it != pipelines_.end()) return it->second.get();
-    if (!module_) module_ = detail::make_shader_module(st_, detail::shader_code(detail::shader_id::surface));
+    if (!module_) module_ = detail::make_shader_module(st_, detail::shader_code(detail::shader_id::surface, output_));
     return pipelines_
         .emplace(values,
                  detail::make_compute_pipeline(st_, module_.get(), pipeline_layout_.get(), values, VK_NULL_HANDLE))
@@ -366,19 +375,28 @@ class vulkan_surface_engine final : public surface_engine {
     // The new buffer is made before the old one goes: a failed allocation leaves the descriptor
     // pointing at a live buffer.
     buffer fresh;
-    const VkBufferUsageFlags usage = descriptor_type(b) == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
-                                         ? VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT
-                                         : VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT;
-    fresh.storage = detail::make_mapped_buffer(st_, elements * element_size(b), usage, memory_type_);
-    fresh.view = detail::make_view(st_, fresh.storage.buffer.get(), format_of(b), 0, elements * element_size(b));
+    const VkDescriptorType type = descriptor_type(b, output_);
+    const VkBufferUsageFlags usage =
+        type == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER   ? VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT
+        : type == VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER ? VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT
+                                                          : VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    const std::uint64_t bytes = elements * element_size(b);
+    fresh.storage = detail::make_mapped_buffer(st_, bytes, usage, memory_type_);
     fresh.capacity = elements;
-    const VkBufferView view = fresh.view.get();
     VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     write.dstSet = set_;
     write.dstBinding = b;
     write.descriptorCount = 1;
-    write.descriptorType = descriptor_type(b);
-    write.pTexelBufferView = &view;
+    write.descriptorType = type;
+    VkBufferView view = VK_NULL_HANDLE;
+    const VkDescriptorBufferInfo info{fresh.storage.buffer.get(), 0, bytes};
+    if (type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) {
+      write.pBufferInfo = &info;
+    } else {
+      fresh.view = detail::make_view(st_, fresh.storage.buffer.get(), format_of(b), 0, bytes);
+      view = fresh.view.get();
+      write.pTexelBufferView = &view;
+    }
     vk_.vkUpdateDescriptorSets(device_, 1, &write, 0, nullptr);
     buffers_[b] = std::move(fresh);
   }
@@ -394,6 +412,7 @@ class vulkan_surface_engine final : public surface_engine {
   const detail::vk_dispatch& vk_;
   VkDevice device_;
   std::uint64_t chunk_bytes_;
+  detail::output_binding output_;
   std::uint32_t memory_type_ = 0;
   detail::unique_descriptor_set_layout set_layout_;
   detail::unique_pipeline_layout pipeline_layout_;
@@ -410,10 +429,15 @@ class vulkan_surface_engine final : public surface_engine {
 
 }  // namespace
 
-std::unique_ptr<surface_engine> make_gpu_surface_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes) {
+std::unique_ptr<surface_engine> make_gpu_surface_engine(std::shared_ptr<context> ctx, std::uint64_t chunk_bytes,
+                                                        output_binding output) {
   if (!ctx) throw input_error("make_gpu_surface_engine: the context is null");
-  detail::throw_if_lost(detail::state_of(*ctx));
-  return std::make_unique<vulkan_surface_engine>(std::move(ctx), chunk_bytes);
+  detail::context_state& st = detail::state_of(*ctx);
+  detail::throw_if_lost(st);
+  return detail::watch_device(st, [&]() -> std::unique_ptr<surface_engine> {
+    return std::make_unique<vulkan_surface_engine>(ctx, chunk_bytes,
+                                                   gpu::chosen_output(ctx, output, "make_gpu_surface_engine"));
+  });
 }
 
 }  // namespace vkinterp

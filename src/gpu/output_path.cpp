@@ -4,7 +4,13 @@
 #include <memory>
 #include <vector>
 
+#include "gpu/output_path.hpp"
+
+#include <fmt/format.h>
+
+#include "gpu/context_state.hpp"
 #include "gpu/vulkan_evaluator.hpp"
+#include "vkinterp/error.hpp"
 
 namespace vkinterp::gpu {
 
@@ -42,6 +48,35 @@ detail::output_binding measure_output(const std::shared_ptr<context>& ctx) {
     }
   }
   return paths[static_cast<std::size_t>(std::min_element(best.begin(), best.end()) - best.begin())];
+}
+
+detail::output_binding chosen_output(const std::shared_ptr<context>& ctx, output_binding asked, const char* caller,
+                                     std::uint32_t file_tuning) {
+  detail::context_state& st = detail::state_of(*ctx);
+  switch (asked) {
+    case output_binding::texel_buffer:
+      return detail::output_binding::texel_buffer;
+    case output_binding::storage_buffer:
+      return detail::output_binding::storage_buffer;
+    case output_binding::storage_buffer_64:
+      if (!st.int64) {
+        throw input_error(
+            fmt::format("{}: output_binding storage_buffer_64 needs the shaderInt64 feature, which "
+                        "device '{}' {}",
+                        caller, st.info.name, st.borrowed ? "was not created with" : "does not have"));
+      }
+      return detail::output_binding::storage_buffer_64;
+    case output_binding::measured:
+      break;
+  }
+  std::lock_guard lock(st.tuning_mutex);
+  // A path this context cannot run (64-bit words without shaderInt64) is measured again.
+  if (st.measured_output == 0 && file_tuning != 0 &&
+      (file_tuning != detail::tuning_of(detail::output_binding::storage_buffer_64) || st.int64)) {
+    st.measured_output = static_cast<std::uint8_t>(file_tuning);
+  }
+  if (st.measured_output == 0) st.measured_output = static_cast<std::uint8_t>(detail::tuning_of(measure_output(ctx)));
+  return detail::binding_of_tuning(st.measured_output);
 }
 
 }  // namespace vkinterp::gpu

@@ -35,6 +35,9 @@ static_assert(std::size(texel_builds) == shader_count && std::size(storage_build
 
 std::span<const std::uint32_t> shader_code(shader_id id, output_binding output) noexcept {
   const auto i = static_cast<std::size_t>(id);
+  // The surface kernel is an image shader with the curve kernels' three output builds.
+  if (id == shader_id::surface && output == output_binding::storage_buffer) return vkinterp_spv_surface_storage;
+  if (id == shader_id::surface && output == output_binding::storage_buffer_64) return vkinterp_spv_surface_storage64;
   switch (output) {
     case output_binding::storage_buffer:
       return storage_builds[i];

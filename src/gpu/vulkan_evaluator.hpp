@@ -351,6 +351,5 @@ class vulkan_evaluator final : public gpu_evaluator {
 };
 
 // The output path whose kernels run fastest on the device of `ctx` (output_path.cpp).
-detail::output_binding measure_output(const std::shared_ptr<context>& ctx);
 
 }  // namespace vkinterp::gpu

@@ -1,6 +1,7 @@
 // shaders/surface.comp on the Vulkan device against its CPU twin, under validation: every family,
 // open and closed directions, both ends, grids and at_uv pairs, 1 to 4 components, every
-// derivative order with and without normals (a pole's too), in one chunk and in many.
+// derivative order with and without normals (a pole's too), through every output build (storage
+// texel buffers, storage buffers, 64-bit words), in one chunk and in many.
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
@@ -131,8 +132,14 @@ void expect_same(const surface_samples& cpu, const surface_samples& gpu, bool ex
 TEST_F(SurfaceGpu, EveryFamilyMatchesTheCpuInEveryConfiguration) {
   auto cpu = make_cpu_surface_engine();
   const bool exact = bit_identical_device(ctx_->device().name);
-  for (std::uint64_t chunk : {std::uint64_t{0}, std::uint64_t{4} << 10}) {  // whole, and many chunks
-    auto gpu = make_gpu_surface_engine(ctx_, chunk);
+  // Every output build the device runs, in one chunk; the measured one also in many.
+  std::vector<std::pair<output_binding, std::uint64_t>> engines = {{output_binding::texel_buffer, 0},
+                                                                   {output_binding::storage_buffer, 0},
+                                                                   {output_binding::measured, 0},
+                                                                   {output_binding::measured, 4 << 10}};
+  if (detail::state_of(*ctx_).int64) engines.emplace_back(output_binding::storage_buffer_64, 0);
+  for (const auto& [output, chunk] : engines) {
+    auto gpu = make_gpu_surface_engine(ctx_, chunk, output);
     for (std::uint32_t components = 1; components <= 4; ++components) {
       if (chunk != 0 && components != 3) continue;  // the chunking does not depend on the components
       std::vector<surface> b = batch_of(components);
@@ -141,8 +148,8 @@ TEST_F(SurfaceGpu, EveryFamilyMatchesTheCpuInEveryConfiguration) {
         for (bool normals : {false, true}) {
           if (normals && components != 3) continue;
           const surface_options o{.derivatives = d, .normals = normals};
-          const std::string what =
-              fmt::format("{} components, d{}{}, chunk {}", components, d, normals ? " normals" : "", chunk);
+          const std::string what = fmt::format("{}: {} components, d{}{}, chunk {}", to_string(output), components, d,
+                                               normals ? " normals" : "", chunk);
           expect_same(cpu->evaluate(b, o), gpu->evaluate(b, o), exact, what);
         }
       }
