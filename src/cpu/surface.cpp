@@ -173,12 +173,17 @@ class cpu_surface_engine final : public surface_engine {
       }
       return;
     }
+    // The patch rows the band's grid rows lie in, made for it.
+    const auto patch_row = [&](std::uint64_t gr) { return std::min(static_cast<std::uint32_t>(gr / r.sv), r.pv - 1); };
+    const std::uint32_t i0 = patch_row(item.first), i1 = patch_row(item.first + item.count - 1);
+    std::vector<glm::vec4> geometry(std::uint64_t{i1 - i0 + 1} * r.pu * detail::patch_vectors);
+    r.patch_rows(i0, i1 - i0 + 1, geometry.data());
     for (std::uint64_t gr = item.first; gr < item.first + item.count; ++gr) {
-      const auto i = std::min(static_cast<std::uint32_t>(gr / r.sv), r.pv - 1);
+      const std::uint32_t i = patch_row(gr);
       const float v = r.parameters[r.su + 1 + (gr - std::uint64_t{i} * r.sv)];
       for (std::uint32_t j = 0; j < r.pu; ++j) {
         const along_v a =
-            sum_along_v(r.geometry.data() + (std::uint64_t{i} * r.pu + j) * detail::patch_vectors, v, d, normals);
+            sum_along_v(geometry.data() + (std::uint64_t{i - i0} * r.pu + j) * detail::patch_vectors, v, d, normals);
         // The patch's samples along the row; the last patch's include u = 1.
         const std::uint32_t count = j == r.pu - 1 ? r.su + 1 : r.su;
         for (std::uint32_t k = 0; k < count; ++k) store(evaluate_at(a, r.parameters[k], d, normals));

@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <exception>
 #include <map>
+#include <mutex>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -240,9 +243,13 @@ class vulkan_surface_engine final : public surface_engine {
         const detail::resolved_surface& r = job.resolved[p.surface];
         const bool at_pairs = !r.pairs.empty();
         const std::uint64_t patch_vectors = std::uint64_t{p.patch_rows} * r.pu * detail::patch_vectors;
-        std::copy_n(r.geometry.begin() +
-                        static_cast<std::ptrdiff_t>(std::uint64_t{p.patch_row0} * r.pu * detail::patch_vectors),
-                    patch_vectors, geometry + vector);
+        if (at_pairs) {
+          std::copy_n(r.geometry.begin() +
+                          static_cast<std::ptrdiff_t>(std::uint64_t{p.patch_row0} * r.pu * detail::patch_vectors),
+                      patch_vectors, geometry + vector);
+        } else {
+          make_patch_rows(r, p.patch_row0, p.patch_rows, geometry + vector);
+        }
         std::copy(r.parameters.begin(), r.parameters.end(), parameters + parameter);
         if (at_pairs) {
           std::copy_n(r.pairs.begin() + p.start, p.count, pairs + pair);
@@ -281,6 +288,33 @@ class vulkan_surface_engine final : public surface_engine {
         out.device_seconds += detail::timestamp_seconds(st_.info.limits, ticks[0], ticks[1]);
       }
     }
+  }
+
+  // The piece's patch rows straight into the mapped buffer, on the host's threads.
+  static void make_patch_rows(const detail::resolved_surface& r, std::uint32_t first, std::uint32_t count,
+                              glm::vec4* to) {
+    const std::uint32_t threads = std::min<std::uint32_t>(count, std::max(1u, std::thread::hardware_concurrency()));
+    if (threads <= 1 || std::uint64_t{count} * r.pu < 4096) {
+      r.patch_rows(first, count, to);
+      return;
+    }
+    std::vector<std::thread> pool;
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    const std::uint32_t step = (count + threads - 1) / threads;
+    for (std::uint32_t at = 0; at < count; at += step) {
+      const std::uint32_t n = std::min(step, count - at);
+      pool.emplace_back([&, at, n] {
+        try {
+          r.patch_rows(first + at, n, to + std::uint64_t{at} * r.pu * detail::patch_vectors);
+        } catch (...) {
+          const std::lock_guard lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+      });
+    }
+    for (std::thread& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
   }
 
   void dispatch(VkPipeline pipeline, std::uint32_t piece_count, std::uint64_t invocations) {

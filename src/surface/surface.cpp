@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include <fmt/format.h>
 
@@ -232,57 +233,66 @@ line_rule rule_of(const surface& s, int direction, std::uint64_t index) {
   return r;
 }
 
-// Geometry of a linear family: the v rule on every column at once, then the u rule on every row
-// of those results (the tensor product of the two linear maps).
+// Geometry of a linear family: the v rule on every column at once, kept; each patch row is then
+// the u rule on the four lines of those results it spans (the tensor product of the two linear
+// maps).
 void linear_geometry(const surface& s, std::uint64_t index, detail::resolved_surface& out) {
-  const line_rule ru = rule_of(s, 0, index), rv = rule_of(s, 1, index);
-  const std::uint32_t pu = out.pu, pv = out.pv, K = s.components;
-  // The grid as rows lines of cols * K values, then the v rule's results: a[((i * 4 + b) * cols
-  // + col) * K + k] for segment i along v.
+  line_rule ru = rule_of(s, 0, index);
+  const line_rule rv = rule_of(s, 1, index);
+  const std::uint32_t pu = out.pu, K = s.components, cols = s.cols;
+  // The v rule's results: a[((i * 4 + b) * cols + col) * K + k] for segment i along v.
   const std::vector<double> grid(s.points.begin(), s.points.end());
-  std::vector<double> a, row, seg;
-  apply(rv, grid, s.rows, std::size_t{s.cols} * K, a);
-  out.geometry.assign(std::size_t{pu} * pv * detail::patch_vectors, glm::vec4(0.0f));
-  const std::size_t width = std::size_t{s.cols} * K;
-  for (std::uint32_t i = 0; i < pv; ++i) {
-    for (int b = 0; b < 4; ++b) {
-      const auto first =
-          a.begin() + static_cast<std::ptrdiff_t>((std::size_t{i} * 4 + static_cast<std::size_t>(b)) * width);
-      row.assign(first, first + static_cast<std::ptrdiff_t>(width));
-      apply(ru, row, s.cols, K, seg);  // seg[(j * 4 + aa) * K + k]
-      for (std::uint32_t j = 0; j < pu; ++j) {
-        glm::vec4* g = out.geometry.data() + (std::size_t{i} * pu + j) * detail::patch_vectors + 4 * b;
-        for (int aa = 0; aa < 4; ++aa) {
-          for (std::uint32_t k = 0; k < K; ++k) {
-            g[aa][static_cast<int>(k)] =
-                static_cast<float>(seg[(std::size_t{j} * 4 + static_cast<std::size_t>(aa)) * K + k]);
+  auto a = std::make_shared<std::vector<double>>();
+  apply(rv, grid, s.rows, std::size_t{cols} * K, *a);
+  out.patch_rows = [a, ru = std::move(ru), pu, K, cols](std::uint32_t first, std::uint32_t count, glm::vec4* to) {
+    const std::size_t width = std::size_t{cols} * K;
+    std::vector<double> row, seg;
+    for (std::uint32_t i = first; i < first + count; ++i) {
+      for (int b = 0; b < 4; ++b) {
+        const auto from =
+            a->begin() + static_cast<std::ptrdiff_t>((std::size_t{i} * 4 + static_cast<std::size_t>(b)) * width);
+        row.assign(from, from + static_cast<std::ptrdiff_t>(width));
+        apply(ru, row, cols, K, seg);  // seg[(j * 4 + aa) * K + k]
+        for (std::uint32_t j = 0; j < pu; ++j) {
+          glm::vec4* g = to + (std::size_t{i - first} * pu + j) * detail::patch_vectors + 4 * b;
+          for (int aa = 0; aa < 4; ++aa) {
+            glm::vec4 v(0.0f);
+            for (std::uint32_t k = 0; k < K; ++k) {
+              v[static_cast<int>(k)] =
+                  static_cast<float>(seg[(std::size_t{j} * 4 + static_cast<std::size_t>(aa)) * K + k]);
+            }
+            g[aa] = v;
           }
         }
       }
     }
-  }
+  };
 }
 
 // Geometry of a hermite surface: the corners' points, partials and twists as given.
 void hermite_geometry(const surface& s, detail::resolved_surface& out) {
-  const std::uint32_t pu = out.pu, pv = out.pv, K = s.components;
-  out.geometry.assign(std::size_t{pu} * pv * detail::patch_vectors, glm::vec4(0.0f));
-  const auto value = [&](const std::vector<float>& field, std::uint32_t r, std::uint32_t c, std::uint32_t k) {
-    return field.empty() ? 0.0f : field[((std::size_t{r % s.rows}) * s.cols + c % s.cols) * K + k];
-  };
-  for (std::uint32_t i = 0; i < pv; ++i) {
-    for (std::uint32_t j = 0; j < pu; ++j) {
-      glm::vec4* g = out.geometry.data() + (std::size_t{i} * pu + j) * detail::patch_vectors;
-      for (int b = 0; b < 4; ++b) {
-        const std::uint32_t r = i + static_cast<std::uint32_t>(b % 2);  // b: v0, v1, dv0, dv1
-        for (int a = 0; a < 4; ++a) {
-          const std::uint32_t c = j + static_cast<std::uint32_t>(a % 2);  // a: u0, u1, du0, du1
-          const std::vector<float>& field = b < 2 ? (a < 2 ? s.points : s.du) : (a < 2 ? s.dv : s.duv);
-          for (std::uint32_t k = 0; k < K; ++k) g[4 * b + a][static_cast<int>(k)] = value(field, r, c, k);
+  const std::uint32_t pu = out.pu;
+  out.patch_rows = [&s, pu](std::uint32_t first, std::uint32_t count, glm::vec4* to) {
+    const std::uint32_t K = s.components;
+    const auto value = [&](const std::vector<float>& field, std::uint32_t r, std::uint32_t c, std::uint32_t k) {
+      return field.empty() ? 0.0f : field[((std::size_t{r % s.rows}) * s.cols + c % s.cols) * K + k];
+    };
+    for (std::uint32_t i = first; i < first + count; ++i) {
+      for (std::uint32_t j = 0; j < pu; ++j) {
+        glm::vec4* g = to + (std::size_t{i - first} * pu + j) * detail::patch_vectors;
+        for (int b = 0; b < 4; ++b) {
+          const std::uint32_t r = i + static_cast<std::uint32_t>(b % 2);  // b: v0, v1, dv0, dv1
+          for (int a = 0; a < 4; ++a) {
+            const std::uint32_t c = j + static_cast<std::uint32_t>(a % 2);  // a: u0, u1, du0, du1
+            const std::vector<float>& field = b < 2 ? (a < 2 ? s.points : s.du) : (a < 2 ? s.dv : s.duv);
+            glm::vec4 v(0.0f);
+            for (std::uint32_t k = 0; k < K; ++k) v[static_cast<int>(k)] = value(field, r, c, k);
+            g[4 * b + a] = v;
+          }
         }
       }
     }
-  }
+  };
 }
 
 std::string at_point(std::uint64_t index, const surface& s, std::uint64_t flat) {
@@ -463,6 +473,8 @@ surface_job make_surface_job(const std::vector<surface>& surfaces, const surface
       for (std::uint32_t k = 0; k <= r.sv; ++k)
         r.parameters.push_back(static_cast<float>(k) / static_cast<float>(r.sv));
     } else {
+      r.geometry.resize(std::size_t{r.pu} * r.pv * patch_vectors);
+      r.patch_rows(0, r.pv, r.geometry.data());
       r.pairs.resize(s.at_uv.size() / 2);
       for (std::size_t p = 0; p < r.pairs.size(); ++p) {
         const double gs = s.at_uv[2 * p], gt = s.at_uv[2 * p + 1];

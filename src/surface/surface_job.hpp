@@ -4,6 +4,7 @@
 // rounded once (docs/MATH.md section 15).
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <glm/ext/vector_uint4.hpp>
@@ -22,7 +23,13 @@ struct resolved_surface {
   std::uint32_t pu = 0, pv = 0;  // patches along u and v
   std::uint32_t su = 0, sv = 0;  // samples a patch side (grid); 0 for at_uv
   std::uint64_t rows = 0, cols = 0;
-  std::vector<glm::vec4> geometry;  // pu * pv * patch_vectors
+  // Writes the geometry of patch rows [first, first + count) (count * pu * patch_vectors vectors,
+  // the components past the surface's 0) into `out`; any threads may call it at once. The back
+  // ends make the patch rows they need as they go, so that a surface's patches (256 MB for a
+  // 1000 x 1000 grid) are never held whole.
+  std::function<void(std::uint32_t first, std::uint32_t count, glm::vec4* out)> patch_rows;
+  // at_uv pairs, which may read any patch: every patch, made once (pu * pv * patch_vectors).
+  std::vector<glm::vec4> geometry;
   // Grid: u = k / su for k in [0, su] then v = k / sv for k in [0, sv], correctly rounded.
   std::vector<float> parameters;
   // at_uv: per pair (patch column j, patch row i, bits of u, bits of v).
