@@ -967,6 +967,32 @@ void run_surface(benchmark::State& state, surface_engine& e) {
   }
 }
 
+// The GPU and the CPU reference on the surface workload in turn, the order alternating, as
+// run_paired does for curves: the median of the pairs' ratios (the reference's time over the
+// GPU's) as paired_ratio.
+void run_paired_surface(benchmark::State& state, surface_engine& gpu, surface_engine& cpu) {
+  const std::vector<surface> surfaces{terrain(static_cast<std::uint32_t>(state.range(0)))};
+  const surface_options options{.derivatives = 0, .normals = true};
+  surface_samples a, b;
+  gpu.evaluate(surfaces, options, a);
+  cpu.evaluate(surfaces, options, b);
+  const auto seconds = [&](surface_engine& e, surface_samples& out) {
+    const auto start = std::chrono::steady_clock::now();
+    e.evaluate(surfaces, options, out);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::vector<double> ratios;
+  for (auto _ : state) {
+    const bool gpu_first = ratios.size() % 2 == 0;
+    const double t0 = gpu_first ? seconds(gpu, a) : seconds(cpu, b);
+    const double t1 = gpu_first ? seconds(cpu, b) : seconds(gpu, a);
+    ratios.push_back(gpu_first ? t1 / t0 : t0 / t1);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  state.counters["paired_ratio"] = ratios.empty() ? 0.0 : ratios[ratios.size() / 2];
+  state.counters["pairs"] = static_cast<double>(ratios.size());
+}
+
 void register_surfaces(const std::shared_ptr<context>& ctx) {
   const auto reg = [](const std::string& name, auto fn) {
     benchmark::RegisterBenchmark(name.c_str(), fn)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -979,6 +1005,12 @@ void register_surfaces(const std::shared_ptr<context>& ctx) {
   if (ctx) {
     auto gpu = std::shared_ptr<surface_engine>(make_gpu_surface_engine(ctx));
     reg("surface_bspline/gpu", [gpu](benchmark::State& s) { run_surface(s, *gpu); });
+    benchmark::RegisterBenchmark("paired_surface_bspline/gpu_vs_cpu_reference",
+                                 [gpu, cpu](benchmark::State& s) { run_paired_surface(s, *gpu, *cpu); })
+        ->Arg(1000)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(5);
   }
 }
 

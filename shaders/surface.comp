@@ -32,8 +32,11 @@ layout(set = 0, binding = VKI_SURFACE_BINDING_PAIRS) uniform usamplerBuffer pair
 #define ROW vec4
 #define ROW_VALUE(v) (v)
 #endif
-#define OUTPUT(binding_, name) \
-  layout(set = 0, binding = binding_) writeonly buffer name##_rows { ROW rows[]; } name
+#define OUTPUT(binding_, name)                                       \
+  layout(set = 0, binding = binding_) writeonly buffer name##_rows { \
+    ROW rows[];                                                      \
+  }                                                                  \
+  name
 OUTPUT(VKI_SURFACE_BINDING_POSITION, out_position);
 OUTPUT(VKI_SURFACE_BINDING_SU, out_su);
 OUTPUT(VKI_SURFACE_BINDING_SV, out_sv);
@@ -41,7 +44,9 @@ OUTPUT(VKI_SURFACE_BINDING_SUU, out_suu);
 OUTPUT(VKI_SURFACE_BINDING_SUV, out_suv);
 OUTPUT(VKI_SURFACE_BINDING_SVV, out_svv);
 OUTPUT(VKI_SURFACE_BINDING_NORMAL, out_normal);
-#define STORE(out, row, value) out.rows[row] = ROW_VALUE(value)
+// Storage buffers may be bound from below the chunk's first row (an imported array's offset is
+// rounded down to the device's alignment): pc.row_base[k] rows come first in output k.
+#define STORE(out, k, row, value) out.rows[pc.row_base[k] + (row)] = ROW_VALUE(value)
 #else
 layout(set = 0, binding = VKI_SURFACE_BINDING_POSITION, rgba32f) uniform writeonly imageBuffer out_position;
 layout(set = 0, binding = VKI_SURFACE_BINDING_SU, rgba32f) uniform writeonly imageBuffer out_su;
@@ -50,7 +55,7 @@ layout(set = 0, binding = VKI_SURFACE_BINDING_SUU, rgba32f) uniform writeonly im
 layout(set = 0, binding = VKI_SURFACE_BINDING_SUV, rgba32f) uniform writeonly imageBuffer out_suv;
 layout(set = 0, binding = VKI_SURFACE_BINDING_SVV, rgba32f) uniform writeonly imageBuffer out_svv;
 layout(set = 0, binding = VKI_SURFACE_BINDING_NORMAL, rgba32f) uniform writeonly imageBuffer out_normal;
-#define STORE(out, row, value) imageStore(out, int(row), (value))
+#define STORE(out, k, row, value) imageStore(out, int(row), (value))
 #endif
 
 // clang-format off
@@ -137,20 +142,20 @@ along_v sum_along_v(uint g, float v) {
 // One sample at u of a patch summed along v, into row `row`.
 void emit(uint row, float u, along_v a) {
   weights bu = hermite_weights(u);
-  STORE(out_position, row, combine(bu.w, a.w0, a.w1, a.w2, a.w3));
+  STORE(out_position, 0u, row, combine(bu.w, a.w0, a.w1, a.w2, a.w3));
   vec4 su = vec4(0.0), sv = vec4(0.0);
   if (DERIVATIVES >= 1u) {
     su = combine(bu.dw, a.w0, a.w1, a.w2, a.w3);
     sv = combine(bu.w, a.d0, a.d1, a.d2, a.d3);
   }
   if (OUTPUT_DERIVATIVES >= 1u) {
-    STORE(out_su, row, su);
-    STORE(out_sv, row, sv);
+    STORE(out_su, 1u, row, su);
+    STORE(out_sv, 2u, row, sv);
   }
   if (OUTPUT_DERIVATIVES >= 2u) {
-    STORE(out_suu, row, combine(bu.ddw, a.w0, a.w1, a.w2, a.w3));
-    STORE(out_suv, row, combine(bu.dw, a.d0, a.d1, a.d2, a.d3));
-    STORE(out_svv, row, combine(bu.w, a.e0, a.e1, a.e2, a.e3));
+    STORE(out_suu, 3u, row, combine(bu.ddw, a.w0, a.w1, a.w2, a.w3));
+    STORE(out_suv, 4u, row, combine(bu.dw, a.d0, a.d1, a.d2, a.d3));
+    STORE(out_svv, 5u, row, combine(bu.w, a.e0, a.e1, a.e2, a.e3));
   }
   if (NORMALS != 0u) {
     vec4 n;
@@ -162,7 +167,7 @@ void emit(uint row, float u, along_v a) {
       precise vec4 f = cross3(suu, sv) + cross3(su, suv) + cross3(suv, sv) + cross3(su, svv);
       if (!unit(f, n)) n = vec4(0.0, 0.0, 1.0, 0.0);
     }
-    STORE(out_normal, row, n);
+    STORE(out_normal, 6u, row, n);
   }
 }
 

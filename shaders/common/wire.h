@@ -207,6 +207,7 @@
 #define VKI_SURFACE_CONSTANTS_BLOCK \
   VKI_UINT piece_count;             \
   VKI_UINT invocation_count;        \
-  VKI_UINT row_width;
+  VKI_UINT row_width;               \
+  VKI_UINT row_base[7];
 
 #endif

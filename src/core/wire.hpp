@@ -115,7 +115,7 @@ static_assert(sizeof(gradient_constants) == 40 && sizeof(upscale_constants) == 3
 struct surface_constants {
   VKI_SURFACE_CONSTANTS_BLOCK
 };
-static_assert(sizeof(surface_constants) == 12, "std430: three 32-bit words");
+static_assert(sizeof(surface_constants) == 40, "std430: ten 32-bit words");
 
 // The enums the image kernels switch on, by the numbers the kernels give them.
 template <class E>

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <optional>
 
 #include <fmt/format.h>
 
+#include "gpu/resources.hpp"
 #include "gpu/vulkan_evaluator.hpp"
 #include "vkinterp/error.hpp"
 
@@ -23,61 +25,19 @@ bool vulkan_evaluator::import_destination(const sample_destination& dest, std::u
   for (int k = 0; k <= derivatives; ++k) {
     if (!arrays[k]) return false;
   }
-  const VkDeviceSize align = st_.import_alignment;
   for (int k = 0; k <= derivatives; ++k) {
-    const auto address = reinterpret_cast<std::uintptr_t>(arrays[k]);
-    const std::uintptr_t page = address / align * align;
-    const VkDeviceSize offset = address - page;
     // Packed rows of 2 and 4 floats are stored in pairs, from even floats.
     const VkDeviceSize row_align = row_components_ == 0 ? 16 : row_components_ % 2 ? 4 : 8;
-    if (offset % (views ? st_.info.limits.min_texel_buffer_offset_alignment : row_align) != 0) {
-      return false;
-    }
-    const VkDeviceSize size = (offset + rows * row_bytes + align - 1) / align * align;
-    VkMemoryHostPointerPropertiesEXT props{VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT};
-    if (vk_.vkGetMemoryHostPointerPropertiesEXT(device_, VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT,
-                                                reinterpret_cast<void*>(page), &props) != VK_SUCCESS) {
-      return false;
-    }
-    VkExternalMemoryBufferCreateInfo external{VK_STRUCTURE_TYPE_EXTERNAL_MEMORY_BUFFER_CREATE_INFO};
-    external.handleTypes = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
-    VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-    info.pNext = &external;
-    info.size = size;
-    info.usage = output_usage();
-    VkBuffer buffer = VK_NULL_HANDLE;
-    check(vk_.vkCreateBuffer(device_, &info, nullptr, &buffer), "vkCreateBuffer");
-    out[k].buffer = {vk_, device_, buffer};
-    VkMemoryRequirements req{};
-    vk_.vkGetBufferMemoryRequirements(device_, buffer, &req);
-    const std::uint32_t types = props.memoryTypeBits & req.memoryTypeBits;
-    // Only a coherent type: imported memory is not mapped through Vulkan, so it could not be
-    // invalidated (VkMappedMemoryRange needs mapped memory). Without one, rows are copied.
-    int type = -1;
-    for (std::uint32_t i = 0; i < st_.memory.memoryTypeCount && type < 0; ++i) {
-      if ((types & (1u << i)) && (st_.memory.memoryTypes[i].propertyFlags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)) {
-        type = static_cast<int>(i);
-      }
-    }
-    if (type < 0 || req.size > size) {
+    std::optional<detail::imported_array> imported =
+        detail::import_host_array(st_, arrays[k], rows * row_bytes, output_usage(),
+                                  views ? st_.info.limits.min_texel_buffer_offset_alignment : row_align);
+    if (!imported) {
       for (auto& c : out) c = {};
       return false;
     }
-    VkImportMemoryHostPointerInfoEXT import{VK_STRUCTURE_TYPE_IMPORT_MEMORY_HOST_POINTER_INFO_EXT};
-    import.handleType = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
-    import.pHostPointer = reinterpret_cast<void*>(page);
-    VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    alloc.pNext = &import;
-    alloc.allocationSize = size;
-    alloc.memoryTypeIndex = static_cast<std::uint32_t>(type);
-    VkDeviceMemory memory = VK_NULL_HANDLE;
-    if (vk_.vkAllocateMemory(device_, &alloc, nullptr, &memory) != VK_SUCCESS) {
-      for (auto& c : out) c = {};
-      return false;
-    }
-    out[k].memory = {vk_, device_, memory};
-    check(vk_.vkBindBufferMemory(device_, buffer, memory, 0), "vkBindBufferMemory");
-    out[k].offset = offset;
+    out[k].memory = std::move(imported->memory);
+    out[k].buffer = std::move(imported->buffer);
+    out[k].offset = imported->offset;
     out[k].rows = arrays[k];
   }
   return true;

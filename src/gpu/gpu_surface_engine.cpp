@@ -7,6 +7,7 @@
 #include <exception>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
@@ -114,7 +115,8 @@ class vulkan_surface_engine final : public surface_engine {
     const std::uint64_t result_range =
         output_ == detail::output_binding::texel_buffer
             ? range
-            : std::min<std::uint64_t>(range, st_.info.limits.max_storage_buffer_range / vec4_bytes);
+            : std::min<std::uint64_t>(range,
+                                      (st_.info.limits.max_storage_buffer_range - result_alignment()) / vec4_bytes);
     const std::uint64_t per_sample = outputs(job) * vec4_bytes;
     // The most invocations one dispatch takes.
     const std::uint64_t max_invocations =
@@ -214,6 +216,11 @@ class vulkan_surface_engine final : public surface_engine {
     return chunks;
   }
 
+  // Where a storage-buffer result binding may start: a multiple of the device's alignment and of a row.
+  VkDeviceSize result_alignment() const {
+    return std::max<VkDeviceSize>(st_.info.limits.min_storage_buffer_offset_alignment, vec4_bytes);
+  }
+
   void run_chunks(const detail::surface_job& job, surface_samples& out) {
     namespace wire = detail::wire;
     const std::array<std::uint32_t, VKI_SURFACE_CONSTANTS> values = {
@@ -226,13 +233,45 @@ class vulkan_surface_engine final : public surface_engine {
                                 std::pair{b_svv, &out.svv}, std::pair{b_normal, &out.normal}}) {
       if (!to->empty()) written.emplace_back(b, to);
     }
+    // On the storage-buffer paths the results' own arrays are imported where the device allows
+    // it, and the kernels write into them: no copy out (a 1000 x 1000 grid's 2 GB of positions
+    // and normals at 8 x 8 samples a patch). Elsewhere, each chunk's rows are copied out.
+    std::vector<std::optional<detail::imported_array>> direct(written.size());
+    if (output_ != detail::output_binding::texel_buffer) {
+      for (std::size_t w = 0; w < written.size(); ++w) {
+        std::vector<glm::vec4>& to = *written[w].second;
+        direct[w] = detail::import_host_array(st_, to.data(), to.size() * vec4_bytes,
+                                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vec4_bytes);
+      }
+    }
+    // Each result binding back on its staging buffer when the run ends, however it ends: the
+    // imported buffers go with it.
+    struct restore_bindings {
+      vulkan_surface_engine& engine;
+      ~restore_bindings() {
+        for (std::uint32_t b = b_position; b < binding_count; ++b) engine.bind_staging(b);
+      }
+    } restore{*this};
+    std::array<std::uint32_t, 7> row_base{};
     for (const chunk& c : plan(job)) {
       detail::throw_if_cancelled(job.options.cancel);
       ensure(b_pieces, c.pieces.size() * VKI_PIECE_TEXELS);
       ensure(b_geometry, c.vectors);
       ensure(b_parameters, c.parameters);
       ensure(b_pairs, c.pairs);
-      for (const auto& w : written) ensure(w.first, c.samples);
+      for (std::size_t w = 0; w < written.size(); ++w) {
+        const std::uint32_t b = written[w].first;
+        if (!direct[w]) {
+          ensure(b, c.samples);
+          bind_staging(b);
+          row_base[b - b_position] = 0;
+          continue;
+        }
+        const VkDeviceSize offset = direct[w]->offset + c.first * vec4_bytes;
+        const VkDeviceSize start = offset / result_alignment() * result_alignment();
+        row_base[b - b_position] = static_cast<std::uint32_t>((offset - start) / vec4_bytes);
+        write_descriptor(b, direct[w]->buffer.get(), start, offset - start + c.samples * vec4_bytes);
+      }
       auto* table = static_cast<std::uint32_t*>(buffers_[b_pieces].storage.mapped);
       auto* geometry = static_cast<glm::vec4*>(buffers_[b_geometry].storage.mapped);
       auto* parameters = static_cast<float*>(buffers_[b_parameters].storage.mapped);
@@ -274,8 +313,10 @@ class vulkan_surface_engine final : public surface_engine {
         if (at_pairs) pair += p.count;
       }
       for (std::uint32_t b : {b_pieces, b_geometry, b_parameters, b_pairs}) detail::flush(st_, buffers_[b].storage);
-      dispatch(pipeline, static_cast<std::uint32_t>(c.pieces.size()), c.invocations);
-      for (const auto& [b, to] : written) {
+      dispatch(pipeline, static_cast<std::uint32_t>(c.pieces.size()), c.invocations, row_base);
+      for (std::size_t w = 0; w < written.size(); ++w) {
+        if (direct[w]) continue;  // written in place (host-coherent memory, after the fence)
+        const auto& [b, to] = written[w];
         detail::invalidate(st_, buffers_[b].storage);
         std::memcpy(to->data() + c.first, buffers_[b].storage.mapped, c.samples * vec4_bytes);
       }
@@ -317,12 +358,14 @@ class vulkan_surface_engine final : public surface_engine {
     if (failure) std::rethrow_exception(failure);
   }
 
-  void dispatch(VkPipeline pipeline, std::uint32_t piece_count, std::uint64_t invocations) {
+  void dispatch(VkPipeline pipeline, std::uint32_t piece_count, std::uint64_t invocations,
+                const std::array<std::uint32_t, 7>& row_base) {
     const std::uint64_t groups = (invocations + local_size - 1) / local_size;
     const std::uint32_t gx =
         static_cast<std::uint32_t>(std::min<std::uint64_t>(groups, st_.info.limits.max_compute_work_group_count[0]));
     const auto gy = static_cast<std::uint32_t>((groups + gx - 1) / gx);
-    const detail::wire::surface_constants pc{piece_count, static_cast<std::uint32_t>(invocations), gx * local_size};
+    detail::wire::surface_constants pc{piece_count, static_cast<std::uint32_t>(invocations), gx * local_size, {}};
+    std::copy(row_base.begin(), row_base.end(), pc.row_base);
     check(vk_.vkResetCommandBuffer(commands_, 0), "vkResetCommandBuffer");
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
@@ -417,22 +460,41 @@ class vulkan_surface_engine final : public surface_engine {
     const std::uint64_t bytes = elements * element_size(b);
     fresh.storage = detail::make_mapped_buffer(st_, bytes, usage, memory_type_);
     fresh.capacity = elements;
+    if (type != VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) {
+      fresh.view = detail::make_view(st_, fresh.storage.buffer.get(), format_of(b), 0, bytes);
+    }
+    buffers_[b] = std::move(fresh);
+    bind_staging(b);
+  }
+
+  // Binding b on its own buffer, whole.
+  void bind_staging(std::uint32_t b) {
+    const buffer& own = buffers_[b];
+    if (!own.storage.buffer) return;
+    if (own.view) {
+      const VkBufferView view = own.view.get();
+      VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      write.dstSet = set_;
+      write.dstBinding = b;
+      write.descriptorCount = 1;
+      write.descriptorType = descriptor_type(b, output_);
+      write.pTexelBufferView = &view;
+      vk_.vkUpdateDescriptorSets(device_, 1, &write, 0, nullptr);
+      return;
+    }
+    write_descriptor(b, own.storage.buffer.get(), 0, own.capacity * element_size(b));
+  }
+
+  // Storage-buffer binding b on [offset, offset + range) of `target`.
+  void write_descriptor(std::uint32_t b, VkBuffer target, VkDeviceSize offset, VkDeviceSize range) {
+    const VkDescriptorBufferInfo info{target, offset, range};
     VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     write.dstSet = set_;
     write.dstBinding = b;
     write.descriptorCount = 1;
-    write.descriptorType = type;
-    VkBufferView view = VK_NULL_HANDLE;
-    const VkDescriptorBufferInfo info{fresh.storage.buffer.get(), 0, bytes};
-    if (type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) {
-      write.pBufferInfo = &info;
-    } else {
-      fresh.view = detail::make_view(st_, fresh.storage.buffer.get(), format_of(b), 0, bytes);
-      view = fresh.view.get();
-      write.pTexelBufferView = &view;
-    }
+    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    write.pBufferInfo = &info;
     vk_.vkUpdateDescriptorSets(device_, 1, &write, 0, nullptr);
-    buffers_[b] = std::move(fresh);
   }
 
   struct buffer {

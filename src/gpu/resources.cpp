@@ -183,4 +183,55 @@ unique_pipeline make_compute_pipeline(const context_state& st, VkShaderModule mo
   return {st.vk, st.device, pipeline};
 }
 
+std::optional<imported_array> import_host_array(const context_state& st, void* data, VkDeviceSize bytes,
+                                                VkBufferUsageFlags usage, VkDeviceSize alignment) {
+  if (!st.host_import || !data || bytes == 0) return std::nullopt;
+  const vk_dispatch& vk = st.vk;
+  const VkDeviceSize align = st.import_alignment;
+  const auto address = reinterpret_cast<std::uintptr_t>(data);
+  const std::uintptr_t page = address / align * align;
+  imported_array out;
+  out.offset = address - page;
+  if (alignment == 0 || out.offset % alignment != 0) return std::nullopt;
+  const VkDeviceSize size = (out.offset + bytes + align - 1) / align * align;
+  VkMemoryHostPointerPropertiesEXT props{VK_STRUCTURE_TYPE_MEMORY_HOST_POINTER_PROPERTIES_EXT};
+  if (vk.vkGetMemoryHostPointerPropertiesEXT(st.device, VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT,
+                                             reinterpret_cast<void*>(page), &props) != VK_SUCCESS) {
+    return std::nullopt;
+  }
+  VkExternalMemoryBufferCreateInfo external{VK_STRUCTURE_TYPE_EXTERNAL_MEMORY_BUFFER_CREATE_INFO};
+  external.handleTypes = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
+  VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  info.pNext = &external;
+  info.size = size;
+  info.usage = usage;
+  VkBuffer buffer = VK_NULL_HANDLE;
+  check(vk.vkCreateBuffer(st.device, &info, nullptr, &buffer), "vkCreateBuffer");
+  out.buffer = {vk, st.device, buffer};
+  VkMemoryRequirements req{};
+  vk.vkGetBufferMemoryRequirements(st.device, buffer, &req);
+  const std::uint32_t types = props.memoryTypeBits & req.memoryTypeBits;
+  // Only a coherent type: imported memory is not mapped through Vulkan, so it could not be
+  // invalidated (VkMappedMemoryRange needs mapped memory).
+  int type = -1;
+  for (std::uint32_t i = 0; i < st.memory.memoryTypeCount && type < 0; ++i) {
+    if ((types & (1u << i)) && (st.memory.memoryTypes[i].propertyFlags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)) {
+      type = static_cast<int>(i);
+    }
+  }
+  if (type < 0 || req.size > size) return std::nullopt;
+  VkImportMemoryHostPointerInfoEXT import{VK_STRUCTURE_TYPE_IMPORT_MEMORY_HOST_POINTER_INFO_EXT};
+  import.handleType = VK_EXTERNAL_MEMORY_HANDLE_TYPE_HOST_ALLOCATION_BIT_EXT;
+  import.pHostPointer = reinterpret_cast<void*>(page);
+  VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  alloc.pNext = &import;
+  alloc.allocationSize = size;
+  alloc.memoryTypeIndex = static_cast<std::uint32_t>(type);
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  if (vk.vkAllocateMemory(st.device, &alloc, nullptr, &memory) != VK_SUCCESS) return std::nullopt;
+  out.memory = {vk, st.device, memory};
+  check(vk.vkBindBufferMemory(st.device, buffer, memory, 0), "vkBindBufferMemory");
+  return out;
+}
+
 }  // namespace vkinterp::detail

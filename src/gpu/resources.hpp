@@ -3,6 +3,7 @@
 // engines.
 
 #include <cstdint>
+#include <optional>
 #include <span>
 
 #include "gpu/context_state.hpp"
@@ -35,6 +36,20 @@ mapped_buffer make_device_buffer(const context_state& st, VkDeviceSize bytes, Vk
 
 unique_buffer_view make_view(const context_state& st, VkBuffer buffer, VkFormat format, VkDeviceSize offset,
                              VkDeviceSize range);
+
+// A caller's host array of `bytes` at `data` imported as device memory (VK_EXT_external_memory_host,
+// the pages around it, in a host-coherent type) behind a buffer of `usage`; the array starts
+// `offset` bytes into the buffer.
+struct imported_array {
+  unique_memory memory;
+  unique_buffer buffer;
+  VkDeviceSize offset = 0;
+};
+// nullopt where the context does not import host memory, the offset is not a multiple of
+// `alignment`, or the driver refuses the pages (the caller copies instead). Throws vulkan_error
+// when creating or binding the buffer fails.
+std::optional<imported_array> import_host_array(const context_state& st, void* data, VkDeviceSize bytes,
+                                                VkBufferUsageFlags usage, VkDeviceSize alignment);
 
 // Flushes (host writes) or invalidates (device writes) a buffer's memory where it is not coherent.
 void flush(const context_state& st, const mapped_buffer& b);
