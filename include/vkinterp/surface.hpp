@@ -100,6 +100,31 @@ struct surface_samples {
   double device_seconds = -1;  // from timestamps, on a GPU that has them
 };
 
+// One block of consecutive rows of a streamed evaluation; a pointer is null unless the options
+// asked for its array. Valid only during surface_sink::consume.
+struct surface_columns {
+  const glm::vec4* position = nullptr;
+  const glm::vec4 *su = nullptr, *sv = nullptr;
+  const glm::vec4 *suu = nullptr, *suv = nullptr, *svv = nullptr;
+  const glm::vec4* normal = nullptr;
+};
+
+// Takes a job's rows as they are made, for jobs whose results do not fit in memory. consume()
+// is called with consecutive row ranges in increasing order, on the thread that called
+// evaluate(), one call at a time; an exception from it ends the evaluation.
+class surface_sink {
+ public:
+  virtual ~surface_sink() = default;
+  virtual void consume(std::uint64_t first_row, std::uint64_t count, const surface_columns& columns) = 0;
+};
+
+// What a streamed evaluation measured.
+struct surface_stats {
+  std::vector<std::uint64_t> first;  // first row of each surface; the last entry: all rows
+  double wall_seconds = 0;
+  double device_seconds = -1;
+};
+
 // Threads: one evaluate() at a time per surface engine; different engines on different threads.
 class surface_engine {
  public:
@@ -112,9 +137,14 @@ class surface_engine {
   // The same into `out`, reusing its storage. Invalid input throws before `out` is touched; after
   // a later error (cancelled, a device limit, a lost device) its contents are unspecified.
   void evaluate(const std::vector<surface>& surfaces, const surface_options& options, surface_samples& out);
+  // The same streamed to `sink` in bounded memory: the GPU engine a chunk at a time, the CPU
+  // engine a few bands of rows per thread at a time.
+  surface_stats evaluate(const std::vector<surface>& surfaces, const surface_options& options, surface_sink& sink);
 
  protected:
-  virtual void run(const detail::surface_job& job, surface_samples& out) = 0;
+  // Evaluates the job into `out` (sized by evaluate()), or, with a sink, streams it there; `out`
+  // is then the engine's to use as scratch. Sets out.device_seconds where the device times.
+  virtual void run(const detail::surface_job& job, surface_samples& out, surface_sink* sink) = 0;
 };
 
 // The scalar CPU reference: the twin of shaders/surface.comp, on one thread, or on `threads`

@@ -61,11 +61,13 @@ void check_meshable(const std::vector<surface>& surfaces) {
 
 // Two triangles a cell of surface i's grid, wound so that their normal is Su x Sv, indexing the
 // surface's own vertices.
-std::vector<std::uint32_t> triangles(const std::vector<surface>& surfaces, std::size_t i) {
+// Rows [y0, y1) of cells.
+std::vector<std::uint32_t> triangles(const std::vector<surface>& surfaces, std::size_t i, std::uint64_t y0,
+                                     std::uint64_t y1) {
   std::vector<std::uint32_t> out;
-  const std::uint64_t rows = surfaces[i].grid_rows(), cols = surfaces[i].grid_cols();
-  out.reserve((rows - 1) * (cols - 1) * 6);
-  for (std::uint64_t y = 0; y + 1 < rows; ++y) {
+  const std::uint64_t cols = surfaces[i].grid_cols();
+  out.reserve((y1 - y0) * (cols - 1) * 6);
+  for (std::uint64_t y = y0; y < y1; ++y) {
     for (std::uint64_t x = 0; x + 1 < cols; ++x) {
       const auto v00 = static_cast<std::uint32_t>(y * cols + x), v01 = v00 + 1;
       const auto v10 = static_cast<std::uint32_t>(v00 + cols), v11 = v10 + 1;
@@ -73,6 +75,9 @@ std::vector<std::uint32_t> triangles(const std::vector<surface>& surfaces, std::
     }
   }
   return out;
+}
+std::vector<std::uint32_t> triangles(const std::vector<surface>& surfaces, std::size_t i) {
+  return triangles(surfaces, i, 0, surfaces[i].grid_rows() - 1);
 }
 
 // The surfaces' samples as a mesh, one part a surface.
@@ -91,31 +96,53 @@ mesh mesh_of(const std::vector<surface>& surfaces, const surface_samples& r) {
   return m;
 }
 
-std::vector<float> xyz(const std::vector<glm::vec4>& v, std::uint64_t first, std::uint64_t count,
-                       std::uint32_t components) {
-  std::vector<float> out;
-  out.reserve(count * components);
-  for (std::uint64_t k = first; k < first + count; ++k) {
-    for (std::uint32_t c = 0; c < components; ++c) out.push_back(v[k][static_cast<int>(c)]);
+// The shape of an array in .npy: (rows, cols, components) for one surface on a grid, else
+// (samples, components).
+std::vector<std::uint64_t> npy_shape(const std::vector<surface>& surfaces, std::uint64_t total,
+                                     std::uint32_t components) {
+  if (surfaces.size() == 1 && surfaces[0].at_uv.empty()) {
+    return {surfaces[0].grid_rows(), surfaces[0].grid_cols(), components};
   }
-  return out;
+  return {total, components};
 }
 
-// An array in .npy: (rows, cols, components) for one surface on a grid, else (samples, components).
-void write_npy(replacement_file& file, const std::vector<surface>& surfaces, const std::vector<glm::vec4>& v,
-               std::uint32_t components) {
-  const std::uint64_t total = v.size();
-  const std::vector<std::uint64_t> shape =
-      surfaces.size() == 1 && surfaces[0].at_uv.empty()
-          ? std::vector<std::uint64_t>{surfaces[0].grid_rows(), surfaces[0].grid_cols(), components}
-          : std::vector<std::uint64_t>{total, components};
-  file.write(npy_header(shape));
-  const std::uint64_t step = 1 << 16;
-  for (std::uint64_t first = 0; first < total; first += step) {
-    const std::vector<float> part = xyz(v, first, std::min(step, total - first), components);
-    file.write(part.data(), part.size() * 4);
+// The rows as they stream in, into the .npy files (one a result array) or the PLY's vertices.
+class file_sink final : public surface_sink {
+ public:
+  struct target {
+    replacement_file* file;
+    int column;  // 0 position, 1 su, 2 sv, 3 suu, 4 suv, 5 svv, 6 normal
+    std::uint32_t components;
+  };
+  // ply: each row's position and normal, 6 floats.
+  file_sink(std::vector<target> targets, replacement_file* ply) : targets_(std::move(targets)), ply_(ply) {}
+  void consume(std::uint64_t, std::uint64_t count, const surface_columns& c) override {
+    const glm::vec4* columns[] = {c.position, c.su, c.sv, c.suu, c.suv, c.svv, c.normal};
+    if (ply_) {
+      floats_.resize(count * 6);
+      for (std::uint64_t k = 0; k < count; ++k) {
+        for (int m = 0; m < 3; ++m) {
+          floats_[k * 6 + static_cast<std::uint64_t>(m)] = c.position[k][m];
+          floats_[k * 6 + 3 + static_cast<std::uint64_t>(m)] = c.normal[k][m];
+        }
+      }
+      ply_->write(floats_.data(), floats_.size() * 4);
+    }
+    for (const target& t : targets_) {
+      const glm::vec4* rows = columns[t.column];
+      floats_.resize(count * t.components);
+      for (std::uint64_t k = 0; k < count; ++k) {
+        for (std::uint32_t m = 0; m < t.components; ++m) floats_[k * t.components + m] = rows[k][static_cast<int>(m)];
+      }
+      t.file->write(floats_.data(), floats_.size() * 4);
+    }
   }
-}
+
+ private:
+  std::vector<target> targets_;
+  replacement_file* ply_;
+  std::vector<float> floats_;
+};
 
 }  // namespace
 
@@ -142,41 +169,66 @@ int run_surface(const common_options& common, const surface_args& args) {
   }
   // Every output is created before any work, so that an unwritable one fails first.
   replacement_file file(args.out);
-  // The arrays beside FILE.npy, each with the result it takes once evaluated.
-  surface_samples r;
-  std::vector<std::pair<std::unique_ptr<replacement_file>, const std::vector<glm::vec4>*>> extra;
+  // The arrays beside FILE.npy.
+  std::vector<std::unique_ptr<replacement_file>> extra;
+  std::vector<file_sink::target> targets;
+  std::uint64_t total = 0;
+  for (const surface& s : surfaces) total += s.sample_count();
   if (format == surface_format::npy) {
-    const std::tuple<const char*, const std::vector<glm::vec4>*, bool> fields[] = {
-        {"su", &r.su, args.derivatives >= 1},   {"sv", &r.sv, args.derivatives >= 1},
-        {"suu", &r.suu, args.derivatives >= 2}, {"suv", &r.suv, args.derivatives >= 2},
-        {"svv", &r.svv, args.derivatives >= 2}, {"normal", &r.normal, options.normals}};
-    for (const auto& [suffix, values, wanted] : fields) {
+    targets.push_back({&file, 0, components});
+    const std::tuple<const char*, int, bool> fields[] = {
+        {"su", 1, args.derivatives >= 1},  {"sv", 2, args.derivatives >= 1},  {"suu", 3, args.derivatives >= 2},
+        {"suv", 4, args.derivatives >= 2}, {"svv", 5, args.derivatives >= 2}, {"normal", 6, options.normals}};
+    for (const auto& [suffix, column, wanted] : fields) {
       if (!wanted) continue;
-      extra.emplace_back(std::make_unique<replacement_file>(
-                             std::filesystem::path(args.out).replace_extension(fmt::format(".{}.npy", suffix))),
-                         values);
+      extra.push_back(std::make_unique<replacement_file>(
+          std::filesystem::path(args.out).replace_extension(fmt::format(".{}.npy", suffix))));
+      targets.push_back({extra.back().get(), column, column == 6 ? 3u : components});
     }
+    for (const file_sink::target& t : targets) t.file->write(npy_header(npy_shape(surfaces, total, t.components)));
   }
   backend be = open_backend(common);
   const std::unique_ptr<surface_engine> engine = be.ctx ? make_gpu_surface_engine(be.ctx) : make_cpu_surface_engine();
-  engine->evaluate(surfaces, options, r);
+  // .npy and .ply stream through bounded memory; a .glb's header needs every position's bounds
+  // first, so its mesh is held whole.
+  surface_samples r;
+  surface_stats stats;
+  if (format == surface_format::glb) {
+    engine->evaluate(surfaces, options, r);
+    stats.first = r.first;
+    stats.wall_seconds = r.wall_seconds;
+    stats.device_seconds = r.device_seconds;
+  } else {
+    if (format == surface_format::ply) {
+      std::uint64_t faces = 0;
+      for (const surface& s : surfaces) faces += 2 * (s.grid_rows() - 1) * (s.grid_cols() - 1);
+      file.write(ply_header(total, faces));
+    }
+    file_sink sink(targets, format == surface_format::ply ? &file : nullptr);
+    stats = engine->evaluate(surfaces, options, sink);
+  }
   if (report_validation(be)) return exit_validation;
   if (format == surface_format::glb) {
     write_glb(file, mesh_of(surfaces, r));
   } else if (format == surface_format::ply) {
-    write_ply(file, mesh_of(surfaces, r));
-  } else {
-    write_npy(file, surfaces, r.position, components);
-    for (auto& [f, values] : extra) write_npy(*f, surfaces, *values, values == &r.normal ? 3 : components);
+    // A few rows of cells at a time: the faces are never held whole either.
+    for (std::size_t i = 0; i < surfaces.size(); ++i) {
+      const std::uint64_t cells = surfaces[i].grid_rows() - 1;
+      const std::uint64_t step = std::max<std::uint64_t>(1, (1u << 18) / surfaces[i].grid_cols());
+      for (std::uint64_t y = 0; y < cells; y += step) {
+        write_ply_faces(file, stats.first[i], triangles(surfaces, i, y, std::min(cells, y + step)));
+      }
+    }
   }
   file.finish();
-  for (auto& e : extra) e.first->finish();
+  for (auto& e : extra) e->finish();
   file.commit();
-  for (auto& e : extra) e.first->commit();
+  for (auto& e : extra) e->commit();
   if (!common.quiet) {
-    const std::string kernels = r.device_seconds >= 0 ? fmt::format(" (kernels {:.3f} s)", r.device_seconds) : "";
-    fmt::print(stderr, "vkinterp: {} samples of {} surface{} on {} in {:.3f} s{} -> {}\n", r.first.back(),
-               surfaces.size(), surfaces.size() == 1 ? "" : "s", be.description, r.wall_seconds, kernels, args.out);
+    const std::string kernels =
+        stats.device_seconds >= 0 ? fmt::format(" (kernels {:.3f} s)", stats.device_seconds) : "";
+    fmt::print(stderr, "vkinterp: {} samples of {} surface{} on {} in {:.3f} s{} -> {}\n", stats.first.back(),
+               surfaces.size(), surfaces.size() == 1 ? "" : "s", be.description, stats.wall_seconds, kernels, args.out);
   }
   return exit_ok;
 }

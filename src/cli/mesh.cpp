@@ -93,39 +93,48 @@ void write_glb(detail::replacement_file& file, const mesh& m) {
   file.write(bin.data(), bin.size());
 }
 
+std::string ply_header(std::uint64_t vertices, std::uint64_t faces) {
+  return fmt::format(
+      "ply\nformat binary_little_endian 1.0\ncomment vkinterp {}\nelement vertex {}\n"
+      "property float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\n"
+      "element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
+      version_string, vertices, faces);
+}
+
+void write_ply_faces(detail::replacement_file& file, std::uint64_t first, const std::vector<std::uint32_t>& indices) {
+  std::vector<char> bytes;
+  for (std::size_t t = 0; t < indices.size(); t += 3) {
+    const std::uint8_t three = 3;
+    append(bytes, &three, 1);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const auto index = static_cast<std::uint32_t>(first + indices[t + k]);
+      append(bytes, &index, 4);
+    }
+    if (bytes.size() >= (1u << 20)) {
+      file.write(bytes.data(), bytes.size());
+      bytes.clear();
+    }
+  }
+  file.write(bytes.data(), bytes.size());
+}
+
 void write_ply(detail::replacement_file& file, const mesh& m) {
   std::uint64_t face_count = 0;
   for (const mesh::part& p : m.parts) face_count += p.indices.size() / 3;
   const std::uint64_t vertices = m.position.size();
-  file.write(
-      fmt::format("ply\nformat binary_little_endian 1.0\ncomment vkinterp {}\nelement vertex {}\n"
-                  "property float x\nproperty float y\nproperty float z\n"
-                  "property float nx\nproperty float ny\nproperty float nz\n"
-                  "element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
-                  version_string, vertices, face_count));
+  file.write(ply_header(vertices, face_count));
   std::vector<char> bytes;
-  const auto flush = [&](std::size_t at_least) {
-    if (bytes.size() < at_least) return;
-    file.write(bytes.data(), bytes.size());
-    bytes.clear();
-  };
   for (std::uint64_t k = 0; k < vertices; ++k) {
     const float v[6] = {m.position[k].x, m.position[k].y, m.position[k].z, m.normal[k].x, m.normal[k].y, m.normal[k].z};
     append(bytes, v, sizeof(v));
-    flush(1u << 20);
-  }
-  for (const mesh::part& p : m.parts) {
-    for (std::size_t t = 0; t < p.indices.size(); t += 3) {
-      const std::uint8_t three = 3;
-      append(bytes, &three, 1);
-      for (std::size_t k = 0; k < 3; ++k) {
-        const auto index = static_cast<std::uint32_t>(p.first + p.indices[t + k]);
-        append(bytes, &index, 4);
-      }
-      flush(1u << 20);
+    if (bytes.size() >= (1u << 20)) {
+      file.write(bytes.data(), bytes.size());
+      bytes.clear();
     }
   }
-  flush(0);
+  file.write(bytes.data(), bytes.size());
+  for (const mesh::part& p : m.parts) write_ply_faces(file, p.first, p.indices);
 }
 
 raster render_view(const mesh& m, std::uint32_t width, std::uint32_t height) {

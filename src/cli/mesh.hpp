@@ -2,6 +2,7 @@
 // Triangle meshes the tool writes: glTF 2.0 binary, binary PLY, and a shaded view in a PNG.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -26,6 +27,10 @@ struct mesh {
 void write_glb(detail::replacement_file& file, const mesh& m);
 // PLY, binary little-endian: vertices with normals, triangles.
 void write_ply(detail::replacement_file& file, const mesh& m);
+// The same in pieces, for vertices that stream in: the header, then every vertex (x, y, z, nx,
+// ny, nz as float32), then each part's triangles (indices from `first`).
+std::string ply_header(std::uint64_t vertices, std::uint64_t faces);
+void write_ply_faces(detail::replacement_file& file, std::uint64_t first, const std::vector<std::uint32_t>& indices);
 // A shaded view: an orthographic camera from azimuth 235 degrees and elevation 35 degrees above
 // the x-y plane, triangles filled with a depth buffer, their vertex normals interpolated and lit
 // from the upper left, both sides alike, one colour a part.

@@ -98,7 +98,8 @@ sample_out evaluate_at(const along_v& a, float u, int derivatives, bool normals)
 // Rows of one surface's output, [first, first + count): its grid rows, or its pairs.
 struct work_item {
   std::size_t surface;
-  std::uint64_t first, count;
+  std::uint64_t first, count;  // grid rows (or pairs) of the surface
+  std::uint64_t row;           // the item's first output row in the job
 };
 
 class cpu_surface_engine final : public surface_engine {
@@ -109,7 +110,7 @@ class cpu_surface_engine final : public surface_engine {
   }
 
  protected:
-  void run(const detail::surface_job& job, surface_samples& out) override {
+  void run(const detail::surface_job& job, surface_samples& out, surface_sink* sink) override {
     // Bands of about 64k samples, taken in turn by the threads.
     std::vector<work_item> items;
     for (std::size_t index = 0; index < job.resolved.size(); ++index) {
@@ -118,24 +119,58 @@ class cpu_surface_engine final : public surface_engine {
       const std::uint64_t per_unit = r.pairs.empty() ? r.cols : 1;
       const std::uint64_t band = std::max<std::uint64_t>(1, (std::uint64_t{1} << 16) / per_unit);
       for (std::uint64_t first = 0; first < units; first += band)
-        items.push_back({index, first, std::min(band, units - first)});
+        items.push_back({index, first, std::min(band, units - first), 0});
     }
-    if (threads_ == 1 || items.size() == 1) {
-      for (const work_item& item : items) evaluate_item(job, item, out);
+    for (work_item& item : items) {
+      const detail::resolved_surface& r = job.resolved[item.surface];
+      item.row = job.first[item.surface] + item.first * (r.pairs.empty() ? r.cols : 1);
+    }
+    if (!sink) {
+      run_items(job, items, 0, items.size(), out, 0);
       return;
     }
-    std::atomic<std::size_t> next{0};
+    // Streamed: a few bands a thread at a time into `out`, handed over in order.
+    const std::size_t group = std::size_t{threads_} * 4;
+    for (std::size_t begin = 0; begin < items.size(); begin += group) {
+      const std::size_t end = std::min(items.size(), begin + group);
+      const std::uint64_t first_row = items[begin].row;
+      const std::uint64_t rows = (end < items.size() ? items[end].row : job.first.back()) - first_row;
+      const int d = job.options.derivatives;
+      const auto size = [&](std::vector<glm::vec4>& v, bool wanted) { v.resize(wanted ? rows : 0); };
+      size(out.position, true);
+      size(out.su, d >= 1);
+      size(out.sv, d >= 1);
+      size(out.suu, d >= 2);
+      size(out.suv, d >= 2);
+      size(out.svv, d >= 2);
+      size(out.normal, job.options.normals);
+      run_items(job, items, begin, end, out, first_row);
+      const auto at = [](const std::vector<glm::vec4>& v) { return v.empty() ? nullptr : v.data(); };
+      sink->consume(first_row, rows,
+                    {at(out.position), at(out.su), at(out.sv), at(out.suu), at(out.suv), at(out.svv), at(out.normal)});
+    }
+  }
+
+ private:
+  // Items [begin, end) on the threads, row r of the job into row r - offset of `out`.
+  void run_items(const detail::surface_job& job, const std::vector<work_item>& items, std::size_t begin,
+                 std::size_t end, surface_samples& out, std::uint64_t offset) const {
+    if (threads_ == 1 || end - begin == 1) {
+      for (std::size_t k = begin; k < end; ++k) evaluate_item(job, items[k], out, offset);
+      return;
+    }
+    std::atomic<std::size_t> next{begin};
     std::exception_ptr failure;
     std::mutex failure_mutex;
     std::vector<std::thread> pool;
-    for (unsigned t = 0; t < std::min<std::size_t>(threads_, items.size()); ++t) {
+    for (unsigned t = 0; t < std::min<std::size_t>(threads_, end - begin); ++t) {
       pool.emplace_back([&] {
         try {
-          for (std::size_t k = next++; k < items.size(); k = next++) evaluate_item(job, items[k], out);
+          for (std::size_t k = next++; k < end; k = next++) evaluate_item(job, items[k], out, offset);
         } catch (...) {
           const std::lock_guard lock(failure_mutex);
           if (!failure) failure = std::current_exception();
-          next = items.size();
+          next = end;
         }
       });
     }
@@ -143,13 +178,13 @@ class cpu_surface_engine final : public surface_engine {
     if (failure) std::rethrow_exception(failure);
   }
 
- private:
-  static void evaluate_item(const detail::surface_job& job, const work_item& item, surface_samples& out) {
+  static void evaluate_item(const detail::surface_job& job, const work_item& item, surface_samples& out,
+                            std::uint64_t offset) {
     detail::throw_if_cancelled(job.options.cancel);
     const int d = job.options.derivatives;
     const bool normals = job.options.normals;
     const detail::resolved_surface& r = job.resolved[item.surface];
-    std::uint64_t row = job.first[item.surface] + item.first * (r.pairs.empty() ? r.cols : 1);
+    std::uint64_t row = item.row - offset;
     const auto store = [&](const sample_out& s) {
       out.position[row] = s.position;
       if (d >= 1) {

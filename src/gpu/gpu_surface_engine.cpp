@@ -9,6 +9,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -97,8 +98,8 @@ class vulkan_surface_engine final : public surface_engine {
   std::string name() const override { return st_.info.name; }
 
  protected:
-  void run(const detail::surface_job& job, surface_samples& out) override {
-    detail::watch_device(st_, [&] { run_chunks(job, out); });
+  void run(const detail::surface_job& job, surface_samples& out, surface_sink* sink) override {
+    detail::watch_device(st_, [&] { run_chunks(job, out, sink); });
   }
 
  private:
@@ -221,23 +222,26 @@ class vulkan_surface_engine final : public surface_engine {
     return std::max<VkDeviceSize>(st_.info.limits.min_storage_buffer_offset_alignment, vec4_bytes);
   }
 
-  void run_chunks(const detail::surface_job& job, surface_samples& out) {
+  void run_chunks(const detail::surface_job& job, surface_samples& out, surface_sink* sink) {
     namespace wire = detail::wire;
     const std::array<std::uint32_t, VKI_SURFACE_CONSTANTS> values = {
         local_size, static_cast<std::uint32_t>(job.options.derivatives), job.options.normals ? 1u : 0u};
     const VkPipeline pipeline = get_pipeline(values);
-    // The results asked for: the arrays evaluate() sized, and their bindings.
+    // The results asked for, their bindings, and the arrays evaluate() sized (null when streamed
+    // to a sink, from the staging buffers a chunk at a time).
+    const int d = job.options.derivatives;
     std::vector<std::pair<std::uint32_t, std::vector<glm::vec4>*>> written;
-    for (const auto& [b, to] : {std::pair{b_position, &out.position}, std::pair{b_su, &out.su},
-                                std::pair{b_sv, &out.sv}, std::pair{b_suu, &out.suu}, std::pair{b_suv, &out.suv},
-                                std::pair{b_svv, &out.svv}, std::pair{b_normal, &out.normal}}) {
-      if (!to->empty()) written.emplace_back(b, to);
+    for (const auto& [b, to, wanted] :
+         {std::tuple{b_position, &out.position, true}, std::tuple{b_su, &out.su, d >= 1},
+          std::tuple{b_sv, &out.sv, d >= 1}, std::tuple{b_suu, &out.suu, d >= 2}, std::tuple{b_suv, &out.suv, d >= 2},
+          std::tuple{b_svv, &out.svv, d >= 2}, std::tuple{b_normal, &out.normal, job.options.normals}}) {
+      if (wanted) written.emplace_back(b, sink ? nullptr : to);
     }
     // On the storage-buffer paths the results' own arrays are imported where the device allows
     // it, and the kernels write into them: no copy out (a 1000 x 1000 grid's 2 GB of positions
     // and normals at 8 x 8 samples a patch). Elsewhere, each chunk's rows are copied out.
     std::vector<std::optional<detail::imported_array>> direct(written.size());
-    if (output_ != detail::output_binding::texel_buffer) {
+    if (output_ != detail::output_binding::texel_buffer && !sink) {
       for (std::size_t w = 0; w < written.size(); ++w) {
         std::vector<glm::vec4>& to = *written[w].second;
         direct[w] = detail::import_host_array(st_, to.data(), to.size() * vec4_bytes,
@@ -314,12 +318,18 @@ class vulkan_surface_engine final : public surface_engine {
       }
       for (std::uint32_t b : {b_pieces, b_geometry, b_parameters, b_pairs}) detail::flush(st_, buffers_[b].storage);
       dispatch(pipeline, static_cast<std::uint32_t>(c.pieces.size()), c.invocations, row_base);
+      surface_columns columns;
       for (std::size_t w = 0; w < written.size(); ++w) {
         if (direct[w]) continue;  // written in place (host-coherent memory, after the fence)
         const auto& [b, to] = written[w];
         detail::invalidate(st_, buffers_[b].storage);
-        std::memcpy(to->data() + c.first, buffers_[b].storage.mapped, c.samples * vec4_bytes);
+        const auto* rows = static_cast<const glm::vec4*>(buffers_[b].storage.mapped);
+        if (to) std::memcpy(to->data() + c.first, rows, c.samples * vec4_bytes);
+        const glm::vec4** column[] = {&columns.position, &columns.su,  &columns.sv,    &columns.suu,
+                                      &columns.suv,      &columns.svv, &columns.normal};
+        *column[b - b_position] = rows;
       }
+      if (sink) sink->consume(c.first, c.samples, columns);
       if (timestamps_) {
         std::uint64_t ticks[2] = {};
         check(vk_.vkGetQueryPoolResults(device_, timestamps_.get(), 0, 2, sizeof(ticks), ticks, sizeof(ticks[0]),

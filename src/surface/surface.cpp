@@ -506,8 +506,21 @@ void surface_engine::evaluate(const std::vector<surface>& surfaces, const surfac
   size(out.normal, options.normals);
   out.first = job.first;
   out.device_seconds = -1;
-  run(job, out);
+  run(job, out, nullptr);
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+surface_stats surface_engine::evaluate(const std::vector<surface>& surfaces, const surface_options& options,
+                                       surface_sink& sink) {
+  const auto start = std::chrono::steady_clock::now();
+  const detail::surface_job job = detail::make_surface_job(surfaces, options);
+  surface_samples scratch;
+  run(job, scratch, &sink);
+  surface_stats stats;
+  stats.first = job.first;
+  stats.device_seconds = scratch.device_seconds;
+  stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return stats;
 }
 
 surface_samples surface_engine::evaluate(const std::vector<surface>& surfaces, const surface_options& options) {

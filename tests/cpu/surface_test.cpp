@@ -10,8 +10,10 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <random>
+#include <stdexcept>
 
 #include "vkinterp/error.hpp"
 #include "vkinterp/surface.hpp"
@@ -519,6 +521,70 @@ TEST(Surfaces, APoleHasTheLimitOfTheNormalsAroundIt) {
   std::fill(flat.points.begin(), flat.points.end(), 0.25f);
   const surface_samples f = make_cpu_surface_engine()->evaluate({flat}, {.normals = true});
   EXPECT_EQ(f.normal[5], glm::vec4(0, 0, 1, 0));
+}
+
+// Collects a streamed evaluation's rows, checking that they come in order and whole.
+class collecting_sink final : public surface_sink {
+ public:
+  explicit collecting_sink(const surface_options& o) : options_(o) {}
+  void consume(std::uint64_t first_row, std::uint64_t count, const surface_columns& c) override {
+    EXPECT_EQ(first_row, rows_seen) << "rows out of order";
+    EXPECT_GT(count, 0u);
+    ++calls;
+    rows_seen = first_row + count;
+    const auto take = [&](const glm::vec4* from, std::vector<glm::vec4>& to, bool wanted) {
+      EXPECT_EQ(from != nullptr, wanted);
+      if (from) to.insert(to.end(), from, from + count);
+    };
+    take(c.position, out.position, true);
+    take(c.su, out.su, options_.derivatives >= 1);
+    take(c.sv, out.sv, options_.derivatives >= 1);
+    take(c.suu, out.suu, options_.derivatives >= 2);
+    take(c.suv, out.suv, options_.derivatives >= 2);
+    take(c.svv, out.svv, options_.derivatives >= 2);
+    take(c.normal, out.normal, options_.normals);
+  }
+  surface_samples out;
+  std::uint64_t rows_seen = 0, calls = 0;
+
+ private:
+  surface_options options_;
+};
+
+TEST(Surfaces, StreamedRowsAreTheSameRowsInOrder) {
+  // Several surfaces, one large enough for many bands, pairs among them: streamed, in memory,
+  // on one thread and on three, the same bits.
+  std::vector<surface> b = {random_surface(surface_type::bspline, 200, 150, 3),
+                            random_surface(surface_type::natural, 5, 6, 4),
+                            random_surface(surface_type::cardinal, 40, 30, 5)};
+  b[0].samples_u = b[0].samples_v = 6;
+  b[1].at_uv = {0.5, 0.5, 4.9, 3.1, 0, 0};
+  for (unsigned threads : {1u, 3u}) {
+    const auto engine = make_cpu_surface_engine(threads);
+    for (const surface_options o :
+         {surface_options{.derivatives = 0, .normals = true}, surface_options{.derivatives = 2}}) {
+      const surface_samples whole = engine->evaluate(b, o);
+      collecting_sink sink(o);
+      const surface_stats stats = engine->evaluate(b, o, sink);
+      EXPECT_EQ(stats.first, whole.first);
+      EXPECT_EQ(sink.rows_seen, whole.first.back());
+      EXPECT_GT(sink.calls, 1u);
+      const auto same = [](const std::vector<glm::vec4>& x, const std::vector<glm::vec4>& y) {
+        return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(glm::vec4)) == 0;
+      };
+      EXPECT_TRUE(same(sink.out.position, whole.position));
+      EXPECT_TRUE(same(sink.out.su, whole.su));
+      EXPECT_TRUE(same(sink.out.svv, whole.svv));
+      EXPECT_TRUE(same(sink.out.normal, whole.normal));
+    }
+  }
+  // A sink that throws ends the evaluation with its exception.
+  struct failing final : surface_sink {
+    void consume(std::uint64_t, std::uint64_t, const surface_columns&) override {
+      throw std::runtime_error("disk full");
+    }
+  } fails;
+  EXPECT_THROW((void)make_cpu_surface_engine()->evaluate(b, {}, fails), std::runtime_error);
 }
 
 TEST(Surfaces, BadInputNamesTheSurfaceAndThePoint) {

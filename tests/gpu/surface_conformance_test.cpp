@@ -172,6 +172,35 @@ TEST_F(SurfaceGpu, ALargeGridInManyChunks) {
   expect_same(whole, b, true, "one chunk and many");
 }
 
+TEST_F(SurfaceGpu, StreamedChunksAreTheRowsInOrder) {
+  // Streamed from the staging buffers a chunk at a time: the rows the in-memory evaluation (which
+  // writes them in place where the device imports host memory) gives.
+  std::vector<surface> b = {grid(surface_type::bspline, 60, 50, 3, 7), grid(surface_type::natural, 5, 6, 3, 8)};
+  b[1].at_uv = {0.5, 0.5, 4.9, 3.1, 0, 0};
+  const surface_options o{.derivatives = 1, .normals = true};
+  auto gpu = make_gpu_surface_engine(ctx_, 64 << 10);
+  const surface_samples whole = gpu->evaluate(b, o);
+  struct collecting final : surface_sink {
+    surface_samples out;
+    std::uint64_t next = 0, calls = 0;
+    void consume(std::uint64_t first_row, std::uint64_t count, const surface_columns& c) override {
+      EXPECT_EQ(first_row, next);
+      next = first_row + count;
+      ++calls;
+      EXPECT_EQ(c.suu, nullptr);
+      out.position.insert(out.position.end(), c.position, c.position + count);
+      out.su.insert(out.su.end(), c.su, c.su + count);
+      out.sv.insert(out.sv.end(), c.sv, c.sv + count);
+      out.normal.insert(out.normal.end(), c.normal, c.normal + count);
+    }
+  } sink;
+  const surface_stats stats = gpu->evaluate(b, o, sink);
+  EXPECT_EQ(stats.first, whole.first);
+  EXPECT_GT(sink.calls, 2u);
+  sink.out.first = whole.first;
+  expect_same(whole, sink.out, true, "streamed and in memory");
+}
+
 TEST_F(SurfaceGpu, BadInputIsRefusedAsOnTheCpu) {
   surface s = grid(surface_type::bezier, 5, 4, 3, 1);
   try {
