@@ -570,7 +570,8 @@ TEST(Surfaces, StreamedRowsAreTheSameRowsInOrder) {
       EXPECT_EQ(sink.rows_seen, whole.first.back());
       EXPECT_GT(sink.calls, 1u);
       const auto same = [](const std::vector<glm::vec4>& x, const std::vector<glm::vec4>& y) {
-        return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(glm::vec4)) == 0;
+        return x.size() == y.size() &&
+               (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(glm::vec4)) == 0);
       };
       EXPECT_TRUE(same(sink.out.position, whole.position));
       EXPECT_TRUE(same(sink.out.su, whole.su));
