@@ -40,7 +40,8 @@ struct frame_options {
   // over the lap, in proportion to the distance along it, so that the last frame meets the first.
   bool close_loops = false;
   // A turn about the tangent added along each curve, in radians, in proportion to the distance
-  // along it (the whole turn at its last row).
+  // along its rows (the whole turn at its last row; with close_loops on a closed curve, along
+  // the whole loop, back to its first row).
   double twist = 0;
   const std::atomic<bool>* cancel = nullptr;
   // Host threads carrying the frames, a curve each at a time; 0: one per hardware thread.
@@ -48,8 +49,12 @@ struct frame_options {
 };
 
 // One row per sample row of the batch, in the rows' order (batch_layout). The frame is the
-// rotation whose columns are (tangent, normal, binormal): it takes the profile plane's x and y
-// (a sweep's) to the normal and binormal. A 2-component curve lies in z = 0.
+// rotation whose columns are (tangent, normal, binormal): it takes the local axes x, y and z to
+// the tangent, the normal and the binormal, so that a profile in the local y-z plane (a
+// sweep's: its (p, q) at p N + q B) lies across the curve. A 2-component curve lies in z = 0.
+// Rotation-minimizing frames, distances, twist and the closing of loops follow the rows' order:
+// for samples at parameters out of order ("at", "at_x" unsorted) only the Frenet frames,
+// curvature and torsion mean anything.
 struct curve_frames {
   std::vector<glm::vec3> position;
   std::vector<glm::vec3> tangent, normal, binormal;

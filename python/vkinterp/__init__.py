@@ -412,6 +412,8 @@ class _Curves:
         binormal), "curvature" and "torsion" (..., rows)."""
         if self._lazy is not None:
             raise ValueError("frames take curves in memory; compute the Dask array's blocks first")
+        if up is not None and not any(float(v) for v in up):
+            raise ValueError(f"up {tuple(up)}: give a direction, not all 0 (None for +z)")
         sampling = {}
         if s is not None:
             sampling["at"] = np.ascontiguousarray(np.asarray(s, dtype=np.float64).ravel())

@@ -181,7 +181,7 @@ bool star_shaped(const profile& p) {
 }
 
 // The profile swept along each curve's rows: a part a curve.
-mesh sweep(const curve_frames& f, const profile& p, bool caps, const batch& b) {
+mesh sweep(const curve_frames& f, const profile& p, bool caps, const batch& b, bool glb) {
   const std::size_t m = p.points.size();
   // Columns of vertices along the curve: a point each, or, for sharp corners, a pair a side.
   std::vector<std::size_t> column_point;
@@ -209,6 +209,13 @@ mesh sweep(const curve_frames& f, const profile& p, bool caps, const batch& b) {
   if (vertices > std::numeric_limits<std::uint32_t>::max()) {
     throw input_error(fmt::format("the sweep has {} vertices; a mesh's 32-bit indices reach {}", vertices,
                                   std::numeric_limits<std::uint32_t>::max()));
+  }
+  if (glb) {
+    std::uint64_t indices = 0;
+    for (std::size_t c = 0; c + 1 < f.first.size(); ++c) {
+      indices += (f.first[c + 1] - f.first[c] - 1) * sides.size() * 6 + (caps && !b.curves[c].closed ? 6 * m : 0);
+    }
+    check_glb_size(vertices, indices);
   }
   mesh out;
   out.position.reserve(vertices);
@@ -240,13 +247,17 @@ mesh sweep(const curve_frames& f, const profile& p, bool caps, const batch& b) {
         add(vertex(k, ca), vertex(k + 1, cb), vertex(k + 1, ca));
       }
     }
-    // A closed curve's last ring lies on its first (its frames meet: close_loops): both take
-    // the normals of the faces on either side, so that the seam does not show.
-    double scale = 0;
-    for (std::uint64_t k = 0; k < rows; ++k) scale = std::max(scale, double{glm::length(f.position[first + k])});
-    if (b.curves[c].closed &&
-        glm::length(glm::dvec3(f.position[first + rows - 1]) - glm::dvec3(f.position[first])) <= 1e-6 * scale) {
+    // A closed curve's last ring lies on its first where its frames meet (close_loops, no twist
+    // but whole turns): a vertex that does takes the normals of the faces on either side, so that
+    // the seam does not show. Where they do not meet (a twist, Frenet frames across a jump of
+    // r''), the tube has a seam there.
+    if (b.curves[c].closed) {
+      double scale = 0;
+      for (std::uint64_t k = 0; k < rows; ++k) scale = std::max(scale, double{glm::length(f.position[first + k])});
       for (std::uint32_t column = 0; column < columns; ++column) {
+        const glm::dvec3 a(out.position[part.first + vertex(0, column)]),
+            z(out.position[part.first + vertex(rows - 1, column)]);
+        if (glm::length(a - z) > 1e-5 * scale) continue;
         const glm::dvec3 both = normals[vertex(0, column)] + normals[vertex(rows - 1, column)];
         normals[vertex(0, column)] = normals[vertex(rows - 1, column)] = both;
       }
@@ -394,7 +405,7 @@ int run_sweep(const common_options& common, const sweep_args& args) {
   backend be = open_backend(common);
   const curve_frames f = compute_frames(*be.eval, b, options);
   if (report_validation(be)) return exit_validation;
-  const mesh m = sweep(f, p, args.caps, b);
+  const mesh m = sweep(f, p, args.caps, b, format == mesh_format::glb);
   if (format == mesh_format::glb) {
     write_glb(file, m);
   } else if (format == mesh_format::ply) {

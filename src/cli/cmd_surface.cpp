@@ -40,7 +40,7 @@ surface_format format_of(const std::string& out) {
 }
 
 // Meshes are grids of 3-component points.
-void check_meshable(const std::vector<surface>& surfaces) {
+void check_meshable(const std::vector<surface>& surfaces, bool glb) {
   std::uint64_t vertices = 0;
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
     const surface& s = surfaces[i];
@@ -56,6 +56,11 @@ void check_meshable(const std::vector<surface>& surfaces) {
   if (vertices > std::numeric_limits<std::uint32_t>::max()) {
     throw input_error(fmt::format("the surfaces have {} samples; a mesh's 32-bit indices reach {}", vertices,
                                   std::numeric_limits<std::uint32_t>::max()));
+  }
+  if (glb) {
+    std::uint64_t indices = 0;
+    for (const surface& s : surfaces) indices += 6 * (s.grid_rows() - 1) * (s.grid_cols() - 1);
+    check_glb_size(vertices, indices);
   }
 }
 
@@ -154,7 +159,7 @@ int run_surface(const common_options& common, const surface_args& args) {
   options.normals = args.normals || format != surface_format::npy;
   options.cancel = &interrupted;
   if (format != surface_format::npy) {
-    check_meshable(surfaces);
+    check_meshable(surfaces, format == surface_format::glb);
     if (args.derivatives > 0) throw input_error("--derivatives: a mesh holds positions and normals; write .npy");
   }
   std::uint32_t components = 0;
@@ -244,7 +249,7 @@ int run_plot_surfaces(const common_options& common, const plot_args& args) {
                     "(its curves are drawn into FILE.svg)",
                     args.out, args.job));
   }
-  check_meshable(surfaces);
+  check_meshable(surfaces, false);
   replacement_file file(args.out);
   backend be = open_backend(common);
   const std::unique_ptr<surface_engine> engine = be.ctx ? make_gpu_surface_engine(be.ctx) : make_cpu_surface_engine();

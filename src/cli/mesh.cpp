@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "vkinterp/error.hpp"
 #include "vkinterp/version.hpp"
 
 namespace vkinterp::cli {
@@ -22,8 +23,22 @@ void append(std::vector<char>& bytes, const void* data, std::size_t n) {
 
 }  // namespace
 
+void check_glb_size(std::uint64_t vertices, std::uint64_t indices) {
+  // Positions and normals, indices, and room for the JSON chunk and the headers.
+  const std::uint64_t bytes = vertices * 24 + indices * 4;
+  if (bytes > std::numeric_limits<std::uint32_t>::max() - (std::uint64_t{1} << 24)) {
+    throw input_error(
+        fmt::format("the mesh's glTF binary would hold {} bytes; a .glb holds at most 4 GiB "
+                    "(write .ply)",
+                    bytes));
+  }
+}
+
 void write_glb(detail::replacement_file& file, const mesh& m) {
   using json = nlohmann::json;
+  std::uint64_t indices = 0;
+  for (const mesh::part& p : m.parts) indices += p.indices.size();
+  check_glb_size(m.position.size(), indices);
   std::vector<char> bin;
   append(bin, m.position.data(), m.position.size() * 12);
   append(bin, m.normal.data(), m.normal.size() * 12);

@@ -25,6 +25,9 @@ struct mesh {
 
 // glTF 2.0 binary: one mesh, one triangle primitive a part, positions and normals.
 void write_glb(detail::replacement_file& file, const mesh& m);
+// Throws input_error when a .glb of this many vertices and indices would pass its format's 32-bit
+// lengths (4 GiB), naming the size and the way out (.ply).
+void check_glb_size(std::uint64_t vertices, std::uint64_t indices);
 // PLY, binary little-endian: vertices with normals, triangles.
 void write_ply(detail::replacement_file& file, const mesh& m);
 // The same in pieces, for vertices that stream in: the header, then every vertex (x, y, z, nx,

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <numeric>
+#include <system_error>
 #include <thread>
 
 #include <fmt/format.h>
@@ -87,6 +89,14 @@ curve sampled_at(const curve& c, std::vector<double> at) {
   j.end_second = c.end_second;
   j.x = values<double>::borrow(c.x.data(), c.x.size());
   j.period = c.period;
+  if (c.uses_abscissae() && c.x.empty()) {
+    // A curve of abscissae it does not give (at_x alone): x[i] = i and period n, given outright,
+    // so that the copy is evaluated as the curve is.
+    std::vector<double> x(c.point_count());
+    std::iota(x.begin(), x.end(), 0.0);
+    j.x = std::move(x);
+    if (c.closed && j.period == 0) j.period = static_cast<double>(c.point_count());
+  }
   j.at = std::move(at);
   return j;
 }
@@ -159,7 +169,11 @@ dvec3 carry(const dvec3& x0, const dvec3& t0, const dvec3& r, const dvec3& x1, c
   const dvec3 v1 = x1 - x0;
   const double c1 = glm::dot(v1, v1);
   dvec3 rl = r, tl = t0;
-  if (c1 > 0) {
+  // Two rows at one point up to float32 rounding (a closed curve's end and start, from two
+  // segments) have a chord of rounding alone, whose reflection plane is arbitrary: skipped, as
+  // for a repeated point.
+  const double scale = std::max(glm::dot(x0, x0), glm::dot(x1, x1));
+  if (c1 > 1e-12 * scale && c1 > 0) {
     rl = r - (2 / c1) * glm::dot(v1, r) * v1;
     tl = t0 - (2 / c1) * glm::dot(v1, t0) * v1;
   }
@@ -197,7 +211,7 @@ void frames_of_curve(const curve& c, const std::vector<dvec3>& jerk, const frame
     if (speed > 0) {
       tk = d1 / speed;
     } else if (glm::length(d2) > 0) {
-      // A cusp: the tangent's limit is along r'', on the side the curve leaves toward.
+      // A cusp: the tangent's limit is along r'', on the side of the tangent before it.
       tk = unit(d2);
       if (previous_t != dvec3(0) && glm::dot(tk, previous_t) < 0) tk = -tk;
     } else {
@@ -309,7 +323,13 @@ curve_frames compute_frames(evaluator& e, const batch& b, const frame_options& o
     }
   };
   std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+  for (std::size_t t = 1; t < threads; ++t) {
+    try {
+      pool.emplace_back(work);
+    } catch (const std::system_error&) {
+      break;  // no more threads to be had: this one and those started take every curve
+    }
+  }
   work();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);

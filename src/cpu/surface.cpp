@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -162,18 +163,25 @@ class cpu_surface_engine final : public surface_engine {
     std::atomic<std::size_t> next{begin};
     std::exception_ptr failure;
     std::mutex failure_mutex;
+    const auto work = [&] {
+      try {
+        for (std::size_t k = next++; k < end; k = next++) evaluate_item(job, items[k], out, offset);
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = end;
+      }
+    };
+    // This thread works too, so that the items are done however few threads can be started.
     std::vector<std::thread> pool;
-    for (unsigned t = 0; t < std::min<std::size_t>(threads_, end - begin); ++t) {
-      pool.emplace_back([&] {
-        try {
-          for (std::size_t k = next++; k < end; k = next++) evaluate_item(job, items[k], out, offset);
-        } catch (...) {
-          const std::lock_guard lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-          next = end;
-        }
-      });
+    for (unsigned t = 1; t < std::min<std::size_t>(threads_, end - begin); ++t) {
+      try {
+        pool.emplace_back(work);
+      } catch (const std::system_error&) {
+        break;
+      }
     }
+    work();
     for (std::thread& t : pool) t.join();
     if (failure) std::rethrow_exception(failure);
   }

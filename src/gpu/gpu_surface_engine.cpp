@@ -8,6 +8,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <system_error>
 #include <thread>
 #include <tuple>
 
@@ -353,16 +354,21 @@ class vulkan_surface_engine final : public surface_engine {
     std::exception_ptr failure;
     std::mutex failure_mutex;
     const std::uint32_t step = (count + threads - 1) / threads;
+    const auto part = [&](std::uint32_t at, std::uint32_t n) {
+      try {
+        r.patch_rows(first + at, n, to + std::uint64_t{at} * r.pu * detail::patch_vectors);
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    };
     for (std::uint32_t at = 0; at < count; at += step) {
       const std::uint32_t n = std::min(step, count - at);
-      pool.emplace_back([&, at, n] {
-        try {
-          r.patch_rows(first + at, n, to + std::uint64_t{at} * r.pu * detail::patch_vectors);
-        } catch (...) {
-          const std::lock_guard lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-        }
-      });
+      try {
+        pool.emplace_back(part, at, n);
+      } catch (const std::system_error&) {
+        part(at, n);  // no thread to be had: this one does it
+      }
     }
     for (std::thread& t : pool) t.join();
     if (failure) std::rethrow_exception(failure);

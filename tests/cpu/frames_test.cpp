@@ -365,6 +365,17 @@ TEST(Frames, PlaneCurvesHaveNoTorsionAndTheirBinormalIsZ) {
       }
     }
   }
+  // A normal that starts out of the plane keeps its part along z (a plane curve's
+  // rotation-minimizing frame turns only within the plane), while its part in the plane turns
+  // with the tangent.
+  const curve_frames tilted = compute_frames(*cpu, bt, {.up = {1, 0, 1}});
+  const float z0 = tilted.normal[0].z;
+  EXPECT_GT(z0, 0.1f);
+  EXPECT_LT(z0, 0.99f);
+  for (std::size_t r = 0; r < tilted.normal.size(); ++r) {
+    EXPECT_NEAR(tilted.normal[r].z, z0, 2e-6) << r;
+    EXPECT_NEAR(glm::dot(tilted.normal[r], tilted.tangent[r]), 0.0f, 1e-6) << r;
+  }
 }
 
 TEST(Frames, AbscissaeAndExplicitSamplesGiveTheSameIntrinsicValues) {

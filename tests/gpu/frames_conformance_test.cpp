@@ -56,6 +56,10 @@ TEST_F(FramesGpu, EveryFamilyMatchesTheCpu) {
     if (!identical_rows) {
       for (std::size_t r = 0; r < got.position.size(); ++r) {
         EXPECT_LT(glm::length(got.position[r] - want.position[r]), 1e-3f * (1 + glm::length(want.position[r]))) << r;
+        // The tangent where the curve moves at all: r' is within the ULP budget of its scale.
+        if (want.curvature[r] < 1e3f) {
+          EXPECT_LT(glm::length(got.tangent[r] - want.tangent[r]), 1e-2f) << r;
+        }
       }
     }
   }

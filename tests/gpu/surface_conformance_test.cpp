@@ -132,12 +132,17 @@ void expect_same(const surface_samples& cpu, const surface_samples& gpu, bool ex
 TEST_F(SurfaceGpu, EveryFamilyMatchesTheCpuInEveryConfiguration) {
   auto cpu = make_cpu_surface_engine();
   const bool exact = bit_identical_device(ctx_->device().name);
-  // Every output build the device runs, in one chunk; the measured one also in many.
+  // Every output build the device runs, in one chunk, and the storage-buffer builds (whose results
+  // are bound a chunk's range at a time) and the measured one in many.
   std::vector<std::pair<output_binding, std::uint64_t>> engines = {{output_binding::texel_buffer, 0},
                                                                    {output_binding::storage_buffer, 0},
+                                                                   {output_binding::storage_buffer, 4 << 10},
                                                                    {output_binding::measured, 0},
                                                                    {output_binding::measured, 4 << 10}};
-  if (detail::state_of(*ctx_).int64) engines.emplace_back(output_binding::storage_buffer_64, 0);
+  if (detail::state_of(*ctx_).int64) {
+    engines.emplace_back(output_binding::storage_buffer_64, 0);
+    engines.emplace_back(output_binding::storage_buffer_64, 4 << 10);
+  }
   for (const auto& [output, chunk] : engines) {
     auto gpu = make_gpu_surface_engine(ctx_, chunk, output);
     for (std::uint32_t components = 1; components <= 4; ++components) {

@@ -215,6 +215,19 @@ def check_sweeps(cli, folder, device, source_dir):
     if not wound.all():
         fail(f"tube: {np.count_nonzero(~wound)} triangles wound against their normals")
 
+    # A twist of other than whole turns: the closed curve's last ring does not lie on its first, and
+    # no normal may be shared across that seam (each stays with the faces it belongs to).
+    if run(cli, base + ["sweep", "--job", job, "--profile", "rectangle:0.4,0.1", "--twist", "90", "--out", "tw.ply"],
+           folder).returncode == 0:
+        v, f = mo.read_ply(os.path.join(folder, "tw.ply"))
+        tri = v[f["i"], :3]
+        face = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        face /= np.maximum(np.linalg.norm(face, axis=1, keepdims=True), 1e-30)
+        agree = np.einsum("ijk,ik->ij", v[f["i"], 3:], face).min()
+        print(f"twisted rectangle: every vertex normal within {np.degrees(np.arccos(min(1, agree))):.1f} degrees "
+              "of its faces'")
+        if agree < 0.95:
+            fail(f"a twisted closed tube shares normals across its seam: {agree:.3f}")
     for profile, caps in (("circle:0.15", True), ("ellipse:0.3,0.1:16", False), ("rectangle:0.4,0.1", True),
                           ("line:0.5", False), ("polygon:0,0.3;-0.2,-0.2;0.25,-0.15", True)):
         args = ["sweep", "--job", job, "--profile", profile, "--out", "s.glb"] + (["--caps"] if caps else [])

@@ -302,3 +302,5 @@ def test_frames_are_scipys_frenet_frames():
         vkinterp.CatmullRom(p[0, :, :1], device=DEVICE).frames()
     with pytest.raises(ValueError, match="frames are 'rmf'"):
         c.frames(type="bishop")
+    with pytest.raises(ValueError, match="not all 0"):
+        c.frames(up=(0, 0, 0))
