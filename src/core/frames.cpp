@@ -25,6 +25,27 @@ namespace {
 
 using dvec3 = glm::dvec3;
 
+// The segment a sample at abscissa v lies in, as the kernels' search finds it: wrapped into the
+// period where the curve extrapolates periodically, the end segments beyond the ends.
+std::uint32_t interval_of(const curve& c, double v) {
+  const std::uint64_t n = c.point_count(), segments = c.segment_count();
+  const auto x = [&](std::uint64_t i) { return c.x.empty() ? static_cast<double>(i) : c.x[i]; };
+  if (effective_extrapolation(c) == extrapolation::periodic) {
+    const double period = c.period > 0 ? c.period : static_cast<double>(n);
+    v = x(0) + std::fmod(std::fmod(v - x(0), period) + period, period);
+  }
+  std::uint64_t lo = 0, hi = n;  // the first point above v
+  while (lo < hi) {
+    const std::uint64_t mid = (lo + hi) / 2;
+    if (x(mid) <= v) {
+      lo = mid + 1;
+    } else {
+      hi = mid;
+    }
+  }
+  return static_cast<std::uint32_t>(std::min<std::uint64_t>(lo == 0 ? 0 : lo - 1, segments - 1));
+}
+
 // The rows of an evaluation with the segment each lies in.
 class frame_input_sink final : public sample_sink {
  public:
@@ -50,12 +71,15 @@ class frame_input_sink final : public sample_sink {
     for (std::uint64_t k = 0; k < count; ++k) {
       const std::uint64_t row = first_row + k;
       while (row >= layout_.first_sample(ci + 1)) ++ci;
-      if (c.parameters) {
+      const curve& cv = batch_.curves[ci];
+      const std::uint64_t k_in_curve = row - layout_.first_sample(ci);
+      if (!cv.at_x.empty()) {
+        segment[row] = interval_of(cv, cv.at_x[k_in_curve]);  // rows at_x carry no parameters
+      } else if (c.parameters) {
         segment[row] = c.parameters[k].segment;
       } else {
-        const curve& cv = batch_.curves[ci];
-        segment[row] = static_cast<std::uint32_t>(
-            locate_sample(row - layout_.first_sample(ci), cv.samples_per_segment, cv.segment_count()).segment);
+        segment[row] =
+            static_cast<std::uint32_t>(locate_sample(k_in_curve, cv.samples_per_segment, cv.segment_count()).segment);
       }
     }
   }
@@ -71,13 +95,15 @@ dvec3 xyz(const glm::vec4& v) {
   return {v.x, v.y, v.z};
 }
 
-// The curve's arrays borrowed, its sampling replaced by `at`.
-curve sampled_at(const curve& c, std::vector<double> at) {
+// `c` with its arrays borrowed, not copied: every field (a new field of curve goes here too).
+curve borrowed(const curve& c) {
+  const auto floats = [](const values<float>& v) { return values<float>::borrow(v.data(), v.size()); };
+  const auto doubles = [](const values<double>& v) { return values<double>::borrow(v.data(), v.size()); };
   curve j;
   j.type = c.type;
   j.components = c.components;
-  j.points = values<float>::borrow(c.points.data(), c.points.size());
-  j.tangents = values<float>::borrow(c.tangents.data(), c.tangents.size());
+  j.points = floats(c.points);
+  j.tangents = floats(c.tangents);
   j.closed = c.closed;
   j.tension = c.tension;
   j.exponent = c.exponent;
@@ -87,8 +113,30 @@ curve sampled_at(const curve& c, std::vector<double> at) {
   j.end_last = c.end_last;
   j.end_tangents = c.end_tangents;
   j.end_second = c.end_second;
-  j.x = values<double>::borrow(c.x.data(), c.x.size());
+  j.samples_per_segment = c.samples_per_segment;
+  j.at = doubles(c.at);
+  j.arc_length_samples = c.arc_length_samples;
+  j.x = doubles(c.x);
   j.period = c.period;
+  j.at_x = doubles(c.at_x);
+  j.extrapolate = c.extrapolate;
+  return j;
+}
+
+// The batch as it is, without a copy of its arrays, trusted: compute_frames has validated it.
+validated_batch trusted_view(const batch& b) {
+  batch view;
+  view.curves.reserve(b.curves.size());
+  for (const curve& c : b.curves) view.curves.push_back(borrowed(c));
+  return detail::adopt_validated(std::move(view));
+}
+
+// The curve sampled at `at` instead, its arrays borrowed.
+curve sampled_at(const curve& c, std::vector<double> at) {
+  curve j = borrowed(c);
+  j.at_x = {};
+  j.arc_length_samples = 0;
+  j.extrapolate = extrapolation::automatic;
   if (c.uses_abscissae() && c.x.empty()) {
     // A curve of abscissae it does not give (at_x alone): x[i] = i and period n, given outright,
     // so that the copy is evaluated as the curve is.
@@ -125,7 +173,8 @@ std::vector<std::vector<dvec3>> third_derivatives(evaluator& e, const batch& b, 
     }
     jerk.curves.push_back(sampled_at(c, std::move(at)));
   }
-  const samples r = e.evaluate(jerk, {.derivatives = 2, .cancel = o.cancel});
+  // Valid by construction (the batch's own curves, at parameters inside their segments).
+  const samples r = e.evaluate(detail::adopt_validated(std::move(jerk)), {.derivatives = 2, .cancel = o.cancel});
   std::vector<std::vector<dvec3>> out(b.curves.size());
   std::uint64_t row = 0;
   for (std::size_t i = 0; i < b.curves.size(); ++i) {
@@ -288,10 +337,10 @@ curve_frames compute_frames(evaluator& e, const batch& b, const frame_options& o
     throw input_error(fmt::format("frames: up ({}, {}, {}) is not finite", o.up.x, o.up.y, o.up.z));
   }
   if (!std::isfinite(o.twist)) throw input_error(fmt::format("frames: twist {} is not finite", o.twist));
-  validate(b);
+  validate(b);  // once: the two evaluations take the batch as validated
   const batch_layout layout(b);
   frame_input_sink in(b, layout);
-  e.evaluate(b, {.derivatives = 2, .cancel = o.cancel}, in);
+  e.evaluate(trusted_view(b), {.derivatives = 2, .cancel = o.cancel}, in);
   const std::vector<std::vector<dvec3>> jerk = third_derivatives(e, b, o);
   curve_frames out;
   const std::uint64_t rows = layout.total_samples();

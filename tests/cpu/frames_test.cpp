@@ -411,6 +411,33 @@ TEST(Frames, AbscissaeAndExplicitSamplesGiveTheSameIntrinsicValues) {
   }
 }
 
+TEST(Frames, SamplesAtAbscissaeAloneAreTheCurvesAtTheSameParameters) {
+  // A closed curve sampled at_x without abscissae takes x[i] = i and period n: its frames at x
+  // are those at the global parameters s = x, and beyond the period those of x wrapped into it
+  // (the third derivative of the segment the kernels' search finds, and its copy of the curve
+  // keeps the abscissae).
+  curve c = torus_knot(12).to_curve(4);
+  c.tangents = {};
+  c.type = curve_type::cardinal;
+  curve by_x = c;
+  by_x.at_x = {0.3, 2.5, 7.75, 11.5, 13.25};
+  by_x.period = 12;
+  curve by_s = c;
+  by_s.at = {0.3, 2.5, 7.75, 11.5, 1.25};
+  batch bt;
+  bt.curves = {by_x, by_s};
+  const auto cpu = make_cpu_evaluator();
+  const curve_frames f = compute_frames(*cpu, bt, {.type = frame_type::frenet});
+  ASSERT_EQ(f.first, (std::vector<std::uint64_t>{0, 5, 10}));
+  for (std::uint64_t r = 0; r < 5; ++r) {
+    EXPECT_LT(glm::length(f.position[r] - f.position[r + 5]), 1e-5f) << r;
+    EXPECT_LT(glm::length(f.normal[r] - f.normal[r + 5]), 1e-4f) << r;
+    EXPECT_NEAR(f.curvature[r], f.curvature[r + 5], 1e-4f * f.curvature[r + 5]) << r;
+    EXPECT_NEAR(f.torsion[r], f.torsion[r + 5], 1e-3f * (std::fabs(f.torsion[r + 5]) + 1e-3f)) << r;
+    EXPECT_NE(f.torsion[r], 0.0f) << r;
+  }
+}
+
 TEST(Frames, AStraightLineTakesTheDocumentedStart) {
   batch bt;
   curve along_x;
