@@ -136,15 +136,7 @@ class cpu_surface_engine final : public surface_engine {
       const std::size_t end = std::min(items.size(), begin + group);
       const std::uint64_t first_row = items[begin].row;
       const std::uint64_t rows = (end < items.size() ? items[end].row : job.first.back()) - first_row;
-      const int d = job.options.derivatives;
-      const auto size = [&](std::vector<glm::vec4>& v, bool wanted) { v.resize(wanted ? rows : 0); };
-      size(out.position, true);
-      size(out.su, d >= 1);
-      size(out.sv, d >= 1);
-      size(out.suu, d >= 2);
-      size(out.suv, d >= 2);
-      size(out.svv, d >= 2);
-      size(out.normal, job.options.normals);
+      detail::size_results(out, rows, job.options);
       run_items(job, items, begin, end, out, first_row);
       const auto at = [](const std::vector<glm::vec4>& v) { return v.empty() ? nullptr : v.data(); };
       sink->consume(first_row, rows,

@@ -249,14 +249,18 @@ class vulkan_surface_engine final : public surface_engine {
                                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vec4_bytes);
       }
     }
-    // Each result binding back on its staging buffer when the run ends, however it ends: the
-    // imported buffers go with it.
+    // The imported bindings back on their staging buffers when the run ends, however it ends:
+    // the imported buffers go with it. (The others stay on theirs throughout.)
     struct restore_bindings {
       vulkan_surface_engine& engine;
+      const std::vector<std::pair<std::uint32_t, std::vector<glm::vec4>*>>& written;
+      const std::vector<std::optional<detail::imported_array>>& direct;
       ~restore_bindings() {
-        for (std::uint32_t b = b_position; b < binding_count; ++b) engine.bind_staging(b);
+        for (std::size_t w = 0; w < written.size(); ++w) {
+          if (direct[w]) engine.bind_staging(written[w].first);
+        }
       }
-    } restore{*this};
+    } restore{*this, written, direct};
     std::array<std::uint32_t, 7> row_base{};
     for (const chunk& c : plan(job)) {
       detail::throw_if_cancelled(job.options.cancel);
@@ -267,9 +271,7 @@ class vulkan_surface_engine final : public surface_engine {
       for (std::size_t w = 0; w < written.size(); ++w) {
         const std::uint32_t b = written[w].first;
         if (!direct[w]) {
-          ensure(b, c.samples);
-          bind_staging(b);
-          row_base[b - b_position] = 0;
+          ensure(b, c.samples);  // binds a grown buffer
           continue;
         }
         const VkDeviceSize offset = direct[w]->offset + c.first * vec4_bytes;
@@ -320,14 +322,14 @@ class vulkan_surface_engine final : public surface_engine {
       for (std::uint32_t b : {b_pieces, b_geometry, b_parameters, b_pairs}) detail::flush(st_, buffers_[b].storage);
       dispatch(pipeline, static_cast<std::uint32_t>(c.pieces.size()), c.invocations, row_base);
       surface_columns columns;
+      const glm::vec4** column[] = {&columns.position, &columns.su,  &columns.sv,    &columns.suu,
+                                    &columns.suv,      &columns.svv, &columns.normal};
       for (std::size_t w = 0; w < written.size(); ++w) {
         if (direct[w]) continue;  // written in place (host-coherent memory, after the fence)
         const auto& [b, to] = written[w];
         detail::invalidate(st_, buffers_[b].storage);
         const auto* rows = static_cast<const glm::vec4*>(buffers_[b].storage.mapped);
         if (to) std::memcpy(to->data() + c.first, rows, c.samples * vec4_bytes);
-        const glm::vec4** column[] = {&columns.position, &columns.su,  &columns.sv,    &columns.suu,
-                                      &columns.suv,      &columns.svv, &columns.normal};
         *column[b - b_position] = rows;
       }
       if (sink) sink->consume(c.first, c.samples, columns);

@@ -488,15 +488,9 @@ surface_job make_surface_job(const std::vector<surface>& surfaces, const surface
   return job;
 }
 
-}  // namespace detail
-
-void surface_engine::evaluate(const std::vector<surface>& surfaces, const surface_options& options,
-                              surface_samples& out) {
-  const auto start = std::chrono::steady_clock::now();
-  const detail::surface_job job = detail::make_surface_job(surfaces, options);
-  const std::uint64_t total = job.first.back();
+void size_results(surface_samples& out, std::uint64_t rows, const surface_options& options) {
   const int d = options.derivatives;
-  const auto size = [&](std::vector<glm::vec4>& v, bool wanted) { v.resize(wanted ? total : 0); };
+  const auto size = [&](std::vector<glm::vec4>& v, bool wanted) { v.resize(wanted ? rows : 0); };
   size(out.position, true);
   size(out.su, d >= 1);
   size(out.sv, d >= 1);
@@ -504,6 +498,15 @@ void surface_engine::evaluate(const std::vector<surface>& surfaces, const surfac
   size(out.suv, d >= 2);
   size(out.svv, d >= 2);
   size(out.normal, options.normals);
+}
+
+}  // namespace detail
+
+void surface_engine::evaluate(const std::vector<surface>& surfaces, const surface_options& options,
+                              surface_samples& out) {
+  const auto start = std::chrono::steady_clock::now();
+  const detail::surface_job job = detail::make_surface_job(surfaces, options);
+  detail::size_results(out, job.first.back(), options);
   out.first = job.first;
   out.device_seconds = -1;
   run(job, out, nullptr);

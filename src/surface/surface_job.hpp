@@ -43,6 +43,9 @@ struct surface_job {
   std::vector<std::uint64_t> first;  // first output row of each surface, then the total
 };
 
+// Sizes `out`'s arrays to `rows` each, those the options ask for, the others to none.
+void size_results(surface_samples& out, std::uint64_t rows, const surface_options& options);
+
 // Validates every surface (input_error naming it) and resolves the batch.
 surface_job make_surface_job(const std::vector<surface>& surfaces, const surface_options& options);
 
