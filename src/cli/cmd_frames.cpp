@@ -1,9 +1,7 @@
 // vkinterp frames: a frame per sample of a job's curves; vkinterp sweep: a profile swept along
 // them with those frames, as a mesh.
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -19,6 +17,7 @@
 #include "cli/mesh.hpp"
 #include "cli/raster.hpp"
 #include "core/echo.hpp"
+#include "core/numbers.hpp"
 #include "core/replace_file.hpp"
 #include "vkinterp/error.hpp"
 #include "vkinterp/frames.hpp"
@@ -30,14 +29,19 @@ namespace {
 
 using detail::replacement_file;
 
-// A whole number text as strtod reads it, finite; nullopt otherwise.
+// A number as the tool reads every number (detail::parse_float_text: whole, within float32);
+// nullopt otherwise.
 std::optional<double> number(const std::string& text) {
-  if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) return std::nullopt;
-  return v;
+  float v = 0;
+  switch (detail::parse_float_text(text, v)) {
+    case detail::number_text::ok:
+    case detail::number_text::rounds_to_zero:  // its nearest float
+      return v;
+    case detail::number_text::malformed:
+    case detail::number_text::beyond_float:
+      break;
+  }
+  return std::nullopt;
 }
 
 std::vector<std::string> split(const std::string& text, char separator) {
