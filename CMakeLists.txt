@@ -94,6 +94,7 @@ add_library(vkinterp
   src/core/chunking.cpp
   src/core/evaluator.cpp
   src/core/frames.cpp
+  src/core/natural_blocks.cpp
   src/core/replace_file.cpp
   src/core/replan.cpp
   ${vkinterp_twin_sources}

@@ -5,13 +5,20 @@
 // either zero second derivative (2 D0 + D1 = 3 (P1 - P0), D[n-2] + 2 D[n-1] = 3 (P[n-1] - P[n-2]))
 // or the given tangents. Solved by the Thomas algorithm; closed curves by the cyclic variant
 // (Sherman-Morrison, as in Numerical Recipes' cyclic()). The tangents then feed hermite.comp.
-// CPU twin: src/cpu/natural.cpp.
+// Long curves are solved in blocks instead (src/core/natural_blocks.hpp), by the two builds of
+// VARIANT: VKI_VARIANT_NATURAL_REDUCE, an invocation a block, gives the block's first and last
+// unknown in terms of the separator rows either side; the host solves the separators' system;
+// VKI_VARIANT_NATURAL_BLOCKS, an invocation a block, solves its rows given them.
+// CPU twin: src/cpu/natural.cpp and the templates of src/core/natural_blocks.hpp.
 #extension GL_GOOGLE_include_directive : require
 #include "common/wire.h"
 
 layout(local_size_x_id = VKI_CONSTANT_LOCAL_SIZE) in;
+layout(constant_id = VKI_CONSTANT_VARIANT) const uint VARIANT = 0u;
+const bool blocked = VARIANT != 0u;
 
-layout(set = 0, binding = VKI_BINDING_CURVES) uniform usamplerBuffer curves;  // (_, p0, _, q0), (_, _, n, flags)
+// (_, p0, x0, q0), (_, _, n, flags) a curve; blocked: (s, e, p0, x0), (lr, _, n, flags) a block
+layout(set = 0, binding = VKI_BINDING_CURVES) uniform usamplerBuffer curves;
 layout(set = 0, binding = VKI_BINDING_POINTS) uniform samplerBuffer points;
 layout(set = 0, binding = VKI_BINDING_PARAMS) uniform samplerBuffer params;        // given end tangents
 layout(set = 0, binding = VKI_BINDING_ABSCISSAE) uniform samplerBuffer abscissae;  // curves on x: x[0..n]
@@ -69,8 +76,10 @@ const uint flag_abscissae = VKI_CURVE_FLAG_ABSCISSAE;
 const uint flag_not_a_knot = VKI_CURVE_FLAG_NOT_A_KNOT;
 
 // P[i] for i in -1..n: the neighbours of a closed curve wrap around by a comparison (an integer
-// division costs SIMD drivers a scalar divide per lane).
+// division costs SIMD drivers a scalar divide per lane). A block's window holds its rows'
+// neighbours at base + i, P[n] = P[0] included (base wraps around 2^32 below the window).
 vec4 point(uint base, uint n, int i) {
+  if (blocked) return texelFetch(points, int(base + uint(i)));
   int j = i < 0 ? i + int(n) : (i >= int(n) ? i - int(n) : i);
   return texelFetch(points, int(base) + j);
 }
@@ -86,7 +95,7 @@ struct row_x {
 };
 
 float x_at(uint xbase, int i) {
-  return texelFetch(abscissae, int(xbase) + i).x;
+  return texelFetch(abscissae, int(xbase + uint(i))).x;
 }
 
 // Interval j's width and chord slope; j = -1 wraps on closed curves (segments = n).
@@ -219,9 +228,136 @@ void solve_x(uint base, uint xbase, uint n, bool closed, uint kinds, uint ends) 
   }
 }
 
+// ---- Long curves in blocks (src/core/natural_blocks.hpp, operation for operation) ----
+
+struct curve_rows {
+  uint base, xbase, n, ends, kinds;
+  bool closed, on_x, clamped;
+};
+
+// The uniform system's row i (natural_blocks.hpp's uniform_rows).
+row_x equation_u(curve_rows k, int i) {
+  int last = int(k.n) - 1;
+  row_x e = row_x(0.0, 1.0, 0.0, vec4(0.0));
+  if (k.closed || (i > 0 && i < last)) {
+    precise vec4 r = 3.0 * (point(k.base, k.n, i + 1) - point(k.base, k.n, i - 1));
+    e = row_x(1.0, 4.0, 1.0, r);
+  } else if (k.clamped) {
+    e.r = texelFetch(params, int(k.ends) + (i == 0 ? 0 : 1));
+  } else if (i == 0) {
+    precise vec4 r = 3.0 * (point(k.base, k.n, 1) - point(k.base, k.n, 0));
+    e = row_x(0.0, 2.0, 1.0, r);
+  } else {
+    precise vec4 r = 3.0 * (point(k.base, k.n, last) - point(k.base, k.n, last - 1));
+    e = row_x(1.0, 2.0, 0.0, r);
+  }
+  return e;
+}
+
+row_x row_at(curve_rows k, int i) {
+  if (k.on_x) {
+    int segments = k.closed ? int(k.n) : int(k.n) - 1;
+    return equation_x(k.base, k.xbase, k.n, segments, i, k.closed, k.kinds, k.ends);
+  }
+  return equation_u(k, i);
+}
+
+// Rows [s, e]: the last unknown from a forward sweep, the first from a backward one, each in
+// terms of the separators L (before s) and R (after e).
+void reduce_block(curve_rows k, int s, int e, uint slot) {
+  precise float cprev = 0.0, gprev = 0.0;
+  precise vec4 dprev = vec4(0.0);
+  for (int i = s; i <= e; ++i) {
+    row_x row = row_at(k, i);
+    float lower = i == s ? 0.0 : row.a;
+    precise float m = row.b - lower * cprev;
+    precise float c = row.c / m;
+    precise vec4 d = (row.r - lower * dprev) / m;
+    precise float g = i == s ? -row.a / m : -lower * gprev / m;
+    cprev = c;
+    gprev = g;
+    dprev = d;
+  }
+  precise float wprev = 0.0, qprev = 0.0;
+  precise vec4 pprev = vec4(0.0);
+  for (int i = e; i >= s; --i) {
+    row_x row = row_at(k, i);
+    float upper = i == e ? 0.0 : row.c;
+    precise float m = row.b - upper * wprev;
+    precise float w = row.a / m;
+    precise vec4 p = (row.r - upper * pprev) / m;
+    precise float q = i == e ? -row.c / m : -upper * qprev / m;
+    wprev = w;
+    qprev = q;
+    pprev = p;
+  }
+  STORE(tangents, 3u * slot, pprev);
+  STORE(tangents, 3u * slot + 1u, dprev);
+  STORE(tangents, 3u * slot + 2u, vec4(-wprev, qprev, gprev, -cprev));
+}
+
+// Rows [s, e] given the separators: the Thomas algorithm, c' in scratch.x.
+void solve_block(curve_rows k, int s, int e, vec4 left, vec4 right) {
+  precise float cprev = 0.0;
+  precise vec4 dprev = vec4(0.0);
+  for (int i = s; i <= e; ++i) {
+    row_x row = row_at(k, i);
+    float lower = i == s ? 0.0 : row.a;
+    float upper = i == e ? 0.0 : row.c;
+    precise vec4 r = row.r;
+    if (i == s) r = r - row.a * left;
+    if (i == e) r = r - row.c * right;
+    precise float m = row.b - lower * cprev;
+    precise float c = upper / m;
+    precise vec4 d = (r - lower * dprev) / m;
+    STORE2(scratch, k.base + uint(i), vec2(c, 0.0));
+    STORE(tangents, k.base + uint(i), d);
+    cprev = c;
+    dprev = d;
+  }
+  precise vec4 x = dprev;
+  for (int i = e - 1; i >= s; --i) {
+    float c = LOAD2(scratch, k.base + uint(i)).x;
+    precise vec4 xi = LOAD(tangents, k.base + uint(i)) - c * x;
+    STORE(tangents, k.base + uint(i), xi);
+    x = xi;
+  }
+}
+
+uint end_kinds(uint flags) {
+  return ((flags & flag_start_tangent) != 0u ? end_clamped0 : 0u) |
+         ((flags & VKI_CURVE_FLAG_END_TANGENT) != 0u ? end_clamped1 : 0u) |
+         ((flags & flag_not_a_knot) != 0u ? end_knot0 : 0u) |
+         ((flags & VKI_CURVE_FLAG_NOT_A_KNOT_END) != 0u ? end_knot1 : 0u) |
+         ((flags & VKI_CURVE_FLAG_END_VALUES) != 0u ? end_values : 0u);
+}
+
+void main_blocked(uint lc) {
+  uvec4 a = texelFetch(curves, int(2u * lc));
+  uvec4 b = texelFetch(curves, int(2u * lc + 1u));
+  curve_rows k;
+  k.base = a.z;
+  k.xbase = a.w;
+  k.n = b.z;
+  k.ends = b.y;
+  k.kinds = end_kinds(b.w);
+  k.closed = (b.w & flag_closed) != 0u;
+  k.on_x = (b.w & flag_abscissae) != 0u;
+  k.clamped = (b.w & flag_start_tangent) != 0u;
+  if (VARIANT == VKI_VARIANT_NATURAL_REDUCE) {
+    reduce_block(k, int(a.x), int(a.y), lc);
+  } else {
+    solve_block(k, int(a.x), int(a.y), texelFetch(params, int(b.x)), texelFetch(params, int(b.x) + 1));
+  }
+}
+
 void main() {
   uint lc = gl_GlobalInvocationID.x;
   if (lc >= pc.table_count) return;
+  if (blocked) {
+    main_blocked(lc);
+    return;
+  }
   uvec4 a = texelFetch(curves, int(2u * lc));
   uvec4 b = texelFetch(curves, int(2u * lc + 1u));
   uint base = a.y;
@@ -230,12 +366,7 @@ void main() {
   bool closed = (b.w & flag_closed) != 0u;
   bool clamped = (b.w & flag_start_tangent) != 0u;
   if ((b.w & flag_abscissae) != 0u) {
-    uint kinds = ((b.w & flag_start_tangent) != 0u ? end_clamped0 : 0u) |
-                 ((b.w & VKI_CURVE_FLAG_END_TANGENT) != 0u ? end_clamped1 : 0u) |
-                 ((b.w & flag_not_a_knot) != 0u ? end_knot0 : 0u) |
-                 ((b.w & VKI_CURVE_FLAG_NOT_A_KNOT_END) != 0u ? end_knot1 : 0u) |
-                 ((b.w & VKI_CURVE_FLAG_END_VALUES) != 0u ? end_values : 0u);
-    solve_x(base, a.z, n, closed, kinds, a.w);
+    solve_x(base, a.z, n, closed, end_kinds(b.w), a.w);
     return;
   }
 

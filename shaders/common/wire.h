@@ -61,6 +61,10 @@
 #define VKI_VARIANT_SEARCH 2u       // hermite_x: explicit samples at x, the interval searched
 #define VKI_VARIANT_END_TANGENTS 4u
 #define VKI_VARIANT_GROUPED 8u
+// natural.comp: one invocation a curve (0), or a long curve's blocks (src/core/natural_blocks.hpp):
+// each block's first and last unknown in terms of its separators, or its rows given them.
+#define VKI_VARIANT_NATURAL_REDUCE 1u
+#define VKI_VARIANT_NATURAL_BLOCKS 2u
 
 // The third word of a table entry: the curve's index in the chunk (lc) and these bits.
 #define VKI_ENTRY_START_TANGENT (1u << 28)  // the curve's given start tangent replaces m0 here

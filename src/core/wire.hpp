@@ -53,6 +53,8 @@ inline constexpr std::uint32_t variant_linear = VKI_VARIANT_LINEAR;
 inline constexpr std::uint32_t variant_search = VKI_VARIANT_SEARCH;
 inline constexpr std::uint32_t variant_end_tangents = VKI_VARIANT_END_TANGENTS;
 inline constexpr std::uint32_t variant_grouped = VKI_VARIANT_GROUPED;
+inline constexpr std::uint32_t variant_natural_reduce = VKI_VARIANT_NATURAL_REDUCE;
+inline constexpr std::uint32_t variant_natural_blocks = VKI_VARIANT_NATURAL_BLOCKS;
 
 inline constexpr std::uint32_t entry_start_tangent = VKI_ENTRY_START_TANGENT;
 inline constexpr std::uint32_t entry_end_tangent = VKI_ENTRY_END_TANGENT;

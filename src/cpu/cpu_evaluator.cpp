@@ -43,30 +43,21 @@ class cpu_evaluator final : public evaluator {
       tangents.resize(n);
       scratch.resize(n);
       for (std::uint64_t i = 0; i < n; ++i) points[i] = load(c.points, c.components, i);
-      glm::vec4 ends[2];
-      const bool clamped = effective_end(c.type, c.end) == end_condition::tangents;
-      if (clamped) ends[0] = load(c.end_tangents, c.components, 0), ends[1] = load(c.end_tangents, c.components, 1);
+      const detail::cpu::natural_ends e = detail::natural_ends_of(c);
       if (c.uses_abscissae()) {  // the slopes dy/dx, on x rounded as the kernels take it
         const values<double> xd = detail::abscissae(c);
         x.resize(xd.size());
         for (std::size_t i = 0; i < xd.size(); ++i) x[i] = static_cast<float>(xd[i]);
-        detail::cpu::natural_ends e;
-        const end_condition kind[2] = {effective_end(c.type, c.end), effective_last_end(c)};
-        for (int side = 0; side < 2; ++side) {
-          e.clamped[side] = kind[side] == end_condition::tangents;
-          e.not_a_knot[side] = kind[side] == end_condition::not_a_knot;
-          if (e.clamped[side]) {
-            e.values[side] = load(c.end_tangents, c.components, static_cast<std::uint64_t>(side));
-          } else if (!c.end_second.empty()) {
-            e.values[side] = load(c.end_second, c.components, static_cast<std::uint64_t>(side));
-          }
-        }
-        e.second = !c.end_second.empty();
-        detail::cpu::natural_slopes(points.data(), x.data(), static_cast<std::uint32_t>(n), c.closed, e,
-                                    tangents.data(), scratch.data());
+      }
+      const float* xs = c.uses_abscissae() ? x.data() : nullptr;
+      if (detail::solved_in_blocks(n)) {
+        detail::cpu::natural_in_blocks(points.data(), xs, n, c.closed, e, tangents.data());
+      } else if (xs) {
+        detail::cpu::natural_slopes(points.data(), xs, static_cast<std::uint32_t>(n), c.closed, e, tangents.data(),
+                                    scratch.data());
       } else {
-        detail::cpu::natural_tangents(points.data(), static_cast<std::uint32_t>(n), c.closed, clamped ? ends : nullptr,
-                                      tangents.data(), scratch.data());
+        detail::cpu::natural_tangents(points.data(), static_cast<std::uint32_t>(n), c.closed,
+                                      e.clamped[0] ? e.values : nullptr, tangents.data(), scratch.data());
       }
       std::vector<float> t(n * c.components);
       for (std::uint64_t i = 0; i < n; ++i) {

@@ -1,9 +1,21 @@
 // CPU twin of shaders/natural.comp: natural-spline tangents by the (cyclic) Thomas algorithm.
 #include "cpu/segment.hpp"
 
+#include <vector>
+
+#include "core/natural_blocks.hpp"
+
 namespace vkinterp::detail::cpu {
 
 namespace {
+
+// A curve's points and abscissae as natural_blocks.hpp's rows read them.
+struct arrays {
+  const glm::vec4* points;
+  const float* x;
+  glm::vec4 point(std::int64_t k) const { return points[k]; }
+  float abscissa(std::int64_t k) const { return x[k]; }
+};
 
 // The Thomas sweep's back substitution over x (d' in, the solution out) with scratch (c', z) of
 // the forward sweep, ending in dprev and zprev; on a closed system the Sherman-Morrison
@@ -71,85 +83,34 @@ void natural_tangents(const glm::vec4* points, std::uint32_t n, bool closed, con
 }
 
 // On abscissae: SciPy's CubicSpline system in the slopes (docs/MATH.md section 14), row i
-// a[i] s[i-1] + b[i] s[i] + c[i] s[i+1] = r[i], solved like the uniform one. x holds n floats
-// (a closed curve's n + 1).
+// a[i] s[i-1] + b[i] s[i] + c[i] s[i+1] = r[i] (core/natural_blocks.hpp's abscissa_rows), solved
+// like the uniform one. x holds n floats (a closed curve's n + 1).
 void natural_slopes(const glm::vec4* points, const float* x, std::uint32_t n, bool closed, const natural_ends& ends,
                     glm::vec4* slopes, glm::vec4* scratch) {
   const int count = static_cast<int>(n), last = count - 1;
-  const int segments = closed ? count : count - 1;
-  auto width = [&](int j) {
-    const int k = j < 0 ? j + segments : j;
-    return x[k + 1] - x[k];
-  };
-  auto point = [&](int i) { return points[i < 0 ? i + count : (i >= count ? i - count : i)]; };
-  auto chord = [&](int j) {
-    const int k = j < 0 ? j + segments : j;
-    return (point(k + 1) - point(k)) / width(k);
-  };
+  const arrays src{points, x};
+  const abscissa_rows<arrays> equation{src, count, closed, ends};
   if (!closed && ends.not_a_knot[0] && ends.not_a_knot[1] && n <= 3) {  // a line or a parabola
     if (n == 2) {
-      slopes[0] = slopes[1] = chord(0);
+      slopes[0] = slopes[1] = equation.chord(0);
       return;
     }
-    const float h0 = width(0), h1 = width(1);
-    const glm::vec4 s0 = chord(0), s1 = chord(1);
+    const float h0 = equation.width(0), h1 = equation.width(1);
+    const glm::vec4 s0 = equation.chord(0), s1 = equation.chord(1);
     const glm::vec4 m = (h0 * s1 + h1 * s0) / (h0 + h1);
     slopes[0] = 2.0f * s0 - m;
     slopes[1] = m;
     slopes[2] = 2.0f * s1 - m;
     return;
   }
-  struct row {
-    float a = 0.0f, b = 1.0f, c = 0.0f;
-    glm::vec4 r{0.0f};
-  };
-  auto equation = [&](int i) {
-    row e;
-    if (closed || (i > 0 && i < last)) {
-      const float h0 = width(i - 1), h1 = width(i);
-      e.a = h1;
-      e.b = 2.0f * (h0 + h1);
-      e.c = h0;
-      e.r = 3.0f * (h1 * chord(i - 1) + h0 * chord(i));
-    } else if (ends.clamped[i == 0 ? 0 : 1]) {
-      e.r = ends.values[i == 0 ? 0 : 1];
-    } else if (i == 0 && ends.not_a_knot[0]) {
-      const float h0 = width(0), h1 = width(1), d = x[2] - x[0];
-      e.b = h1;
-      e.c = d;
-      e.r = ((h0 + 2.0f * d) * h1 * chord(0) + h0 * h0 * chord(1)) / d;
-    } else if (i != 0 && ends.not_a_knot[1]) {
-      const float h0 = width(last - 2), h1 = width(last - 1), d = x[last] - x[last - 2];
-      e.a = d;
-      e.b = h0;
-      e.r = (h1 * h1 * chord(last - 2) + (2.0f * d + h1) * h0 * chord(last - 1)) / d;
-    } else if (i == 0) {  // 2 s0 + s1 = 3 chord - f'' h / 2
-      e.b = 2.0f;
-      e.c = 1.0f;
-      e.r = 3.0f * chord(0);
-      if (ends.second) {
-        const float half_h = 0.5f * width(0);
-        e.r = e.r - ends.values[0] * half_h;
-      }
-    } else {  // s[n-2] + 2 s[n-1] = 3 chord + f'' h / 2
-      e.a = 1.0f;
-      e.b = 2.0f;
-      e.r = 3.0f * chord(last - 1);
-      if (ends.second) {
-        const float half_h = 0.5f * width(last - 1);
-        e.r = e.r + ends.values[1] * half_h;
-      }
-    }
-    return e;
-  };
   // A closed curve's corners a[0] (row 0, on s[n-1]) and c[n-1] (row n-1, on s[0]) go to the
   // Sherman-Morrison correction, u = (gamma, 0, ..., 0, c[n-1]).
-  const row first = equation(0), final_row = equation(last);
+  const natural_row first = equation(0), final_row = equation(last);
   const float gamma = -first.b;
   float cprev = 0.0f, zprev = 0.0f;
   glm::vec4 dprev(0.0f);
   for (int i = 0; i <= last; ++i) {
-    const row e = i == 0 ? first : i == last ? final_row : equation(i);
+    const natural_row e = i == 0 ? first : i == last ? final_row : equation(i);
     float lower = i == 0 ? 0.0f : e.a;
     float upper = i == last ? 0.0f : e.c;
     float diag = e.b;
@@ -167,6 +128,40 @@ void natural_slopes(const glm::vec4* points, const float* x, std::uint32_t n, bo
     zprev = z;
   }
   back_substitute(slopes, scratch, last, closed, first.a, gamma, dprev, zprev);
+}
+
+namespace {
+
+template <class Rows>
+void solve_in_blocks(const Rows& rows, const natural_block_layout& layout, glm::vec4* out) {
+  std::vector<block_reduction> reductions(layout.count);
+  for (std::uint64_t k = 0; k < layout.count; ++k) {
+    reductions[k] = reduce_block(rows, layout.first_row(k), layout.last_row(k));
+  }
+  const std::vector<glm::vec4> sep = solve_separators(layout, reductions, separator_rows(layout, rows));
+  std::vector<float> scratch;
+  for (std::uint64_t k = 0; k < layout.count; ++k) {
+    const std::int64_t s = layout.first_row(k), e = layout.last_row(k);
+    scratch.resize(static_cast<std::size_t>(e - s + 1));
+    solve_block(rows, s, e, left_of(layout, sep, k), right_of(layout, sep, k), out + s, scratch.data());
+  }
+  for (std::uint64_t k = layout.first_separator(); k < layout.count; ++k) {
+    out[layout.separator(k)] = sep[k - layout.first_separator()];
+  }
+}
+
+}  // namespace
+
+void natural_in_blocks(const glm::vec4* points, const float* x, std::uint64_t n, bool closed, const natural_ends& ends,
+                       glm::vec4* tangents) {
+  const arrays src{points, x};
+  const natural_block_layout layout(n, closed);
+  const auto count = static_cast<std::int64_t>(n);
+  if (x) {
+    solve_in_blocks(abscissa_rows<arrays>{src, count, closed, ends}, layout, tangents);
+  } else {
+    solve_in_blocks(uniform_rows<arrays>{src, count, closed, ends}, layout, tangents);
+  }
 }
 
 }  // namespace vkinterp::detail::cpu

@@ -11,6 +11,7 @@
 #include <glm/vec4.hpp>
 
 #include "core/chunking.hpp"
+#include "core/natural_blocks.hpp"
 
 // The per-sample helpers must inline into each kernel's loop, as the shader compiler inlines
 // them; left to its heuristics GCC keeps some as calls, which costs the reference 4x.
@@ -203,18 +204,18 @@ inline constexpr kernel_fn kernels[kernel_count] = {
 void natural_tangents(const glm::vec4* points, std::uint32_t n, bool closed, const glm::vec4* end_tangents,
                       glm::vec4* tangents, glm::vec4* scratch);
 
-// The ends of a natural spline on abscissae, each its own kind: clamped (values: dy/dx),
-// not-a-knot, or natural (values: d2y/dx2 where `second`, else 0).
-struct natural_ends {
-  bool clamped[2] = {false, false};
-  bool not_a_knot[2] = {false, false};
-  bool second = false;
-  glm::vec4 values[2] = {glm::vec4(0.0f), glm::vec4(0.0f)};
-};
+// The ends of a natural spline on abscissae, each its own kind (core/natural_blocks.hpp).
+using natural_ends = natural_end_kinds;
 
 // The same on abscissae `x` (n floats, a closed curve's n + 1): the slopes dy/dx of SciPy's
 // CubicSpline with natural, clamped, not-a-knot or periodic ends.
 void natural_slopes(const glm::vec4* points, const float* x, std::uint32_t n, bool closed, const natural_ends& ends,
                     glm::vec4* slopes, glm::vec4* scratch);
+
+// A long curve's tangents (x null) or slopes (x as natural_slopes takes it), solved in blocks
+// as the device solves them (core/natural_blocks.hpp); `ends` as natural_slopes takes them
+// (uniform curves: clamped or natural).
+void natural_in_blocks(const glm::vec4* points, const float* x, std::uint64_t n, bool closed, const natural_ends& ends,
+                       glm::vec4* tangents);
 
 }  // namespace vkinterp::detail::cpu

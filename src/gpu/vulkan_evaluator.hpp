@@ -210,6 +210,9 @@ class vulkan_evaluator final : public gpu_evaluator {
 
   std::vector<std::vector<float>> solve_natural_groups(const batch& b, const std::vector<std::size_t>& curves,
                                                        const eval_options& options);
+  // A long curve's tangents (or slopes), solved in blocks (core/natural_blocks.hpp) in ranges of
+  // at most max_points points a range.
+  std::vector<float> solve_in_blocks(const curve& c, std::size_t index, std::uint64_t max_points);
   static glm::vec4 load(std::span<const float> values, std::uint32_t components, std::uint64_t i);
 
   // ---- submitted jobs (submitted_jobs.cpp) ----
