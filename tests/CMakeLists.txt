@@ -28,6 +28,7 @@ add_executable(vkinterp_cpu_tests
   cpu/hermite_test.cpp
   cpu/families_test.cpp
   cpu/frames_test.cpp
+  cpu/natural_blocks_test.cpp
   cpu/sampling_test.cpp
   cpu/surface_test.cpp
   core/agreement_test.cpp

@@ -7,9 +7,11 @@
 
 #include <cstdio>
 #include <cstring>
+#include <random>
 #include <string>
 #include <tuple>
 
+#include "core/natural_blocks.hpp"
 #include "gpu/context_state.hpp"
 #include "support/family_checks.hpp"
 #include "support/gpu_fixture.hpp"
@@ -211,6 +213,71 @@ TEST_F(MixedGpu, NaturalSplinesSolveInGroupsWhenTheBudgetIsSmall) {
   o.memory_budget = 64 << 10;
   const samples c = make_cpu_evaluator()->evaluate(b, o), g = gpu()->evaluate(b, o);
   EXPECT_LE(compare(b, c, g).max_ulps, gpu_ulp_budget);
+}
+
+// Long natural curves, solved in blocks (core/natural_blocks.hpp): every kind of end, uniform and
+// on abscissae, through every output path, in one range and in many (a small budget), against
+// the CPU reference, which solves the same blocks.
+TEST_F(MixedGpu, LongNaturalCurvesSolveInBlocksInAnyNumberOfRanges) {
+  std::mt19937 rng(604);
+  std::uniform_real_distribution<double> width(0.1, 2.0);
+  std::normal_distribution<float> step(0.0f, 1.0f);
+  batch b;
+  for (int kind = 0; kind < 7; ++kind) {
+    curve c;
+    c.type = curve_type::natural;
+    c.components = 2;
+    c.samples_per_segment = 2;
+    const std::uint64_t n = detail::natural_block_min_points + 4321 * static_cast<std::uint64_t>(kind);
+    float p[2] = {0.0f, 0.0f};
+    for (std::uint64_t i = 0; i < n; ++i) {
+      for (float& v : p) c.points.push_back(v += step(rng));
+    }
+    c.closed = kind == 2 || kind == 6;
+    if (kind == 1) {
+      c.end = end_condition::tangents;
+      c.end_tangents = {1.5f, -2.0f, 0.25f, 3.0f};
+    }
+    if (kind >= 3) {  // on uneven abscissae: natural, not-a-knot, clamped then natural, periodic
+      std::vector<double> x{-40.0};
+      for (std::uint64_t i = 1; i < n; ++i) x.push_back(x.back() + width(rng));
+      if (c.closed) c.period = x.back() + width(rng) - x.front();
+      c.x = std::move(x);
+      if (kind == 4) c.end = end_condition::not_a_knot;
+      if (kind == 5) {
+        c.end = end_condition::tangents;
+        c.end_last = end_condition::natural;
+        c.end_tangents = {0.5f, -1.0f, 0.0f, 0.0f};
+        c.end_second = {0.0f, 0.0f, 2.0f, -3.0f};
+      }
+    }
+    b.curves.push_back(std::move(c));
+  }
+  eval_options o;
+  o.derivatives = 1;
+  const samples c = make_cpu_evaluator()->evaluate(b, o);
+  for (const output_binding path :
+       {output_binding::texel_buffer, output_binding::storage_buffer, output_binding::storage_buffer_64}) {
+    if (path == output_binding::storage_buffer_64 && !detail::state_of(*ctx_).int64) continue;
+    auto e = gpu(path);
+    for (const std::uint64_t budget : {0ull, 1ull << 20}) {
+      o.memory_budget = budget;
+      const samples g = e->evaluate(b, o);
+      const agreement a = compare(b, c, g);
+      EXPECT_LE(a.max_ulps, gpu_ulp_budget) << to_string(path) << " budget " << budget << " row " << a.worst_row;
+      std::printf("  %s, budget %llu: max %.2f ULP vs CPU, %.4f%% bit-identical\n", to_string(path),
+                  static_cast<unsigned long long>(budget), a.max_ulps, 100 * a.bit_identical_fraction());
+    }
+  }
+  // A budget too small for one block's window is refused by name, before any row is written.
+  o.memory_budget = 16 << 10;
+  try {
+    gpu()->evaluate(b, o);
+    ADD_FAILURE() << "a budget below one block was accepted";
+  } catch (const input_error& err) {
+    EXPECT_NE(std::string(err.what()).find("curve 0: a block of its natural-spline solve"), std::string::npos)
+        << err.what();
+  }
 }
 
 }  // namespace

@@ -466,6 +466,10 @@ def build_cases():
                    ("natural", {"closed": True})):
         cases.append(dict(family=fam, opts=o, k=3, curves=1, n=(3, 12), x_layout="inline",
                           q_layout="inline", offset="mixed"))
+    # long curves, solved in blocks (65,536 points and more), on every device
+    for o in ({}, {"end": "not-a-knot"}, {"end": "clamped"}, {"closed": True}):
+        cases.append(dict(family="natural", opts=o, k=2, curves=2, n=(70001, 70001),
+                          x_layout="per-curve", q_layout="per-curve", offset="mixed", long=True))
     for i, c in enumerate(cases):
         c["seed_offset"] = i
         c.setdefault("dtype", "float64")
@@ -663,7 +667,7 @@ def main():
             fam = c["family"] + ("-" + c["opts"]["end"] if "end" in c["opts"] else "") + \
                 ("-closed" if c["opts"].get("closed") else "")
             seen[fam] = seen.get(fam, 0) + 1
-            on_device = args.gpu_all or seen[fam] <= 2 or c["opts"].get("closed")
+            on_device = args.gpu_all or seen[fam] <= 2 or c["opts"].get("closed") or c.get("long")
             case_devices = [dev for dev in devices if dev == "cpu" or on_device]
             folder = os.path.join(base, f"case{i:03d}")
             os.makedirs(folder, exist_ok=True)
