@@ -159,6 +159,58 @@ row_x equation_x(uint base, uint xbase, uint n, int segments, int i, bool closed
   return e;
 }
 
+// Rows taken in order, each one's inner equation from its neighbours' widths and chords, the
+// last row's kept: one point (and one x) fetched a row instead of up to 4 (and 8). The same
+// operations as equation_x's and equation_u's inner rows, so the same bits.
+struct row_stream {
+  vec4 p_near, p_far;  // P[i] and P[i -/+ 1] (uniform: P[i - 1] and P[i] going up)
+  float x_near;        // x[i]
+  float h_far;         // width of the interval on the side already passed
+  vec4 chord_far;      // its chord slope
+};
+
+// Ready for row i going up (step = 1) or down (step = -1).
+row_stream stream_at(uint base, uint xbase, uint n, int segments, int i, int step, bool on_x) {
+  row_stream t;
+  t.p_near = point(base, n, i);
+  t.p_far = point(base, n, i - step);
+  t.x_near = 0.0;
+  t.h_far = 0.0;
+  t.chord_far = vec4(0.0);
+  if (on_x) {
+    t.x_near = x_at(xbase, i);
+    int j = step > 0 ? i - 1 : i;  // the interval already passed
+    t.h_far = width_x(xbase, segments, j);
+    t.chord_far = chord_x(base, xbase, n, segments, j);
+  }
+  return t;
+}
+
+// Inner row i, the stream moved on to row i + step.
+row_x stream_next(inout row_stream t, uint base, uint xbase, uint n, int i, int step, bool on_x) {
+  vec4 p = point(base, n, i + step);
+  row_x e;
+  if (on_x) {
+    float xn = x_at(xbase, i + step);
+    precise float h = step > 0 ? xn - t.x_near : t.x_near - xn;
+    precise vec4 chord = step > 0 ? (p - t.p_near) / h : (t.p_near - p) / h;
+    float h0 = step > 0 ? t.h_far : h, h1 = step > 0 ? h : t.h_far;
+    vec4 c0 = step > 0 ? t.chord_far : chord, c1 = step > 0 ? chord : t.chord_far;
+    precise float b = 2.0 * (h0 + h1);
+    precise vec4 r = 3.0 * (h1 * c0 + h0 * c1);
+    e = row_x(h1, b, h0, r);
+    t.x_near = xn;
+    t.h_far = h;
+    t.chord_far = chord;
+  } else {
+    precise vec4 r = step > 0 ? 3.0 * (p - t.p_far) : 3.0 * (t.p_far - p);
+    e = row_x(1.0, 4.0, 1.0, r);
+  }
+  t.p_far = t.p_near;
+  t.p_near = p;
+  return e;
+}
+
 void solve_x(uint base, uint xbase, uint n, bool closed, uint kinds, uint ends) {
   int last = int(n) - 1;
   int segments = closed ? int(n) : int(n) - 1;
@@ -186,8 +238,9 @@ void solve_x(uint base, uint xbase, uint n, bool closed, uint kinds, uint ends) 
   precise float cprev = 0.0;
   precise vec4 dprev = vec4(0.0);
   precise float zprev = 0.0;
+  row_stream inner = stream_at(base, xbase, n, segments, 1, 1, true);
   for (int i = 0; i <= last; ++i) {
-    row_x e = i == 0 ? first : (i == last ? final_row : equation_x(base, xbase, n, segments, i, closed, kinds, ends));
+    row_x e = i == 0 ? first : (i == last ? final_row : stream_next(inner, base, xbase, n, i, 1, true));
     float lower = i == 0 ? 0.0 : e.a;
     float upper = i == last ? 0.0 : e.c;
     precise float diag = e.b;
@@ -262,13 +315,27 @@ row_x row_at(curve_rows k, int i) {
   return equation_u(k, i);
 }
 
+// Row i, from the stream where it is an inner row (ready: the stream is at row i).
+row_x row_in_order(curve_rows k, int i, int step, inout row_stream t, inout bool ready) {
+  int segments = k.closed ? int(k.n) : int(k.n) - 1;
+  if (k.closed || (i > 0 && i < int(k.n) - 1)) {
+    if (!ready) t = stream_at(k.base, k.xbase, k.n, segments, i, step, k.on_x);
+    ready = true;
+    return stream_next(t, k.base, k.xbase, k.n, i, step, k.on_x);
+  }
+  ready = false;
+  return row_at(k, i);
+}
+
 // Rows [s, e]: the last unknown from a forward sweep, the first from a backward one, each in
 // terms of the separators L (before s) and R (after e).
 void reduce_block(curve_rows k, int s, int e, uint slot) {
+  row_stream t;
+  bool ready = false;
   precise float cprev = 0.0, gprev = 0.0;
   precise vec4 dprev = vec4(0.0);
   for (int i = s; i <= e; ++i) {
-    row_x row = row_at(k, i);
+    row_x row = row_in_order(k, i, 1, t, ready);
     float lower = i == s ? 0.0 : row.a;
     precise float m = row.b - lower * cprev;
     precise float c = row.c / m;
@@ -280,8 +347,9 @@ void reduce_block(curve_rows k, int s, int e, uint slot) {
   }
   precise float wprev = 0.0, qprev = 0.0;
   precise vec4 pprev = vec4(0.0);
+  ready = false;
   for (int i = e; i >= s; --i) {
-    row_x row = row_at(k, i);
+    row_x row = row_in_order(k, i, -1, t, ready);
     float upper = i == e ? 0.0 : row.c;
     precise float m = row.b - upper * wprev;
     precise float w = row.a / m;
@@ -298,10 +366,12 @@ void reduce_block(curve_rows k, int s, int e, uint slot) {
 
 // Rows [s, e] given the separators: the Thomas algorithm, c' in scratch.x.
 void solve_block(curve_rows k, int s, int e, vec4 left, vec4 right) {
+  row_stream t;
+  bool ready = false;
   precise float cprev = 0.0;
   precise vec4 dprev = vec4(0.0);
   for (int i = s; i <= e; ++i) {
-    row_x row = row_at(k, i);
+    row_x row = row_in_order(k, i, 1, t, ready);
     float lower = i == s ? 0.0 : row.a;
     float upper = i == e ? 0.0 : row.c;
     precise vec4 r = row.r;
