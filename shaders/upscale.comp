@@ -13,8 +13,13 @@ layout(constant_id = VKI_CONSTANT_PASS) const uint PASS = 0u;  // 0 along the ro
 layout(constant_id = VKI_CONSTANT_BITS16) const uint BITS16 = 0u;
 layout(constant_id = VKI_CONSTANT_RAW) const uint RAW = 0u;
 layout(constant_id = VKI_CONSTANT_GAMUT) const uint GAMUT = VKI_GAMUT_CLIP;
+layout(constant_id = VKI_CONSTANT_SOURCE8) const uint SOURCE8 = 0u;
 
 layout(set = 0, binding = VKI_BINDING_SOURCE) uniform samplerBuffer source;  // input rows [band_first, ...)
+// SOURCE8: the input's 8-bit sRGB pixels (R in the low byte), decoded by the table in `stops`:
+// texel v is (the channel value v in the interpolation space, v / 255).
+layout(set = 0, binding = VKI_BINDING_SOURCE8) uniform usamplerBuffer source8;
+layout(set = 0, binding = VKI_BINDING_STOPS) uniform samplerBuffer decode8;
 layout(set = 0, binding = VKI_BINDING_OUT8, r32ui) uniform writeonly uimageBuffer out8;
 layout(set = 0, binding = VKI_BINDING_OUT16, rg32ui) uniform writeonly uimageBuffer out16;
 layout(set = 0, binding = VKI_BINDING_RAW, rgba32f) uniform writeonly imageBuffer out_raw;
@@ -41,6 +46,14 @@ layout(push_constant) uniform upscale_constants {
 
 vec4 source_at(int x, uint band_row) {
   x = clamp(x, 0, int(pc.in_width) - 1);
+  if (SOURCE8 != 0u) {
+    // As the host decodes an image for upscale(): each channel's value, premultiplied by alpha.
+    uint word = texelFetch(source8, int(pc.source_offset + band_row * pc.in_width) + x).x;
+    float r = texelFetch(decode8, int(word & 0xffu)).x, g = texelFetch(decode8, int((word >> 8) & 0xffu)).x,
+          b = texelFetch(decode8, int((word >> 16) & 0xffu)).x, a = texelFetch(decode8, int(word >> 24)).y;
+    precise vec4 c = vec4(r * a, g * a, b * a, a);
+    return c;
+  }
   return texelFetch(source, int(band_row * pc.in_width) + x);
 }
 

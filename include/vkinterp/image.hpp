@@ -186,15 +186,65 @@ class recorded_gradient {
   std::unique_ptr<state> state_;
 };
 
-// The Vulkan image engine, which also records gradients into an application's command buffer.
+// An upscale for the caller's own command buffer and buffers (record mode, docs/EMBEDDING.md),
+// decoding its input on the device. The steps are recorded_gradient's, with these regions:
+//   - input: input_bytes() of 8-bit sRGB-encoded pixels with straight alpha, rows top to bottom,
+//     tightly packed, 4 bytes a pixel (R, G, B, A): the layout of VK_FORMAT_R8G8B8A8_SRGB (or
+//     _UNORM), as vkCmdCopyImageToBuffer with bufferRowLength 0 writes an image of that format.
+//     Made with input_usage() (VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT), at an offset that is a
+//     multiple of alignment(); the application writes it (a copy, a render) before record()'s
+//     dispatches, behind a barrier to compute-shader reads;
+//   - output: output_bytes() of pixels as recorded_gradient writes them (R8G8B8A8_SRGB or
+//     R16G16B16A16_UNORM layout).
+// The job owns its decoding table, the rows between its two passes and its clip counter; its
+// dispatches order their own use of them. The pixels are upscale()'s on the same device, bit for
+// bit: the decoding is exact (a table of each 8-bit value's float, as upscale() converts it).
+// Spaces: srgb and linear, which decode channel by channel. Lifetimes and threads as for
+// recorded_gradient.
+class recorded_upscale {
+ public:
+  struct state;
+  explicit recorded_upscale(std::unique_ptr<state> s) noexcept;
+  ~recorded_upscale();
+  recorded_upscale(recorded_upscale&&) noexcept;
+  recorded_upscale& operator=(recorded_upscale&&) noexcept;
+
+  std::uint32_t width() const noexcept;  // the output's
+  std::uint32_t height() const noexcept;
+  std::uint32_t input_width() const noexcept;
+  std::uint32_t input_height() const noexcept;
+  int bits() const noexcept;  // the output's: 8 or 16
+  VkDeviceSize input_bytes() const noexcept;
+  VkDeviceSize output_bytes() const noexcept;
+  VkDeviceSize alignment() const noexcept;
+  VkBufferUsageFlags input_usage() const noexcept;
+  VkBufferUsageFlags output_usage() const noexcept;
+
+  // Once per job. Throws input_error for a null handle, a misaligned offset or a short range.
+  void record(VkCommandBuffer commands, const buffer_region& inputs, const buffer_region& outputs);
+
+  image unpack(const void* outputs) const;
+  std::uint64_t clipped() const;
+
+ private:
+  std::unique_ptr<state> state_;
+};
+
+// The Vulkan image engine, which also records gradients and upscales into an application's
+// command buffer.
 class gpu_image_engine : public image_engine {
  public:
   // Validates `spec` as gradient() does (input_error) and prepares it for record mode (above).
   // spec.raw is refused; spec.cancel is not consulted.
   recorded_gradient prepare_gradient(const gradient_spec& spec);
+  // Validates an upscale of a `width` x `height` 8-bit image as upscale() does (input_error) and
+  // prepares it for record mode (above). spec.raw is refused, and spaces other than srgb and
+  // linear; spec.bits 0 means 8; spec.cancel is not consulted.
+  recorded_upscale prepare_upscale(std::uint32_t width, std::uint32_t height, const upscale_spec& spec);
 
  protected:
   virtual recorded_gradient prepare_recorded(const detail::gradient_job& job) = 0;
+  virtual recorded_upscale prepare_recorded_upscale(const detail::upscale_job& job) = 0;
 };
 
 // The scalar CPU reference, one thread: the twin of shaders/gradient.comp and upscale.comp.

@@ -106,18 +106,20 @@
 #define VKI_BINDING_RAW 4      // storage texel buffer rgba32f: the colours before quantizing
 #define VKI_BINDING_COUNTER 5  // storage buffer: the clipped channel values
 #define VKI_BINDING_BETWEEN 6  // storage texel buffer rgba32f: an upscale's first pass
-#define VKI_IMAGE_BINDINGS 7
+#define VKI_BINDING_SOURCE8 7  // uniform texel buffer r32ui: a recorded upscale's 8-bit sRGB input pixels
+#define VKI_IMAGE_BINDINGS 8
 
 // Specialization constants (0 is VKI_CONSTANT_LOCAL_SIZE).
-#define VKI_CONSTANT_METHOD 1  // VKI_METHOD_* (gradients), VKI_UPSCALE_* (upscales)
-#define VKI_CONSTANT_SPACE 2   // VKI_SPACE_*
-#define VKI_CONSTANT_SHAPE 3   // gradients: VKI_SHAPE_*
-#define VKI_CONSTANT_PASS 3    // upscales: 0 along the rows, 1 down the columns
-#define VKI_CONSTANT_SPREAD 4  // gradients: VKI_SPREAD_*
-#define VKI_CONSTANT_BITS16 5  // 1: 16-bit pixels
-#define VKI_CONSTANT_RAW 6     // 1: also the raw colours
-#define VKI_CONSTANT_GAMUT 7   // VKI_GAMUT_*
-#define VKI_IMAGE_CONSTANTS 8
+#define VKI_CONSTANT_METHOD 1   // VKI_METHOD_* (gradients), VKI_UPSCALE_* (upscales)
+#define VKI_CONSTANT_SPACE 2    // VKI_SPACE_*
+#define VKI_CONSTANT_SHAPE 3    // gradients: VKI_SHAPE_*
+#define VKI_CONSTANT_PASS 3     // upscales: 0 along the rows, 1 down the columns
+#define VKI_CONSTANT_SPREAD 4   // gradients: VKI_SPREAD_*
+#define VKI_CONSTANT_BITS16 5   // 1: 16-bit pixels
+#define VKI_CONSTANT_RAW 6      // 1: also the raw colours
+#define VKI_CONSTANT_GAMUT 7    // VKI_GAMUT_*
+#define VKI_CONSTANT_SOURCE8 8  // upscales: 1, the input as 8-bit sRGB pixels, decoded by the stops table
+#define VKI_IMAGE_CONSTANTS 9
 
 // vkinterp::colour_space, gamut_mapping, colour_method, gradient_shape, gradient_spread,
 // upscale_method.
@@ -169,8 +171,9 @@
   VKI_VEC2 axis;
 
 // Push constants of an upscale pass. first_row: the first output row (pass 1); rows: band rows
-// (pass 0) or output rows (pass 1); band_first: the first input row of the band; ratio: input
-// pixels per output pixel.
+// (pass 0) or output rows (pass 1); band_first: the first input row of the band; source_offset:
+// (8-bit input) the texels of the source view before the band's first pixel; ratio: input pixels
+// per output pixel.
 #define VKI_UPSCALE_CONSTANTS \
   VKI_UINT in_width;          \
   VKI_UINT in_height;         \
@@ -178,6 +181,8 @@
   VKI_UINT first_row;         \
   VKI_UINT rows;              \
   VKI_UINT band_first;        \
+  VKI_UINT source_offset;     \
+  VKI_UINT pad0;              \
   VKI_VEC2 ratio;
 
 // ---- the surface kernel (surface.comp; src/gpu/gpu_surface_engine.cpp) ----

@@ -155,12 +155,11 @@ recorded_gradient gpu_image_engine::prepare_gradient(const gradient_spec& spec) 
   return prepare_recorded(detail::make_gradient_job(spec));
 }
 
-void image_engine::upscale(const image& in, const upscale_spec& spec, image_result& out) {
-  const auto start = std::chrono::steady_clock::now();
-  check_size(in.width, in.height, "upscale input");
-  check_bits(in.bits, "upscale input");
-  if (in.rgba.size() != std::uint64_t{in.width} * in.height * 4)
-    throw input_error("upscale input: pixel data does not match its size");
+namespace detail {
+
+upscale_job make_upscale_job(std::uint32_t width, std::uint32_t height, int bits, const upscale_spec& spec) {
+  check_size(width, height, "upscale input");
+  check_bits(bits, "upscale input");
   if (spec.method > upscale_method::artifact_free || static_cast<std::size_t>(spec.space) >= colour_space_count ||
       spec.gamut > gamut_mapping::css) {
     throw input_error("upscale: the method, space or gamut mapping is not one of its enumeration's values");
@@ -179,11 +178,11 @@ void image_engine::upscale(const image& in, const upscale_spec& spec, image_resu
   }
   if (spec.width > 0) {
     asked = fmt::format("size {} x {}", spec.width, spec.height);
-    if (spec.width < in.width || spec.height < in.height) {
+    if (spec.width < width || spec.height < height) {
       throw input_error(
           fmt::format("upscale: {} is smaller than the input ({} x {}) on an axis: upscale does not reduce (it would "
                       "alias without an averaging prefilter)",
-                      asked, in.width, in.height));
+                      asked, width, height));
     }
   } else {
     const float sx = spec.scale, sy = spec.scale_y == 0.0f ? spec.scale : spec.scale_y;
@@ -198,8 +197,8 @@ void image_engine::upscale(const image& in, const upscale_spec& spec, image_resu
                         asked));
       }
     }
-    ow = std::round(static_cast<double>(in.width) * sx);
-    oh = std::round(static_cast<double>(in.height) * sy);
+    ow = std::round(static_cast<double>(width) * sx);
+    oh = std::round(static_cast<double>(height) * sy);
   }
   if (ow > max_image_side || oh > max_image_side || ow * oh > static_cast<double>(max_image_pixels)) {
     throw input_error(
@@ -207,24 +206,55 @@ void image_engine::upscale(const image& in, const upscale_spec& spec, image_resu
                     "in all are supported",
                     asked, ow, oh, max_image_side, max_image_pixels));
   }
-  detail::upscale_job job;
+  upscale_job job;
   job.spec = &spec;
-  job.in_width = in.width;
-  job.in_height = in.height;
+  job.in_width = width;
+  job.in_height = height;
   job.out_width = static_cast<std::uint32_t>(ow);
   job.out_height = static_cast<std::uint32_t>(oh);
-  job.bits = spec.bits ? spec.bits : in.bits;
+  job.bits = spec.bits ? spec.bits : bits;
   check_bits(job.bits, "upscale output");
+  return job;
+}
+
+glm::vec4 decode_pixel(const std::uint16_t* rgba, float top, colour_space space) {
+  glm::vec4 c(rgba[0] / top, rgba[1] / top, rgba[2] / top, rgba[3] / top);
+  c = from_srgb(c, space);
+  return {c.r * c.a, c.g * c.a, c.b * c.a, c.a};
+}
+
+}  // namespace detail
+
+void image_engine::upscale(const image& in, const upscale_spec& spec, image_result& out) {
+  const auto start = std::chrono::steady_clock::now();
+  check_size(in.width, in.height, "upscale input");
+  check_bits(in.bits, "upscale input");
+  if (in.rgba.size() != std::uint64_t{in.width} * in.height * 4)
+    throw input_error("upscale input: pixel data does not match its size");
+  detail::upscale_job job = detail::make_upscale_job(in.width, in.height, in.bits, spec);
   const float top = in.bits == 16 ? 65535.0f : 255.0f;
   job.input.resize(std::uint64_t{in.width} * in.height);
-  for (std::size_t i = 0; i < job.input.size(); ++i) {
-    glm::vec4 c(in.rgba[4 * i] / top, in.rgba[4 * i + 1] / top, in.rgba[4 * i + 2] / top, in.rgba[4 * i + 3] / top);
-    c = from_srgb(c, spec.space);
-    job.input[i] = glm::vec4(c.r * c.a, c.g * c.a, c.b * c.a, c.a);
-  }
+  for (std::size_t i = 0; i < job.input.size(); ++i)
+    job.input[i] = detail::decode_pixel(&in.rgba[4 * i], top, spec.space);
   prepare(out, job.out_width, job.out_height, job.bits, spec.raw);
   run_upscale(job, out);
   out.wall_seconds = seconds_since(start);
+}
+
+recorded_upscale gpu_image_engine::prepare_upscale(std::uint32_t width, std::uint32_t height,
+                                                   const upscale_spec& spec) {
+  if (spec.raw) throw input_error("prepare_upscale: raw colours are not returned in record mode; use upscale()");
+  if (spec.space != colour_space::srgb && spec.space != colour_space::linear) {
+    throw input_error(
+        fmt::format("prepare_upscale: space {}: record mode decodes 8-bit sRGB on the device into "
+                    "srgb or srgb-linear only (channel by channel); use upscale()",
+                    to_string(spec.space)));
+  }
+  upscale_spec eight = spec;
+  if (eight.bits == 0) eight.bits = 8;
+  detail::upscale_job job = detail::make_upscale_job(width, height, 8, eight);
+  job.spec = &spec;
+  return prepare_recorded_upscale(job);
 }
 
 std::string_view to_string(upscale_method m) noexcept {

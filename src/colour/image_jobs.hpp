@@ -37,4 +37,12 @@ struct upscale_job {
   int bits = 8;
 };
 
+// Validates an upscale of a width x height image of `bits` (input_error naming the field) and
+// sizes its output; the input is left empty. The job points at `spec`.
+upscale_job make_upscale_job(std::uint32_t width, std::uint32_t height, int bits, const upscale_spec& spec);
+
+// One pixel of an upscale's input (4 channels of 0..top, sRGB-encoded, straight alpha) as the
+// kernels take it: in `space`, premultiplied.
+glm::vec4 decode_pixel(const std::uint16_t* rgba, float top, colour_space space);
+
 }  // namespace vkinterp::detail

@@ -88,11 +88,12 @@ enum image_binding : std::uint32_t {
   raw = VKI_BINDING_RAW,
   counter = VKI_BINDING_COUNTER,
   between = VKI_BINDING_BETWEEN,
+  source8 = VKI_BINDING_SOURCE8,
 };
 inline constexpr std::uint32_t image_bindings = VKI_IMAGE_BINDINGS;
 static_assert(stops == 0 && source == 1 && out8 == 2 && out16 == 3 && raw == 4 && counter == 5 && between == 6 &&
-                  image_bindings == 7,
-              "the image engine indexes its bindings 0..6 in this order");
+                  source8 == 7 && image_bindings == 8,
+              "the image engine indexes its bindings 0..7 in this order");
 
 inline constexpr std::uint32_t constant_method = VKI_CONSTANT_METHOD;
 inline constexpr std::uint32_t constant_space = VKI_CONSTANT_SPACE;
@@ -102,6 +103,7 @@ inline constexpr std::uint32_t constant_pass = VKI_CONSTANT_PASS;
 inline constexpr std::uint32_t constant_spread = VKI_CONSTANT_SPREAD;
 inline constexpr std::uint32_t constant_bits16 = VKI_CONSTANT_BITS16;
 inline constexpr std::uint32_t constant_raw = VKI_CONSTANT_RAW;
+inline constexpr std::uint32_t constant_source8 = VKI_CONSTANT_SOURCE8;
 inline constexpr std::uint32_t image_constants = VKI_IMAGE_CONSTANTS;
 
 struct gradient_constants {
@@ -110,7 +112,7 @@ struct gradient_constants {
 struct upscale_constants {
   VKI_UPSCALE_CONSTANTS
 };
-static_assert(sizeof(gradient_constants) == 40 && sizeof(upscale_constants) == 32,
+static_assert(sizeof(gradient_constants) == 40 && sizeof(upscale_constants) == 40,
               "std430: 32-bit words, each vec2 at a multiple of 8 bytes");
 
 // The surface kernel.

@@ -35,6 +35,7 @@ enum binding : std::uint32_t {
   b_raw = detail::wire::raw,
   b_counter = detail::wire::counter,
   b_between = detail::wire::between,
+  b_source8 = detail::wire::source8,
   binding_count = detail::wire::image_bindings
 };
 
@@ -42,12 +43,14 @@ constexpr std::uint32_t local_size = 64;
 constexpr std::uint64_t default_chunk_bytes = 64ull << 20;  // of output per chunk
 
 VkDescriptorType descriptor_type(std::uint32_t b) {
-  if (b <= b_source) return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+  if (b <= b_source || b == b_source8) return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
   if (b == b_counter) return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   return VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
 }
 VkFormat format_of(std::uint32_t b) {
-  return b == b_out8 ? VK_FORMAT_R32_UINT : b == b_out16 ? VK_FORMAT_R32G32_UINT : VK_FORMAT_R32G32B32A32_SFLOAT;
+  return b == b_out8 || b == b_source8 ? VK_FORMAT_R32_UINT
+         : b == b_out16                ? VK_FORMAT_R32G32_UINT
+                                       : VK_FORMAT_R32G32B32A32_SFLOAT;
 }
 // Descriptors of each type for `sets` sets of the layout (every binding of binding_count).
 std::array<VkDescriptorPoolSize, 3> pool_sizes(std::uint32_t sets) {
@@ -60,7 +63,7 @@ std::array<VkDescriptorPoolSize, 3> pool_sizes(std::uint32_t sets) {
   return sizes;
 }
 std::uint64_t element_size(std::uint32_t b) {
-  return b == b_out8 ? 4 : b == b_out16 ? 8 : b == b_counter ? 4 : 16;
+  return b == b_out8 || b == b_source8 ? 4 : b == b_out16 ? 8 : b == b_counter ? 4 : 16;
 }
 
 using detail::wire::gradient_constants;
@@ -163,6 +166,91 @@ std::uint64_t recorded_gradient::clipped() const {
   return *static_cast<const std::uint32_t*>(state_->counter.mapped);
 }
 
+// A recorded upscale: its decoding table, the rows between its passes, its chunks' dispatches,
+// and once recorded the views and descriptor sets the command buffer uses.
+struct recorded_upscale::state {
+  std::function<void(state&, VkCommandBuffer, buffer_region, buffer_region)> record;
+  std::uint32_t width = 0, height = 0, in_width = 0, in_height = 0;
+  int bits = 8;
+  struct chunk {
+    upscale_constants along_rows, down_columns;  // source_offset set at record()
+  };
+  std::vector<chunk> chunks;
+  VkDeviceSize alignment = 16;
+  std::shared_ptr<context> ctx;
+  detail::mapped_buffer decode;   // 256 texels: (the value v in the space, v / 255)
+  detail::mapped_buffer between;  // the widest chunk's band, between the passes
+  detail::mapped_buffer counter;
+  detail::mapped_buffer unused;
+  detail::unique_descriptor_pool descriptor_pool;
+  std::vector<detail::unique_buffer_view> views;  // empty until recorded
+
+  VkDeviceSize pixel_bytes() const { return bits == 16 ? 8 : 4; }
+};
+
+recorded_upscale::recorded_upscale(std::unique_ptr<state> s) noexcept : state_(std::move(s)) {}
+recorded_upscale::~recorded_upscale() = default;
+recorded_upscale::recorded_upscale(recorded_upscale&&) noexcept = default;
+recorded_upscale& recorded_upscale::operator=(recorded_upscale&&) noexcept = default;
+
+std::uint32_t recorded_upscale::width() const noexcept {
+  return state_->width;
+}
+std::uint32_t recorded_upscale::height() const noexcept {
+  return state_->height;
+}
+std::uint32_t recorded_upscale::input_width() const noexcept {
+  return state_->in_width;
+}
+std::uint32_t recorded_upscale::input_height() const noexcept {
+  return state_->in_height;
+}
+int recorded_upscale::bits() const noexcept {
+  return state_->bits;
+}
+VkDeviceSize recorded_upscale::input_bytes() const noexcept {
+  return VkDeviceSize{state_->in_width} * state_->in_height * 4;
+}
+VkDeviceSize recorded_upscale::output_bytes() const noexcept {
+  return VkDeviceSize{state_->width} * state_->height * state_->pixel_bytes();
+}
+VkDeviceSize recorded_upscale::alignment() const noexcept {
+  return state_->alignment;
+}
+VkBufferUsageFlags recorded_upscale::input_usage() const noexcept {
+  return VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+}
+VkBufferUsageFlags recorded_upscale::output_usage() const noexcept {
+  return VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT;
+}
+
+void recorded_upscale::record(VkCommandBuffer commands, const buffer_region& inputs, const buffer_region& outputs) {
+  if (!commands) throw input_error("recorded_upscale::record: the command buffer is null");
+  const char* caller = "recorded_upscale::record";
+  detail::check_region(caller, inputs, "input", input_bytes(), state_->alignment, "the upscale");
+  detail::check_region(caller, outputs, "output", output_bytes(), state_->alignment, "the upscale");
+  if (!state_->views.empty()) throw input_error("recorded_upscale::record: the upscale is recorded already");
+  state_->record(*state_, commands, inputs, outputs);
+}
+
+image recorded_upscale::unpack(const void* outputs) const {
+  if (!outputs) throw input_error("recorded_upscale::unpack: the output bytes are null");
+  image out;
+  out.width = state_->width;
+  out.height = state_->height;
+  out.bits = state_->bits;
+  out.rgba.resize(std::uint64_t{out.width} * out.height * 4);
+  unpack_pixels(static_cast<const std::uint32_t*>(outputs), std::uint64_t{out.width} * out.height, out.bits,
+                out.rgba.data());
+  return out;
+}
+
+std::uint64_t recorded_upscale::clipped() const {
+  detail::watch_device(detail::state_of(*state_->ctx),
+                       [&] { detail::invalidate(detail::state_of(*state_->ctx), state_->counter); });
+  return *static_cast<const std::uint32_t*>(state_->counter.mapped);
+}
+
 namespace {
 
 class vulkan_image_engine final : public gpu_image_engine {
@@ -192,6 +280,10 @@ class vulkan_image_engine final : public gpu_image_engine {
 
   recorded_gradient prepare_recorded(const detail::gradient_job& job) override {
     return detail::watch_device(st_, [&] { return make_recorded(job); });
+  }
+
+  recorded_upscale prepare_recorded_upscale(const detail::upscale_job& job) override {
+    return detail::watch_device(st_, [&] { return make_recorded_upscale(job); });
   }
 
  private:
@@ -239,67 +331,161 @@ class vulkan_image_engine final : public gpu_image_engine {
     }
   }
 
-  void upscale_chunks(const detail::upscale_job& job, image_result& out) {
-    const upscale_spec& spec = *job.spec;
-    const std::uint32_t rows_per_chunk = chunk_rows(job.out_width, job.out_height, job.bits, spec.raw);
-    ensure(b_stops, 1);
+  // The pipelines of an upscale's two passes; source8: the input as 8-bit pixels (record mode).
+  std::pair<VkPipeline, VkPipeline> upscale_pipelines(const detail::upscale_job& job, bool source8) {
     namespace wire = detail::wire;
+    const upscale_spec& spec = *job.spec;
     constants values{};
     values[wire::constant_local_size] = local_size;
     values[wire::constant_method] = wire::value(spec.method);
     values[wire::constant_space] = wire::value(spec.space);
     values[wire::constant_pass] = 0u;
     values[wire::constant_bits16] = job.bits == 16 ? 1u : 0u;
-    values[wire::constant_raw] = spec.raw ? 1u : 0u;
+    values[wire::constant_raw] = spec.raw && !source8 ? 1u : 0u;
     values[wire::constant_gamut] = wire::value(spec.gamut);
+    values[wire::constant_source8] = source8 ? 1u : 0u;
     const VkPipeline along_rows = get_pipeline(detail::shader_id::upscale, values);
     values[wire::constant_pass] = 1u;
-    const VkPipeline down_columns = get_pipeline(detail::shader_id::upscale, values);
-    const float rx = static_cast<float>(job.in_width) / static_cast<float>(job.out_width);
+    return {along_rows, get_pipeline(detail::shader_id::upscale, values)};
+  }
+
+  // The input rows [lo, lo + count) that output rows [first, first + rows) read, with a margin
+  // for rounding: those of the chunk's band.
+  static std::pair<std::uint32_t, std::uint32_t> band_of(const detail::upscale_job& job, std::uint32_t first,
+                                                         std::uint32_t rows) {
     const float ry = static_cast<float>(job.in_height) / static_cast<float>(job.out_height);
-    // The input rows output row r reads, with a margin for rounding: those of the band.
     const auto band_row = [&](std::uint32_t r) {
       return static_cast<std::int64_t>(std::floor((static_cast<float>(r) + 0.5f) * ry - 0.5f));
     };
-    const auto band_of = [&](std::uint32_t first, std::uint32_t rows) {
-      const auto lo = static_cast<std::uint32_t>(std::clamp<std::int64_t>(band_row(first) - 2, 0, job.in_height - 1));
-      const auto hi =
-          static_cast<std::uint32_t>(std::clamp<std::int64_t>(band_row(first + rows - 1) + 3, 0, job.in_height - 1));
-      return std::pair{lo, hi - lo + 1};
-    };
+    const auto lo = static_cast<std::uint32_t>(std::clamp<std::int64_t>(band_row(first) - 2, 0, job.in_height - 1));
+    const auto hi =
+        static_cast<std::uint32_t>(std::clamp<std::int64_t>(band_row(first + rows - 1) + 3, 0, job.in_height - 1));
+    return {lo, hi - lo + 1};
+  }
+
+  // Whether a band of input rows fits one binding and one dispatch; `margin`: texels a binding
+  // holds before the band (record mode's view offsets).
+  bool band_fits(const detail::upscale_job& job, std::uint32_t band_rows, std::uint64_t margin = 0) const {
     const std::uint64_t widest = std::max(job.in_width, job.out_width);
+    return band_rows * widest + margin <= max_elements_ && band_rows <= st_.info.limits.max_compute_work_group_count[1];
+  }
+
+  [[noreturn]] void refuse_band(const detail::upscale_job& job, std::uint32_t band_rows) const {
+    throw input_error(
+        fmt::format("upscale: {} input rows of {} pixels ({} output columns) exceed what device '{}' can "
+                    "hold in one binding ({} texels) or one dispatch",
+                    band_rows, job.in_width, job.out_width, st_.info.name, max_elements_));
+  }
+
+  static std::array<upscale_constants, 2> upscale_passes(const detail::upscale_job& job, std::uint32_t first,
+                                                         std::uint32_t rows, std::uint32_t lo,
+                                                         std::uint32_t band_rows) {
+    const float rx = static_cast<float>(job.in_width) / static_cast<float>(job.out_width);
+    const float ry = static_cast<float>(job.in_height) / static_cast<float>(job.out_height);
+    return {upscale_constants{job.in_width, job.in_height, job.out_width, first, band_rows, lo, 0, 0, {rx, ry}},
+            upscale_constants{job.in_width, job.in_height, job.out_width, first, rows, lo, 0, 0, {rx, ry}}};
+  }
+
+  void upscale_chunks(const detail::upscale_job& job, image_result& out) {
+    const upscale_spec& spec = *job.spec;
+    const std::uint32_t rows_per_chunk = chunk_rows(job.out_width, job.out_height, job.bits, spec.raw);
+    ensure(b_stops, 1);
+    const auto [along_rows, down_columns] = upscale_pipelines(job, false);
     for (std::uint32_t first = 0; first < job.out_height;) {
       detail::throw_if_cancelled(spec.cancel);
       std::uint32_t rows = std::min(rows_per_chunk, job.out_height - first);
       // Fewer output rows where their band would not fit one binding or one dispatch, or its
       // buffers (input rows and rows between the passes) would pass the chunk size (a shrink).
       const auto too_big = [&](std::uint32_t n) {
-        const std::uint64_t band_rows = band_of(first, n).second;
-        return band_rows * widest > max_elements_ || band_rows > st_.info.limits.max_compute_work_group_count[1] ||
+        const std::uint64_t band_rows = band_of(job, first, n).second;
+        return !band_fits(job, static_cast<std::uint32_t>(band_rows)) ||
                band_rows * (job.in_width + job.out_width) * sizeof(glm::vec4) > chunk_bytes_;
       };
       while (rows > 1 && too_big(rows)) rows /= 2;
-      const auto [lo, band_rows] = band_of(first, rows);
-      if (band_rows * widest > max_elements_ || band_rows > st_.info.limits.max_compute_work_group_count[1]) {
-        throw input_error(
-            fmt::format("upscale: {} input rows of {} pixels ({} output columns) exceed what device '{}' can "
-                        "hold in one binding ({} texels) or one dispatch",
-                        band_rows, job.in_width, job.out_width, st_.info.name, max_elements_));
-      }
+      const auto [lo, band_rows] = band_of(job, first, rows);
+      if (!band_fits(job, band_rows)) refuse_band(job, band_rows);
       const std::uint64_t band = std::uint64_t{band_rows} * job.in_width;
       ensure(b_source, band);
       std::copy_n(job.input.begin() + static_cast<std::ptrdiff_t>(std::uint64_t{lo} * job.in_width), band,
                   static_cast<glm::vec4*>(buffers_[b_source].storage.mapped));
       detail::flush(st_, buffers_[b_source].storage);
       ensure(b_between, std::uint64_t{band_rows} * job.out_width);
-      const upscale_constants rows_pc{job.in_width, job.in_height, job.out_width, first, band_rows, lo, {rx, ry}};
-      const upscale_constants columns_pc{job.in_width, job.in_height, job.out_width, first, rows, lo, {rx, ry}};
-      const pass passes[] = {{along_rows, &rows_pc, sizeof(rows_pc), job.out_width, band_rows},
-                             {down_columns, &columns_pc, sizeof(columns_pc), job.out_width, rows}};
+      const auto pcs = upscale_passes(job, first, rows, lo, band_rows);
+      const pass passes[] = {{along_rows, &pcs[0], sizeof(pcs[0]), job.out_width, band_rows},
+                             {down_columns, &pcs[1], sizeof(pcs[1]), job.out_width, rows}};
       run(passes, std::uint64_t{job.out_width} * rows, job.bits, spec.raw);
       collect(out, first, rows, job.out_width, job.bits, spec.raw);
       first += rows;
     }
+  }
+
+  // Record mode for an upscale: the decoding table, the rows between the passes and the chunks'
+  // dispatches, each chunk's output at an offset the device can view.
+  recorded_upscale make_recorded_upscale(const detail::upscale_job& job) {
+    auto s = std::make_unique<recorded_upscale::state>();
+    s->width = job.out_width;
+    s->height = job.out_height;
+    s->in_width = job.in_width;
+    s->in_height = job.in_height;
+    s->bits = job.bits;
+    s->alignment = std::max<VkDeviceSize>(st_.info.limits.min_texel_buffer_offset_alignment, 16);
+    s->ctx = ctx_;
+    const VkDeviceSize row_bytes = VkDeviceSize{job.out_width} * s->pixel_bytes();
+    const auto step = static_cast<std::uint32_t>(s->alignment / std::gcd(row_bytes, s->alignment));
+    // The largest margin a band's view can start before its first pixel, in texels.
+    const std::uint64_t margin = s->alignment / 4;
+    std::uint32_t rows_per_chunk = chunk_rows(job.out_width, job.out_height, job.bits, false);
+    if (rows_per_chunk < job.out_height) rows_per_chunk = std::max(step, rows_per_chunk / step * step);
+    std::uint64_t widest_band = 1;
+    for (std::uint32_t first = 0; first < job.out_height;) {
+      std::uint32_t rows = std::min(rows_per_chunk, job.out_height - first);
+      const auto too_big = [&](std::uint32_t n) {
+        const std::uint64_t band_rows = band_of(job, first, n).second;
+        return !band_fits(job, static_cast<std::uint32_t>(band_rows), margin) ||
+               band_rows * job.out_width * sizeof(glm::vec4) > chunk_bytes_;
+      };
+      while (rows > step && too_big(rows)) rows = std::max(step, rows / 2 / step * step);
+      const auto [lo, band_rows] = band_of(job, first, rows);
+      if (!band_fits(job, band_rows, margin)) refuse_band(job, band_rows);
+      if (std::uint64_t{rows} * job.out_width > max_elements_) {
+        throw input_error(
+            fmt::format("prepare_upscale: rows of {} pixels cannot be split into dispatches at offsets device '{}' "
+                        "can view (a multiple of {} bytes)",
+                        job.out_width, st_.info.name, s->alignment));
+      }
+      const auto pcs = upscale_passes(job, first, rows, lo, band_rows);
+      s->chunks.push_back({pcs[0], pcs[1]});
+      widest_band = std::max<std::uint64_t>(widest_band, std::uint64_t{band_rows} * job.out_width);
+      first += rows;
+    }
+    // Each 8-bit value as upscale() decodes it: the channel in the space, and the alpha.
+    s->decode = detail::make_mapped_buffer(st_, 256 * sizeof(glm::vec4), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+                                           memory_type_);
+    auto* table = static_cast<glm::vec4*>(s->decode.mapped);
+    for (std::uint16_t v = 0; v < 256; ++v) {
+      const std::uint16_t grey[4] = {v, v, v, 255};
+      const std::uint16_t alpha[4] = {0, 0, 0, v};
+      table[v] = glm::vec4(detail::decode_pixel(grey, 255.0f, job.spec->space).x,
+                           detail::decode_pixel(alpha, 255.0f, job.spec->space).w, 0.0f, 0.0f);
+    }
+    detail::flush(st_, s->decode);
+    s->between =
+        detail::make_device_buffer(st_, widest_band * sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT);
+    s->counter =
+        detail::make_mapped_buffer(st_, sizeof(std::uint32_t),
+                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, memory_type_);
+    *static_cast<std::uint32_t*>(s->counter.mapped) = 0;
+    detail::flush(st_, s->counter);
+    s->unused = detail::make_device_buffer(st_, sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT);
+    const auto pipelines = upscale_pipelines(job, true);
+    s->record = [this, pipelines, alive = std::weak_ptr<char>(alive_)](recorded_upscale::state& j, VkCommandBuffer cmd,
+                                                                       buffer_region in, buffer_region out) {
+      if (alive.expired()) {
+        throw input_error("recorded_upscale::record: the image engine that prepared the upscale is destroyed");
+      }
+      detail::watch_device(st_, [&] { record_upscale_commands(j, pipelines, cmd, in, out); });
+    };
+    return recorded_upscale(std::move(s));
   }
 
   // Record mode: the stop table for the application to upload, and the chunks' dispatches, each
@@ -351,22 +537,8 @@ class vulkan_image_engine final : public gpu_image_engine {
                        buffer_region out) {
     // Everything is made before anything is recorded, so that a failure records nothing.
     const auto sets_count = static_cast<std::uint32_t>(j.chunks.size());
-    // Sized for the whole layout: a pool may count the descriptors of every binding a set has.
-    const auto sizes = pool_sizes(sets_count);
-    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.maxSets = sets_count;
-    pool_info.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
-    pool_info.pPoolSizes = sizes.data();
-    VkDescriptorPool pool = VK_NULL_HANDLE;
-    check(vk_.vkCreateDescriptorPool(device_, &pool_info, nullptr, &pool), "vkCreateDescriptorPool");
-    detail::unique_descriptor_pool owned_pool{vk_, device_, pool};
-    std::vector<VkDescriptorSetLayout> layouts(sets_count, set_layout_.get());
-    std::vector<VkDescriptorSet> sets(sets_count);
-    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    alloc.descriptorPool = pool;
-    alloc.descriptorSetCount = sets_count;
-    alloc.pSetLayouts = layouts.data();
-    check(vk_.vkAllocateDescriptorSets(device_, &alloc, sets.data()), "vkAllocateDescriptorSets");
+    detail::unique_descriptor_pool owned_pool;
+    const std::vector<VkDescriptorSet> sets = allocate_sets(sets_count, owned_pool);
 
     std::vector<detail::unique_buffer_view> views;
     views.push_back(
@@ -407,11 +579,7 @@ class vulkan_image_engine final : public gpu_image_engine {
     // (The first barrier orders an earlier run's counting before the zeroing; a host read of it
     // comes before the next submission, which orders it.)
     const VkBuffer counter = j.counter.buffer.get();
-    buffer_barrier(cmd, counter, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                   VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
-    vk_.vkCmdFillBuffer(cmd, counter, 0, VK_WHOLE_SIZE, 0);
-    buffer_barrier(cmd, counter, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
-                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    zero_counter(cmd, counter);
     vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
     for (std::uint32_t k = 0; k < sets_count; ++k) {
       vk_.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &sets[k], 0,
@@ -419,6 +587,117 @@ class vulkan_image_engine final : public gpu_image_engine {
       vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(gradient_constants),
                              &j.chunks[k]);
       vk_.vkCmdDispatch(cmd, (j.width + local_size - 1) / local_size, j.chunks[k].rows, 1);
+    }
+    buffer_barrier(cmd, counter, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
+    j.descriptor_pool = std::move(owned_pool);
+    j.views = std::move(views);
+  }
+
+  // A record mode job's descriptor sets, in a pool of their own.
+  std::vector<VkDescriptorSet> allocate_sets(std::uint32_t count, detail::unique_descriptor_pool& owner) {
+    // Sized for the whole layout: a pool may count the descriptors of every binding a set has.
+    const auto sizes = pool_sizes(count);
+    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pool_info.maxSets = count;
+    pool_info.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
+    pool_info.pPoolSizes = sizes.data();
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    check(vk_.vkCreateDescriptorPool(device_, &pool_info, nullptr, &pool), "vkCreateDescriptorPool");
+    owner = detail::unique_descriptor_pool{vk_, device_, pool};
+    std::vector<VkDescriptorSetLayout> layouts(count, set_layout_.get());
+    std::vector<VkDescriptorSet> sets(count);
+    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    alloc.descriptorPool = pool;
+    alloc.descriptorSetCount = count;
+    alloc.pSetLayouts = layouts.data();
+    check(vk_.vkAllocateDescriptorSets(device_, &alloc, sets.data()), "vkAllocateDescriptorSets");
+    return sets;
+  }
+
+  // The clip counter zeroed by the command buffer. (The first barrier orders an earlier run's
+  // counting before the zeroing; a host read of it comes before the next submission.)
+  void zero_counter(VkCommandBuffer cmd, VkBuffer counter) const {
+    buffer_barrier(cmd, counter, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+    vk_.vkCmdFillBuffer(cmd, counter, 0, VK_WHOLE_SIZE, 0);
+    buffer_barrier(cmd, counter, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+  }
+
+  void record_upscale_commands(recorded_upscale::state& j, std::pair<VkPipeline, VkPipeline> pipelines,
+                               VkCommandBuffer cmd, buffer_region in, buffer_region out) {
+    // Everything is made before anything is recorded, so that a failure records nothing.
+    const auto sets_count = static_cast<std::uint32_t>(j.chunks.size());
+    detail::unique_descriptor_pool owned_pool;
+    const std::vector<VkDescriptorSet> sets = allocate_sets(sets_count, owned_pool);
+    std::vector<detail::unique_buffer_view> views;
+    const VkBuffer unused = j.unused.buffer.get();
+    const std::uint32_t written = j.bits == 16 ? b_out16 : b_out8, idle = j.bits == 16 ? b_out8 : b_out16;
+    views.push_back(detail::make_view(st_, j.decode.buffer.get(), format_of(b_stops), 0, 256 * sizeof(glm::vec4)));
+    // The float source of upscale() is not read by this build: the table, read-only, stands in.
+    views.push_back(detail::make_view(st_, j.decode.buffer.get(), format_of(b_source), 0, element_size(b_source)));
+    views.push_back(detail::make_view(st_, unused, format_of(idle), 0, element_size(idle)));
+    views.push_back(detail::make_view(st_, unused, format_of(b_raw), 0, element_size(b_raw)));
+    views.push_back(detail::make_view(st_, j.between.buffer.get(), format_of(b_between), 0, VK_WHOLE_SIZE));
+    const VkBufferView shared[] = {views[0].get(), views[1].get(), views[2].get(), views[3].get(), views[4].get()};
+    const std::uint32_t shared_bindings[] = {b_stops, b_source, idle, b_raw, b_between};
+    const VkDeviceSize row_bytes = VkDeviceSize{j.width} * j.pixel_bytes();
+    const VkDescriptorBufferInfo counter_info{j.counter.buffer.get(), 0, VK_WHOLE_SIZE};
+    std::vector<std::array<upscale_constants, 2>> constants_of(sets_count);
+    for (std::uint32_t k = 0; k < sets_count; ++k) {
+      upscale_constants rows_pc = j.chunks[k].along_rows;
+      // The band's pixels from the aligned offset at or before its first one.
+      const VkDeviceSize first_byte = VkDeviceSize{rows_pc.band_first} * j.in_width * 4;
+      const VkDeviceSize start = first_byte / j.alignment * j.alignment;
+      rows_pc.source_offset = static_cast<std::uint32_t>((first_byte - start) / 4);
+      views.push_back(detail::make_view(st_, in.buffer, format_of(b_source8), in.offset + start,
+                                        first_byte - start + VkDeviceSize{rows_pc.rows} * j.in_width * 4));
+      const VkBufferView source_view = views.back().get();
+      const upscale_constants& columns_pc = j.chunks[k].down_columns;
+      views.push_back(detail::make_view(st_, out.buffer, format_of(written),
+                                        out.offset + columns_pc.first_row * row_bytes, columns_pc.rows * row_bytes));
+      const VkBufferView out_view = views.back().get();
+      constants_of[k] = {rows_pc, columns_pc};
+      VkWriteDescriptorSet writes[8];
+      for (int w = 0; w < 8; ++w) {
+        writes[w] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        writes[w].dstSet = sets[k];
+        writes[w].descriptorCount = 1;
+      }
+      for (int w = 0; w < 5; ++w) {
+        writes[w].dstBinding = shared_bindings[w];
+        writes[w].pTexelBufferView = &shared[w];
+      }
+      writes[5].dstBinding = b_source8;
+      writes[5].pTexelBufferView = &source_view;
+      writes[6].dstBinding = written;
+      writes[6].pTexelBufferView = &out_view;
+      writes[7].dstBinding = b_counter;
+      writes[7].pBufferInfo = &counter_info;
+      for (VkWriteDescriptorSet& w : writes) w.descriptorType = descriptor_type(w.dstBinding);
+      vk_.vkUpdateDescriptorSets(device_, 8, writes, 0, nullptr);
+    }
+
+    const VkBuffer counter = j.counter.buffer.get(), between = j.between.buffer.get();
+    zero_counter(cmd, counter);
+    for (std::uint32_t k = 0; k < sets_count; ++k) {
+      vk_.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &sets[k], 0,
+                                  nullptr);
+      // The rows between the passes: the last chunk's reads (and an earlier run's) before this
+      // chunk's writes, then its writes before its reads.
+      buffer_barrier(cmd, between, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT,
+                     VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT);
+      for (int p = 0; p < 2; ++p) {
+        if (p == 1) {
+          buffer_barrier(cmd, between, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
+        }
+        const upscale_constants& pc = constants_of[k][p];
+        vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p == 0 ? pipelines.first : pipelines.second);
+        vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(pc), &pc);
+        vk_.vkCmdDispatch(cmd, (j.width + local_size - 1) / local_size, pc.rows, 1);
+      }
     }
     buffer_barrier(cmd, counter, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                    VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <functional>
 #include <mutex>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -829,6 +830,131 @@ TEST(Borrowed, RecordsAGradientIntoTheApplicationsImage) {
       vkFreeMemory(app.device, picture_memory, nullptr);
       for (Application::buffer* buf : {&upload, &in, &out, &readback}) app.free(*buf);
     }
+  }
+  for (const std::string& m : app.destroy()) ADD_FAILURE() << m;
+}
+
+// An upscale recorded into the application's command buffer, reading its 8-bit sRGB pixels
+// (the R8G8B8A8 layout, copied into the input region) and decoding them on the device: the
+// pixels and the clip count are upscale()'s on the same device, bit for bit, in both spaces it
+// records, 8- and 16-bit out, several dispatches (16 KiB chunks), the command buffer run twice.
+TEST(Borrowed, RecordsAnUpscaleOfTheApplicationsPixels) {
+  Application app(true);
+  ASSERT_TRUE(app.device);
+  {
+    auto ctx = context::borrow(app.handles());
+    auto engine = make_gpu_image_engine(ctx, 16 << 10);
+    image source;
+    source.width = 61;
+    source.height = 37;
+    source.bits = 8;
+    std::mt19937 rng(77);
+    std::uniform_int_distribution<int> level(0, 255);
+    for (std::uint32_t i = 0; i < source.width * source.height; ++i) {
+      for (int k = 0; k < 3; ++k) source.rgba.push_back(static_cast<std::uint16_t>(level(rng)));
+      // Opaque, transparent and in between: premultiplication is part of the decoding.
+      const int a = level(rng);
+      source.rgba.push_back(static_cast<std::uint16_t>(a < 40 ? 0 : a > 180 ? 255 : a));
+    }
+    std::vector<std::uint8_t> bytes(source.rgba.begin(), source.rgba.end());
+    for (const colour_space space : {colour_space::srgb, colour_space::linear}) {
+      for (const int bits : {8, 16}) {
+        SCOPED_TRACE(std::string(to_string(space)) + ", bits " + std::to_string(bits));
+        upscale_spec spec;
+        spec.space = space;
+        spec.bits = bits;
+        spec.width = 213;  // ratios that are not whole numbers
+        spec.height = 100;
+        spec.method = bits == 8 ? upscale_method::artifact_free : upscale_method::cubic;
+        const image_result want = engine->upscale(source, spec);
+        recorded_upscale job = engine->prepare_upscale(source.width, source.height, spec);
+        ASSERT_EQ(job.input_bytes(), bytes.size());
+        ASSERT_EQ(job.output_bytes(), std::uint64_t{213} * 100 * (bits == 16 ? 8 : 4));
+        const VkDeviceSize in_at = 3 * job.alignment(), out_at = 2 * job.alignment();
+        Application::buffer upload = app.make_buffer(job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+        Application::buffer in =
+            app.make_buffer(in_at + job.input_bytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT | job.input_usage());
+        Application::buffer out = app.make_buffer(out_at + job.output_bytes(), job.output_usage());
+        std::memcpy(upload.mapped, bytes.data(), bytes.size());
+        VkCommandPool pool = VK_NULL_HANDLE;
+        const VkCommandBuffer cmd = app.begin_commands(pool);
+        ASSERT_TRUE(cmd);
+        const VkBufferCopy to_input{0, in_at, job.input_bytes()};
+        vkCmdCopyBuffer(cmd, upload.handle, in.handle, 1, &to_input);
+        barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT,
+                VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+        job.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at, job.output_bytes()});
+        barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+                VK_ACCESS_HOST_READ_BIT);
+        vkEndCommandBuffer(cmd);
+        VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        VkFence fence = VK_NULL_HANDLE;
+        vkCreateFence(app.device, &fence_info, nullptr, &fence);
+        VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+        submit.commandBufferCount = 1;
+        submit.pCommandBuffers = &cmd;
+        for (int run = 0; run < 2; ++run) {
+          SCOPED_TRACE("run " + std::to_string(run));
+          std::memset(static_cast<unsigned char*>(out.mapped) + out_at, 0xcd, job.output_bytes());
+          ASSERT_EQ(vkQueueSubmit(app.queue, 1, &submit, fence), VK_SUCCESS);
+          ASSERT_EQ(vkWaitForFences(app.device, 1, &fence, VK_TRUE, UINT64_MAX), VK_SUCCESS);
+          vkResetFences(app.device, 1, &fence);
+          const image got = job.unpack(static_cast<const unsigned char*>(out.mapped) + out_at);
+          EXPECT_EQ(got.width, want.pixels.width);
+          EXPECT_EQ(got.height, want.pixels.height);
+          std::size_t differing = 0;
+          for (std::size_t i = 0; i < want.pixels.rgba.size(); ++i) differing += got.rgba[i] != want.pixels.rgba[i];
+          EXPECT_EQ(differing, 0u) << "channel values differing from upscale()'s";
+          EXPECT_EQ(job.clipped(), want.clipped);
+        }
+
+        // A second record, regions that do not fit, and a job whose engine is gone are refused.
+        VkCommandPool refusals_pool = VK_NULL_HANDLE;
+        const VkCommandBuffer refusals = app.begin_commands(refusals_pool);
+        ASSERT_TRUE(refusals);
+        const buffer_region in_region{in.handle, in_at, job.input_bytes()},
+            out_region{out.handle, out_at, job.output_bytes()};
+        expect_refused([&] { job.record(refusals, in_region, out_region); }, "the upscale is recorded already");
+        recorded_upscale other = engine->prepare_upscale(source.width, source.height, spec);
+        expect_refused(
+            [&] {
+              other.record(refusals, {in.handle, in_at + 4, job.input_bytes()}, out_region);
+            },
+            "the input offset");
+        expect_refused(
+            [&] {
+              other.record(refusals, {in.handle, in_at, job.input_bytes() - 4}, out_region);
+            },
+            "the input range holds");
+        expect_refused(
+            [&] {
+              other.record(refusals, in_region, {out.handle, out_at, job.output_bytes() - 4});
+            },
+            "the output range holds");
+        auto doomed = make_gpu_image_engine(ctx);
+        recorded_upscale orphan = doomed->prepare_upscale(source.width, source.height, spec);
+        doomed.reset();
+        expect_refused([&] { orphan.record(refusals, in_region, out_region); },
+                       "engine that prepared the upscale is destroyed");
+        vkEndCommandBuffer(refusals);
+        vkDestroyCommandPool(app.device, refusals_pool, nullptr);
+        vkDestroyFence(app.device, fence, nullptr);
+        vkDestroyCommandPool(app.device, pool, nullptr);
+        for (Application::buffer* buf : {&upload, &in, &out}) app.free(*buf);
+      }
+    }
+    // What record mode does not decode, and what upscale() refuses, are refused by name.
+    upscale_spec oklab;
+    oklab.space = colour_space::oklab;
+    expect_refused([&] { engine->prepare_upscale(8, 8, oklab); }, "space oklab: record mode decodes 8-bit sRGB");
+    upscale_spec raw;
+    raw.raw = true;
+    expect_refused([&] { engine->prepare_upscale(8, 8, raw); }, "raw colours are not returned in record mode");
+    upscale_spec smaller;
+    smaller.scale = 0.5f;
+    expect_refused([&] { engine->prepare_upscale(8, 8, smaller); }, "is below 1: upscale does not reduce");
+    expect_refused([&] { engine->prepare_upscale(0, 8, upscale_spec{}); }, "upscale input");
   }
   for (const std::string& m : app.destroy()) ADD_FAILURE() << m;
 }
