@@ -826,6 +826,43 @@ void run_upscale(benchmark::State& state, image_engine& e) {
   }
 }
 
+// An upscale in record mode (a renderer's low-resolution frame scaled up every frame): the 8-bit
+// pixels uploaded once into a device-local buffer and decoded on the device, the output written
+// into another; the pixels are checked against the engine's upscale(), bit for bit.
+void run_upscale_recorded(benchmark::State& state, context& ctx, gpu_image_engine& e) {
+  const image in = test_picture(static_cast<std::uint32_t>(state.range(0)));
+  upscale_spec spec;
+  spec.scale = 4;
+  spec.method = upscale_method::artifact_free;
+  try {
+    recorded_upscale job = e.prepare_upscale(in.width, in.height, spec);
+    // time_recorded uploads a job's inputs(): here the application's pixels.
+    struct with_pixels {
+      recorded_upscale& job;
+      std::vector<std::uint8_t> bytes;
+      VkDeviceSize input_bytes() const { return job.input_bytes(); }
+      const void* inputs() const { return bytes.data(); }
+      VkBufferUsageFlags input_usage() const { return job.input_usage(); }
+      VkDeviceSize output_bytes() const { return job.output_bytes(); }
+      VkBufferUsageFlags output_usage() const { return job.output_usage(); }
+      void record(VkCommandBuffer c, const buffer_region& i, const buffer_region& o) { job.record(c, i, o); }
+    } w{job, std::vector<std::uint8_t>(in.rgba.begin(), in.rgba.end())};
+    const double wall = time_recorded(state, ctx, w, [&](const void* bytes) {
+      return job.unpack(bytes).rgba == e.upscale(in, spec).pixels.rgba
+                 ? std::string()
+                 : std::string("the recorded upscale's pixels differ from upscale()'s");
+    });
+    if (wall < 0) return;
+    const double pixels = static_cast<double>(job.width()) * job.height();
+    state.SetItemsProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * pixels));
+    state.SetBytesProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * pixels * 4));
+    state.counters["wall_items_per_second"] =
+        benchmark::Counter(static_cast<double>(state.iterations()) * pixels / std::max(wall, 1e-9));
+  } catch (const std::exception& error) {
+    state.SkipWithError(error.what());
+  }
+}
+
 // Runs argv with stdout and stderr discarded; true when it exits with status 0.
 bool run_quietly(const std::vector<std::string>& args) {
   std::vector<char*> argv;
@@ -913,9 +950,15 @@ void register_colour(const std::shared_ptr<context>& ctx) {
   }
   reg(
       "upscale_4x/cpu_reference", [cpu](benchmark::State& s) { run_upscale(s, *cpu); }, 1024);
-  if (gpu)
+  if (gpu) {
     reg(
         "upscale_4x/gpu", [gpu](benchmark::State& s) { run_upscale(s, *gpu); }, 1024);
+    benchmark::RegisterBenchmark("upscale_4x/gpu_recorded",
+                                 [ctx, gpu](benchmark::State& s) { run_upscale_recorded(s, *ctx, *gpu); })
+        ->Arg(1024)
+        ->Unit(benchmark::kMillisecond)
+        ->UseManualTime();
+  }
   reg(
       "upscale_4x/imagemagick", [](benchmark::State& s) { run_imagemagick(s, 0, false); }, 1024);
   reg(
