@@ -86,6 +86,36 @@ void unpack_pixels(const std::uint32_t* packed, std::uint64_t pixels, int bits, 
   }
 }
 
+// A recorded job's checks before it records: the command buffer, both regions, and once only.
+template <class State>
+void check_record(const char* caller, const char* what, const State& s, VkCommandBuffer commands,
+                  const buffer_region& inputs, VkDeviceSize input_bytes, const buffer_region& outputs,
+                  VkDeviceSize output_bytes) {
+  if (!commands) throw input_error(fmt::format("{}: the command buffer is null", caller));
+  const std::string job = fmt::format("the {}", what);
+  detail::check_region(caller, inputs, "input", input_bytes, s.alignment, job.c_str());
+  detail::check_region(caller, outputs, "output", output_bytes, s.alignment, job.c_str());
+  if (!s.views.empty()) throw input_error(fmt::format("{}: {} is recorded already", caller, job));
+}
+
+// A host copy of a recorded job's output region as an image.
+image unpack_image(const char* caller, std::uint32_t width, std::uint32_t height, int bits, const void* outputs) {
+  if (!outputs) throw input_error(fmt::format("{}: the output bytes are null", caller));
+  image out;
+  out.width = width;
+  out.height = height;
+  out.bits = bits;
+  out.rgba.resize(std::uint64_t{width} * height * 4);
+  unpack_pixels(static_cast<const std::uint32_t*>(outputs), std::uint64_t{width} * height, bits, out.rgba.data());
+  return out;
+}
+
+// The clip count of a recorded job's last completed run.
+std::uint64_t read_counter(context& ctx, const detail::mapped_buffer& counter) {
+  detail::watch_device(detail::state_of(ctx), [&] { detail::invalidate(detail::state_of(ctx), counter); });
+  return *static_cast<const std::uint32_t*>(counter.mapped);
+}
+
 }  // namespace
 
 // A recorded gradient: its stop table and dispatches, and once recorded the views, descriptor
@@ -140,30 +170,17 @@ const void* recorded_gradient::inputs() const noexcept {
 }
 
 void recorded_gradient::record(VkCommandBuffer commands, const buffer_region& inputs, const buffer_region& outputs) {
-  if (!commands) throw input_error("recorded_gradient::record: the command buffer is null");
-  const char* caller = "recorded_gradient::record";
-  detail::check_region(caller, inputs, "input", input_bytes(), state_->alignment, "the gradient");
-  detail::check_region(caller, outputs, "output", output_bytes(), state_->alignment, "the gradient");
-  if (!state_->views.empty()) throw input_error("recorded_gradient::record: the gradient is recorded already");
+  check_record("recorded_gradient::record", "gradient", *state_, commands, inputs, input_bytes(), outputs,
+               output_bytes());
   state_->record(*state_, commands, inputs, outputs);
 }
 
 image recorded_gradient::unpack(const void* outputs) const {
-  if (!outputs) throw input_error("recorded_gradient::unpack: the output bytes are null");
-  image out;
-  out.width = state_->width;
-  out.height = state_->height;
-  out.bits = state_->bits;
-  out.rgba.resize(std::uint64_t{out.width} * out.height * 4);
-  unpack_pixels(static_cast<const std::uint32_t*>(outputs), std::uint64_t{out.width} * out.height, out.bits,
-                out.rgba.data());
-  return out;
+  return unpack_image("recorded_gradient::unpack", state_->width, state_->height, state_->bits, outputs);
 }
 
 std::uint64_t recorded_gradient::clipped() const {
-  detail::watch_device(detail::state_of(*state_->ctx),
-                       [&] { detail::invalidate(detail::state_of(*state_->ctx), state_->counter); });
-  return *static_cast<const std::uint32_t*>(state_->counter.mapped);
+  return read_counter(*state_->ctx, state_->counter);
 }
 
 // A recorded upscale: its decoding table, the rows between its passes, its chunks' dispatches,
@@ -225,30 +242,17 @@ VkBufferUsageFlags recorded_upscale::output_usage() const noexcept {
 }
 
 void recorded_upscale::record(VkCommandBuffer commands, const buffer_region& inputs, const buffer_region& outputs) {
-  if (!commands) throw input_error("recorded_upscale::record: the command buffer is null");
-  const char* caller = "recorded_upscale::record";
-  detail::check_region(caller, inputs, "input", input_bytes(), state_->alignment, "the upscale");
-  detail::check_region(caller, outputs, "output", output_bytes(), state_->alignment, "the upscale");
-  if (!state_->views.empty()) throw input_error("recorded_upscale::record: the upscale is recorded already");
+  check_record("recorded_upscale::record", "upscale", *state_, commands, inputs, input_bytes(), outputs,
+               output_bytes());
   state_->record(*state_, commands, inputs, outputs);
 }
 
 image recorded_upscale::unpack(const void* outputs) const {
-  if (!outputs) throw input_error("recorded_upscale::unpack: the output bytes are null");
-  image out;
-  out.width = state_->width;
-  out.height = state_->height;
-  out.bits = state_->bits;
-  out.rgba.resize(std::uint64_t{out.width} * out.height * 4);
-  unpack_pixels(static_cast<const std::uint32_t*>(outputs), std::uint64_t{out.width} * out.height, out.bits,
-                out.rgba.data());
-  return out;
+  return unpack_image("recorded_upscale::unpack", state_->width, state_->height, state_->bits, outputs);
 }
 
 std::uint64_t recorded_upscale::clipped() const {
-  detail::watch_device(detail::state_of(*state_->ctx),
-                       [&] { detail::invalidate(detail::state_of(*state_->ctx), state_->counter); });
-  return *static_cast<const std::uint32_t*>(state_->counter.mapped);
+  return read_counter(*state_->ctx, state_->counter);
 }
 
 namespace {
