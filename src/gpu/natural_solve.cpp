@@ -84,7 +84,7 @@ std::vector<std::vector<float>> vulkan_evaluator::solve_natural_groups(const bat
     const curve& c = b.curves[curves[k]];
     if (detail::solved_in_blocks(c.point_count())) {
       detail::throw_if_cancelled(options);
-      out[k] = solve_in_blocks(c, curves[k], max_points);
+      out[k] = solve_in_blocks(c, curves[k], max_points, options);
     } else {
       whole.push_back(k);
     }
@@ -178,8 +178,16 @@ std::vector<std::vector<float>> vulkan_evaluator::solve_natural_groups(const bat
   return out;
 }
 
-std::vector<float> vulkan_evaluator::solve_in_blocks(const curve& c, std::size_t index, std::uint64_t max_points) {
+std::vector<float> vulkan_evaluator::solve_in_blocks(const curve& c, std::size_t index, std::uint64_t max_points,
+                                                     const eval_options& options) {
   namespace wire = detail::wire;
+  // The kernels index a curve's rows as 32-bit signed integers (a closed curve's row n too).
+  if (c.point_count() >= (std::uint64_t{1} << 31) - 1) {
+    throw input_error(
+        fmt::format("curve {}: its {} points exceed what the device's natural-spline solve indexes "
+                    "({} points)",
+                    index, c.point_count(), (std::uint64_t{1} << 31) - 2));
+  }
   const detail::natural_block_layout layout(c.point_count(), c.closed);
   // Ranges of blocks whose windows (and reductions, 3 texels a block) fit the slot's bindings.
   std::vector<block_range> ranges;
@@ -259,6 +267,7 @@ std::vector<float> vulkan_evaluator::solve_in_blocks(const curve& c, std::size_t
   };
   std::vector<detail::block_reduction> reductions(layout.count);
   for (const block_range& r : ranges) {
+    detail::throw_if_cancelled(options);
     pack(r, nullptr);
     const glm::vec4* texels = run(r, wire::variant_natural_reduce);
     for (std::uint64_t k = r.begin; k < r.end; ++k) {
@@ -277,6 +286,7 @@ std::vector<float> vulkan_evaluator::solve_in_blocks(const curve& c, std::size_t
                       detail::separator_rows(layout, detail::abscissa_rows<curve_source>{src, n, c.closed, ends}));
   std::vector<float> out(c.points.size());
   for (const block_range& r : ranges) {
+    detail::throw_if_cancelled(options);
     pack(r, &sep);
     const glm::vec4* rows = run(r, wire::variant_natural_blocks);
     const std::int64_t first = layout.first_row(r.begin), last = layout.last_row(r.end - 1);

@@ -1,14 +1,18 @@
 // Long natural splines, solved in blocks (docs/MATH.md section 5, "Long curves"): the layout
-// covers every row once, and the tangents of curves on either side of the threshold match a
+// covers every row once; the tangents of curves on either side of the threshold match a
 // double-precision solve of the whole system written here (a banded elimination, cyclic by
-// Sherman-Morrison). Curves on abscissae are checked against SciPy by tests/scipy.
+// Sherman-Morrison); and for every kind of end, on abscissae too, the blocks give what the
+// whole-curve sweep gives (another algorithm) within rounding. tests/scipy checks curves on
+// abscissae against SciPy.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include "core/natural_blocks.hpp"
+#include "cpu/segment.hpp"
 #include "support/check.hpp"
 #include "vkinterp/vkinterp.hpp"
 
@@ -143,6 +147,73 @@ TEST(NaturalBlocks, LongUniformCurvesMatchADoublePrecisionSolve) {
       std::printf("  n %llu kind %d: tangents within %.2f ULPs of scale %.1f\n", static_cast<unsigned long long>(n),
                   kind, worst, scale);
     }
+  }
+}
+
+// Every kind of end, uniform and on abscissae: the blocks against the whole-curve sweep of the
+// same system (the Thomas algorithm over all rows, which a 70,001-point curve also takes).
+TEST(NaturalBlocks, EveryKindOfEndGivesWhatTheWholeCurveSweepGives) {
+  const std::uint32_t n = 70001;
+  std::mt19937 rng(91);
+  std::uniform_real_distribution<float> value(-3.0f, 3.0f), width(0.1f, 2.0f);
+  std::vector<glm::vec4> points(n + 1);
+  for (glm::vec4& p : points) p = glm::vec4(value(rng), value(rng), 0.0f, 0.0f);
+  std::vector<float> x(n + 1);
+  x[0] = -50.0f;
+  for (std::uint32_t i = 1; i <= n; ++i) x[i] = x[i - 1] + width(rng);
+  struct kind {
+    const char* name;
+    bool on_x, closed;
+    detail::natural_end_kinds ends;
+  };
+  std::vector<kind> kinds;
+  kinds.push_back({"uniform, natural", false, false, {}});
+  kinds.push_back({"uniform, closed", false, true, {}});
+  detail::natural_end_kinds clamped;
+  clamped.clamped[0] = clamped.clamped[1] = true;
+  clamped.values[0] = glm::vec4(1.5f, -2.0f, 0.0f, 0.0f);
+  clamped.values[1] = glm::vec4(0.25f, 3.0f, 0.0f, 0.0f);
+  kinds.push_back({"uniform, clamped", false, false, clamped});
+  kinds.push_back({"x, natural", true, false, {}});
+  kinds.push_back({"x, periodic", true, true, {}});
+  detail::natural_end_kinds knots;
+  knots.not_a_knot[0] = knots.not_a_knot[1] = true;
+  kinds.push_back({"x, not-a-knot", true, false, knots});
+  detail::natural_end_kinds mixed;  // clamped then natural with a given second derivative
+  mixed.clamped[0] = true;
+  mixed.values[0] = glm::vec4(0.5f, -1.0f, 0.0f, 0.0f);
+  mixed.second = true;
+  mixed.values[1] = glm::vec4(2.0f, -3.0f, 0.0f, 0.0f);
+  kinds.push_back({"x, clamped and natural with f''", true, false, mixed});
+  detail::natural_end_kinds knot_clamped;
+  knot_clamped.not_a_knot[0] = true;
+  knot_clamped.clamped[1] = true;
+  knot_clamped.values[1] = glm::vec4(-0.75f, 0.5f, 0.0f, 0.0f);
+  kinds.push_back({"x, not-a-knot and clamped", true, false, knot_clamped});
+  for (const kind& k : kinds) {
+    std::vector<glm::vec4> blocks(n), sweep(n), scratch(n);
+    const float* xs = k.on_x ? x.data() : nullptr;
+    detail::cpu::natural_in_blocks(points.data(), xs, n, k.closed, k.ends, blocks.data());
+    if (k.on_x) {
+      detail::cpu::natural_slopes(points.data(), xs, n, k.closed, k.ends, sweep.data(), scratch.data());
+    } else {
+      detail::cpu::natural_tangents(points.data(), n, k.closed, k.ends.clamped[0] ? k.ends.values : nullptr,
+                                    sweep.data(), scratch.data());
+    }
+    double scale = 0, worst = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      for (int c = 0; c < 2; ++c)
+        scale = std::max({scale, double(std::fabs(sweep[i][c])), double(std::fabs(points[i][c]))});
+    }
+    std::uint32_t worst_row = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      for (int c = 0; c < 2; ++c) {
+        const double e = std::fabs(double(blocks[i][c]) - sweep[i][c]) / spacing(scale);
+        if (e > worst) worst = e, worst_row = i;
+      }
+    }
+    EXPECT_LE(worst, derivative_budget) << k.name << ", row " << worst_row;
+    std::printf("  %s: within %.2f ULPs of scale %.1f of the sweep\n", k.name, worst, scale);
   }
 }
 

@@ -265,6 +265,9 @@ TEST_F(MixedGpu, LongNaturalCurvesSolveInBlocksInAnyNumberOfRanges) {
       const samples g = e->evaluate(b, o);
       const agreement a = compare(b, c, g);
       EXPECT_LE(a.max_ulps, gpu_ulp_budget) << to_string(path) << " budget " << budget << " row " << a.worst_row;
+      if (detail::state_of(*ctx_).info.type == VK_PHYSICAL_DEVICE_TYPE_CPU) {  // lavapipe: the same operations
+        EXPECT_EQ(a.bit_identical_fraction(), 1.0) << to_string(path) << " budget " << budget;
+      }
       std::printf("  %s, budget %llu: max %.2f ULP vs CPU, %.4f%% bit-identical\n", to_string(path),
                   static_cast<unsigned long long>(budget), a.max_ulps, 100 * a.bit_identical_fraction());
     }
