@@ -7,7 +7,8 @@
 #   cmake/fresh_machine.sh [FOLDER]      (default /var/tmp/vkinterp-fresh)
 #
 # The chroot shares this machine's kernel, CPU and network and nothing else: none of its
-# packages, caches or build trees. Only committed work is tried (a clone of HEAD). The commands
+# packages, caches or build trees (only the certificate authorities added to this machine, which
+# its network may need). Only committed work is tried (a clone of HEAD). The commands
 # run as root, as on a machine without sudo. The logs stay in FOLDER (debootstrap-N.log,
 # command-N.log), the second machine in FOLDER/machine for a look inside (chroot
 # FOLDER/machine); the next run empties FOLDER, which it refuses to do unless an earlier run
@@ -75,6 +76,13 @@ deb $mirror bookworm-updates main
 deb http://deb.debian.org/debian-security bookworm-security main
 EOF
   cp /etc/resolv.conf "$root/etc/resolv.conf"
+  # Certificate authorities this machine's administrator added (an intercepting proxy's, say):
+  # the package registries are reached through this machine's network, so the new machine
+  # trusts them too. setup.sh's ca-certificates picks them up as it installs.
+  if ls /usr/local/share/ca-certificates/*.crt >/dev/null 2>&1; then
+    mkdir -p "$root/usr/local/share/ca-certificates"
+    cp /usr/local/share/ca-certificates/*.crt "$root/usr/local/share/ca-certificates/"
+  fi
   mount -t proc proc "$root/proc"
   mount -t sysfs sys "$root/sys"
   mount --bind /dev "$root/dev"
