@@ -204,22 +204,22 @@ bool chunk_planner::next_explicit(chunk& out) {
   return true;
 }
 
-namespace {
-
-glm::vec4 load(std::span<const float> values, std::uint32_t components, std::uint64_t i) {
+glm::vec4 load_point(std::span<const float> values, std::uint32_t components, std::uint64_t i) {
   glm::vec4 v(0.0f);
   for (std::uint32_t k = 0; k < components; ++k) v[k] = values[i * components + k];
   return v;
 }
 
+namespace {
+
 // Point i of a curve, i in -1..n+1: wrapped on closed curves, ghosts beyond open ends.
 glm::vec4 extended_point(const curve& c, std::int64_t i) {
   const auto n = static_cast<std::int64_t>(c.point_count());
-  if (c.closed) return load(c.points, c.components, static_cast<std::uint64_t>((i % n + n) % n));
-  if (i >= 0 && i < n) return load(c.points, c.components, static_cast<std::uint64_t>(i));
-  const glm::vec4 e = load(c.points, c.components, i < 0 ? 0 : n - 1);
+  if (c.closed) return load_point(c.points, c.components, static_cast<std::uint64_t>((i % n + n) % n));
+  if (i >= 0 && i < n) return load_point(c.points, c.components, static_cast<std::uint64_t>(i));
+  const glm::vec4 e = load_point(c.points, c.components, i < 0 ? 0 : n - 1);
   if (effective_end(c.type, c.end) == end_condition::duplicate) return e;
-  return 2.0f * e - load(c.points, c.components, i < 0 ? 1 : n - 2);
+  return 2.0f * e - load_point(c.points, c.components, i < 0 ? 1 : n - 2);
 }
 
 // Whether the kernels read per-point data for this curve.
@@ -255,12 +255,12 @@ std::uint32_t exponent_word(const curve& c) {
 glm::vec4 extended_data(const curve& c, const prepared_inputs& prepared, std::size_t ci, std::int64_t i) {
   const auto n = static_cast<std::int64_t>(c.point_count());
   const auto j = static_cast<std::uint64_t>(c.closed ? (i % n + n) % n : std::clamp<std::int64_t>(i, 0, n - 1));
-  if (computes_slopes(c)) return load(prepared.slopes[ci], c.components, j);
+  if (computes_slopes(c)) return load_point(prepared.slopes[ci], c.components, j);
   switch (c.type) {
     case curve_type::hermite:
-      return load(c.tangents, c.components, j);
+      return load_point(c.tangents, c.components, j);
     case curve_type::natural:
-      return load(prepared.natural_tangents[ci], c.components, j);
+      return load_point(prepared.natural_tangents[ci], c.components, j);
     case curve_type::kochanek_bartels:
       return glm::vec4(c.tcb[3 * j], c.tcb[3 * j + 1], c.tcb[3 * j + 2], 0.0f);
     default:
@@ -553,8 +553,8 @@ kernel_ranges pack_chunk(const batch& b, const prepared_inputs& prepared, const 
         out.params[q++] = glm::vec4(cv.matrix[4 * i], cv.matrix[4 * i + 1], cv.matrix[4 * i + 2], cv.matrix[4 * i + 3]);
       }
     } else if (end_tangents) {
-      out.params[q++] = load(cv.end_tangents, cv.components, 0);
-      out.params[q++] = load(cv.end_tangents, cv.components, 1);
+      out.params[q++] = load_point(cv.end_tangents, cv.components, 0);
+      out.params[q++] = load_point(cv.end_tangents, cv.components, 1);
     }
   }
   return ranges;

@@ -197,6 +197,9 @@ struct kernel_ranges {
   std::uint32_t group_end[kernel_count] = {};
 };
 
+// Point i of `components` floats as a vec4, zero-padded.
+glm::vec4 load_point(std::span<const float> values, std::uint32_t components, std::uint64_t i);
+
 // `count` points of `components` floats into vec4s, zero-padded; and back (the first
 // `components` of each vec4).
 void copy_points(const float* from, std::uint32_t components, std::uint64_t count, glm::vec4* to);

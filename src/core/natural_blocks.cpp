@@ -5,19 +5,10 @@
 
 #include <glm/gtc/type_precision.hpp>
 
+#include "core/chunking.hpp"
 #include "vkinterp/curve.hpp"
 
 namespace vkinterp::detail {
-
-namespace {
-
-glm::vec4 load(const values<float>& v, std::uint32_t components, std::size_t i) {
-  glm::vec4 out(0.0f);
-  for (std::uint32_t k = 0; k < components; ++k) out[static_cast<glm::length_t>(k)] = v[i * components + k];
-  return out;
-}
-
-}  // namespace
 
 natural_end_kinds natural_ends_of(const curve& c) {
   natural_end_kinds e;
@@ -26,9 +17,9 @@ natural_end_kinds natural_ends_of(const curve& c) {
     e.clamped[side] = kind[side] == end_condition::tangents;
     e.not_a_knot[side] = c.uses_abscissae() && kind[side] == end_condition::not_a_knot;
     if (e.clamped[side]) {
-      e.values[side] = load(c.end_tangents, c.components, side);
+      e.values[side] = load_point(c.end_tangents, c.components, side);
     } else if (!c.end_second.empty()) {
-      e.values[side] = load(c.end_second, c.components, side);
+      e.values[side] = load_point(c.end_second, c.components, side);
     }
   }
   e.second = c.uses_abscissae() && !c.end_second.empty();

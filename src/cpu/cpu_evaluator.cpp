@@ -19,12 +19,6 @@ namespace {
 // stay near the caches.
 constexpr std::uint64_t cpu_chunk_budget = 8ull << 20;
 
-glm::vec4 load(std::span<const float> values, std::uint32_t components, std::uint64_t i) {
-  glm::vec4 v(0.0f);
-  for (std::uint32_t k = 0; k < components; ++k) v[k] = values[i * components + k];
-  return v;
-}
-
 class cpu_evaluator final : public evaluator {
  public:
   std::string name() const override { return "cpu reference"; }
@@ -42,7 +36,7 @@ class cpu_evaluator final : public evaluator {
       points.resize(n);
       tangents.resize(n);
       scratch.resize(n);
-      for (std::uint64_t i = 0; i < n; ++i) points[i] = load(c.points, c.components, i);
+      detail::copy_points(c.points.data(), c.components, n, points.data());
       const detail::cpu::natural_ends e = detail::natural_ends_of(c);
       if (c.uses_abscissae()) {  // the slopes dy/dx, on x rounded as the kernels take it
         const values<double> xd = detail::abscissae(c);

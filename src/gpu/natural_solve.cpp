@@ -38,11 +38,7 @@ struct curve_source {
   const curve& c;
   const std::vector<float>& x;
   glm::vec4 point(std::int64_t k) const {
-    glm::vec4 v(0.0f);
-    for (std::uint32_t i = 0; i < c.components; ++i) {
-      v[static_cast<glm::length_t>(i)] = c.points[static_cast<std::size_t>(k) * c.components + i];
-    }
-    return v;
+    return detail::load_point(c.points, c.components, static_cast<std::uint64_t>(k));
   }
   float abscissa(std::int64_t k) const { return x[static_cast<std::size_t>(k)]; }
 };
@@ -131,8 +127,6 @@ std::vector<std::vector<float>> vulkan_evaluator::solve_natural_groups(const bat
     for (std::size_t k = next; k < end; ++k) {
       const curve& c = b.curves[curves[whole[k]]];
       const auto n = static_cast<std::uint32_t>(c.point_count());
-      const end_condition first = effective_end(c.type, c.end), last = effective_last_end(c);
-      const bool clamped0 = first == end_condition::tangents, clamped1 = last == end_condition::tangents;
       const auto lc = static_cast<std::uint32_t>(k - next);
       const std::uint32_t flags = natural_flags(c);
       table[2 * lc] = glm::uvec4(0, at, x_at, 2 * lc);
@@ -143,14 +137,9 @@ std::vector<std::vector<float>> vulkan_evaluator::solve_natural_groups(const bat
       table[2 * lc + 1] = glm::uvec4(0, 0, n, flags);
       detail::copy_points(c.points.data(), c.components, n, pts + at);
       // Each end's value: a clamped end's tangent, a natural end's second derivative.
-      for (int side = 0; side < 2; ++side) {
-        const bool clamped = side == 0 ? clamped0 : clamped1;
-        if (clamped) {
-          params[2 * lc + side] = load(c.end_tangents, c.components, side);
-        } else if (!c.end_second.empty()) {
-          params[2 * lc + side] = load(c.end_second, c.components, side);
-        }
-      }
+      const detail::natural_end_kinds ends = detail::natural_ends_of(c);
+      params[2 * lc] = ends.values[0];
+      params[2 * lc + 1] = ends.values[1];
       at += n;
     }
     flush_inputs(s);
@@ -294,17 +283,10 @@ std::vector<float> vulkan_evaluator::solve_in_blocks(const curve& c, std::size_t
                             out.data() + static_cast<std::size_t>(first) * c.components);
   }
   for (std::uint64_t k = layout.first_separator(); k < layout.count; ++k) {
-    const glm::vec4 v = sep[k - layout.first_separator()];
     const auto row = static_cast<std::size_t>(layout.separator(k));
-    for (std::uint32_t i = 0; i < c.components; ++i) out[row * c.components + i] = v[static_cast<glm::length_t>(i)];
+    detail::copy_components(&sep[k - layout.first_separator()], c.components, 1, out.data() + row * c.components);
   }
   return out;
-}
-
-glm::vec4 vulkan_evaluator::load(std::span<const float> values, std::uint32_t components, std::uint64_t i) {
-  glm::vec4 v(0.0f);
-  for (std::uint32_t k = 0; k < components; ++k) v[k] = values[i * components + k];
-  return v;
 }
 
 }  // namespace vkinterp::gpu

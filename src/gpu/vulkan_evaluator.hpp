@@ -214,7 +214,6 @@ class vulkan_evaluator final : public gpu_evaluator {
   // at most max_points points a range.
   std::vector<float> solve_in_blocks(const curve& c, std::size_t index, std::uint64_t max_points,
                                      const eval_options& options);
-  static glm::vec4 load(std::span<const float> values, std::uint32_t components, std::uint64_t i);
 
   // ---- submitted jobs (submitted_jobs.cpp) ----
 
