@@ -738,6 +738,15 @@ void run_gradient(benchmark::State& state, image_engine& e) {
   }
 }
 
+// A recorded image job's rates: `pixels` of 4 bytes an iteration, by the device's clock, and by
+// the wall clock around submission and wait (`wall`, all iterations).
+void set_recorded_pixel_rates(benchmark::State& state, double pixels, double wall) {
+  const auto iterations = static_cast<double>(state.iterations());
+  state.SetItemsProcessed(static_cast<std::int64_t>(iterations * pixels));
+  state.SetBytesProcessed(static_cast<std::int64_t>(iterations * pixels * 4));
+  state.counters["wall_items_per_second"] = benchmark::Counter(iterations * pixels / std::max(wall, 1e-9));
+}
+
 // A gradient in record mode (an application's animated background, say), into device-local
 // memory; the pixels are checked against the engine's gradient(), bit for bit.
 void run_gradient_recorded(benchmark::State& state, context& ctx, gpu_image_engine& e) {
@@ -750,11 +759,7 @@ void run_gradient_recorded(benchmark::State& state, context& ctx, gpu_image_engi
                  : std::string("the recorded gradient's pixels differ from gradient()'s");
     });
     if (wall < 0) return;
-    const auto pixels = static_cast<double>(spec.width) * spec.height;
-    state.SetItemsProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * pixels));
-    state.SetBytesProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * pixels * 4));
-    state.counters["wall_items_per_second"] =
-        benchmark::Counter(static_cast<double>(state.iterations()) * pixels / std::max(wall, 1e-9));
+    set_recorded_pixel_rates(state, static_cast<double>(spec.width) * spec.height, wall);
   } catch (const std::exception& error) {
     state.SkipWithError(error.what());
   }
@@ -853,11 +858,7 @@ void run_upscale_recorded(benchmark::State& state, context& ctx, gpu_image_engin
                  : std::string("the recorded upscale's pixels differ from upscale()'s");
     });
     if (wall < 0) return;
-    const double pixels = static_cast<double>(job.width()) * job.height();
-    state.SetItemsProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * pixels));
-    state.SetBytesProcessed(static_cast<std::int64_t>(static_cast<double>(state.iterations()) * pixels * 4));
-    state.counters["wall_items_per_second"] =
-        benchmark::Counter(static_cast<double>(state.iterations()) * pixels / std::max(wall, 1e-9));
+    set_recorded_pixel_rates(state, static_cast<double>(job.width()) * job.height(), wall);
   } catch (const std::exception& error) {
     state.SkipWithError(error.what());
   }

@@ -432,10 +432,9 @@ class vulkan_image_engine final : public gpu_image_engine {
     s->in_width = job.in_width;
     s->in_height = job.in_height;
     s->bits = job.bits;
-    s->alignment = std::max<VkDeviceSize>(st_.info.limits.min_texel_buffer_offset_alignment, 16);
+    s->alignment = record_alignment();
     s->ctx = ctx_;
-    const VkDeviceSize row_bytes = VkDeviceSize{job.out_width} * s->pixel_bytes();
-    const auto step = static_cast<std::uint32_t>(s->alignment / std::gcd(row_bytes, s->alignment));
+    const std::uint32_t step = aligned_rows(job.out_width, s->pixel_bytes(), s->alignment);
     // The largest margin a band's view can start before its first pixel, in texels.
     const std::uint64_t margin = s->alignment / 4;
     std::uint32_t rows_per_chunk = chunk_rows(job.out_width, job.out_height, job.bits, false);
@@ -475,11 +474,7 @@ class vulkan_image_engine final : public gpu_image_engine {
     detail::flush(st_, s->decode);
     s->between =
         detail::make_device_buffer(st_, widest_band * sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT);
-    s->counter =
-        detail::make_mapped_buffer(st_, sizeof(std::uint32_t),
-                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, memory_type_);
-    *static_cast<std::uint32_t*>(s->counter.mapped) = 0;
-    detail::flush(st_, s->counter);
+    s->counter = make_clip_counter();
     s->unused = detail::make_device_buffer(st_, sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT);
     const auto pipelines = upscale_pipelines(job, true);
     s->record = [this, pipelines, alive = std::weak_ptr<char>(alive_)](recorded_upscale::state& j, VkCommandBuffer cmd,
@@ -501,10 +496,9 @@ class vulkan_image_engine final : public gpu_image_engine {
     s->height = spec.height;
     s->bits = spec.bits;
     s->stops = job.table.texels;
-    s->alignment = std::max<VkDeviceSize>(st_.info.limits.min_texel_buffer_offset_alignment, 16);
+    s->alignment = record_alignment();
     s->ctx = ctx_;
-    const VkDeviceSize row_bytes = VkDeviceSize{spec.width} * s->pixel_bytes();
-    const VkDeviceSize step = s->alignment / std::gcd(row_bytes, s->alignment);  // rows between aligned offsets
+    const VkDeviceSize step = aligned_rows(spec.width, s->pixel_bytes(), s->alignment);
     std::uint32_t rows_per_chunk = chunk_rows(spec.width, spec.height, spec.bits, false);
     if (rows_per_chunk < spec.height) {
       rows_per_chunk = static_cast<std::uint32_t>(
@@ -521,11 +515,7 @@ class vulkan_image_engine final : public gpu_image_engine {
       s->chunks.push_back(gradient_pass(job, first, std::min(rows_per_chunk, spec.height - first)));
     }
     const VkPipeline pipeline = gradient_pipeline(spec);
-    s->counter =
-        detail::make_mapped_buffer(st_, sizeof(std::uint32_t),
-                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, memory_type_);
-    *static_cast<std::uint32_t*>(s->counter.mapped) = 0;
-    detail::flush(st_, s->counter);
+    s->counter = make_clip_counter();
     s->unused = detail::make_device_buffer(st_, sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT);
     s->record = [this, pipeline, alive = std::weak_ptr<char>(alive_)](recorded_gradient::state& j, VkCommandBuffer cmd,
                                                                       buffer_region in, buffer_region out) {
@@ -596,6 +586,27 @@ class vulkan_image_engine final : public gpu_image_engine {
                    VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT);
     j.descriptor_pool = std::move(owned_pool);
     j.views = std::move(views);
+  }
+
+  // The offsets a record mode job's views start at: a multiple of 16 (one vec4) the device's
+  // texel views allow.
+  VkDeviceSize record_alignment() const {
+    return std::max<VkDeviceSize>(st_.info.limits.min_texel_buffer_offset_alignment, 16);
+  }
+
+  // Rows of `width` pixels between two offsets aligned to `alignment`.
+  static std::uint32_t aligned_rows(std::uint32_t width, VkDeviceSize pixel_bytes, VkDeviceSize alignment) {
+    return static_cast<std::uint32_t>(alignment / std::gcd(VkDeviceSize{width} * pixel_bytes, alignment));
+  }
+
+  // A record mode job's clip counter, zero until its command buffer first runs.
+  detail::mapped_buffer make_clip_counter() {
+    detail::mapped_buffer counter =
+        detail::make_mapped_buffer(st_, sizeof(std::uint32_t),
+                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, memory_type_);
+    *static_cast<std::uint32_t*>(counter.mapped) = 0;
+    detail::flush(st_, counter);
+    return counter;
   }
 
   // A record mode job's descriptor sets, in a pool of their own.
