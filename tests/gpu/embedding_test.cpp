@@ -418,6 +418,20 @@ class Application {
     return cmd;
   }
 
+  // Submits `cmd` alone and waits for it; false where a call fails.
+  bool submit_and_wait(VkCommandBuffer cmd) {
+    VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VkFence fence = VK_NULL_HANDLE;
+    if (vkCreateFence(device, &fence_info, nullptr, &fence) != VK_SUCCESS) return false;
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &cmd;
+    const bool ok = vkQueueSubmit(queue, 1, &submit, fence) == VK_SUCCESS &&
+                    vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX) == VK_SUCCESS;
+    vkDestroyFence(device, fence, nullptr);
+    return ok;
+  }
+
   VkInstance instance = VK_NULL_HANDLE;
   VkDebugUtilsMessengerEXT debug = VK_NULL_HANDLE;
   VkPhysicalDevice physical = VK_NULL_HANDLE;
@@ -630,14 +644,7 @@ TEST(Borrowed, RecordsIntoTheApplicationsCommandBufferAndBuffers) {
       barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
               VK_ACCESS_HOST_READ_BIT);
       vkEndCommandBuffer(cmd);
-      VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-      VkFence fence = VK_NULL_HANDLE;
-      vkCreateFence(app.device, &fence_info, nullptr, &fence);
-      VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-      submit.commandBufferCount = 1;
-      submit.pCommandBuffers = &cmd;
-      ASSERT_EQ(vkQueueSubmit(app.queue, 1, &submit, fence), VK_SUCCESS);
-      ASSERT_EQ(vkWaitForFences(app.device, 1, &fence, VK_TRUE, UINT64_MAX), VK_SUCCESS);
+      ASSERT_TRUE(app.submit_and_wait(cmd));
       expect_reference(*engine, b, o, job.unpack(readback.mapped));
 
       // A second record of the same job, and regions that do not fit, are refused.
@@ -662,7 +669,6 @@ TEST(Borrowed, RecordsIntoTheApplicationsCommandBufferAndBuffers) {
             orphan.record(cmd, {in.handle, in_at, job.input_bytes()}, {out.handle, out_at, job.output_bytes()});
           },
           "engine that prepared the job is destroyed");
-      vkDestroyFence(app.device, fence, nullptr);
       vkDestroyCommandPool(app.device, pool, nullptr);
       for (Application::buffer* buf : {&upload, &in, &out, &readback}) app.free(*buf);
     }
@@ -765,19 +771,11 @@ TEST(Borrowed, RecordsAGradientIntoTheApplicationsImage) {
       barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
               VK_ACCESS_HOST_READ_BIT);
       vkEndCommandBuffer(cmd);
-      VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-      VkFence fence = VK_NULL_HANDLE;
-      vkCreateFence(app.device, &fence_info, nullptr, &fence);
-      VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-      submit.commandBufferCount = 1;
-      submit.pCommandBuffers = &cmd;
       for (int run = 0; run < 2; ++run) {
         SCOPED_TRACE("run " + std::to_string(run));
         std::memset(readback.mapped, 0xab, job.output_bytes());
         std::memset(static_cast<unsigned char*>(out.mapped) + out_at, 0xcd, job.output_bytes());
-        ASSERT_EQ(vkQueueSubmit(app.queue, 1, &submit, fence), VK_SUCCESS);
-        ASSERT_EQ(vkWaitForFences(app.device, 1, &fence, VK_TRUE, UINT64_MAX), VK_SUCCESS);
-        vkResetFences(app.device, 1, &fence);
+        ASSERT_TRUE(app.submit_and_wait(cmd));
         // The image's texels as its format lays them out: channels in order, little-endian.
         const auto* bytes = static_cast<const unsigned char*>(readback.mapped);
         std::size_t differing = 0;
@@ -824,7 +822,6 @@ TEST(Borrowed, RecordsAGradientIntoTheApplicationsImage) {
                      "engine that prepared the gradient is destroyed");
       vkEndCommandBuffer(refusals);
       vkDestroyCommandPool(app.device, refusals_pool, nullptr);
-      vkDestroyFence(app.device, fence, nullptr);
       vkDestroyCommandPool(app.device, pool, nullptr);
       vkDestroyImage(app.device, picture, nullptr);
       vkFreeMemory(app.device, picture_memory, nullptr);
@@ -888,18 +885,10 @@ TEST(Borrowed, RecordsAnUpscaleOfTheApplicationsPixels) {
         barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
                 VK_ACCESS_HOST_READ_BIT);
         vkEndCommandBuffer(cmd);
-        VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-        VkFence fence = VK_NULL_HANDLE;
-        vkCreateFence(app.device, &fence_info, nullptr, &fence);
-        VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-        submit.commandBufferCount = 1;
-        submit.pCommandBuffers = &cmd;
         for (int run = 0; run < 2; ++run) {
           SCOPED_TRACE("run " + std::to_string(run));
           std::memset(static_cast<unsigned char*>(out.mapped) + out_at, 0xcd, job.output_bytes());
-          ASSERT_EQ(vkQueueSubmit(app.queue, 1, &submit, fence), VK_SUCCESS);
-          ASSERT_EQ(vkWaitForFences(app.device, 1, &fence, VK_TRUE, UINT64_MAX), VK_SUCCESS);
-          vkResetFences(app.device, 1, &fence);
+          ASSERT_TRUE(app.submit_and_wait(cmd));
           const image got = job.unpack(static_cast<const unsigned char*>(out.mapped) + out_at);
           EXPECT_EQ(got.width, want.pixels.width);
           EXPECT_EQ(got.height, want.pixels.height);
@@ -939,7 +928,6 @@ TEST(Borrowed, RecordsAnUpscaleOfTheApplicationsPixels) {
                        "engine that prepared the upscale is destroyed");
         vkEndCommandBuffer(refusals);
         vkDestroyCommandPool(app.device, refusals_pool, nullptr);
-        vkDestroyFence(app.device, fence, nullptr);
         vkDestroyCommandPool(app.device, pool, nullptr);
         for (Application::buffer* buf : {&upload, &in, &out}) app.free(*buf);
       }
