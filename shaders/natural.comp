@@ -288,14 +288,12 @@ struct curve_rows {
   bool closed, on_x, clamped;
 };
 
-// The uniform system's row i (natural_blocks.hpp's uniform_rows).
+// An end row of the open uniform system (natural_blocks.hpp's uniform_rows; its inner rows come
+// from the stream).
 row_x equation_u(curve_rows k, int i) {
   int last = int(k.n) - 1;
   row_x e = row_x(0.0, 1.0, 0.0, vec4(0.0));
-  if (k.closed || (i > 0 && i < last)) {
-    precise vec4 r = 3.0 * (point(k.base, k.n, i + 1) - point(k.base, k.n, i - 1));
-    e = row_x(1.0, 4.0, 1.0, r);
-  } else if (k.clamped) {
+  if (k.clamped) {
     e.r = texelFetch(params, int(k.ends) + (i == 0 ? 0 : 1));
   } else if (i == 0) {
     precise vec4 r = 3.0 * (point(k.base, k.n, 1) - point(k.base, k.n, 0));
@@ -307,6 +305,7 @@ row_x equation_u(curve_rows k, int i) {
   return e;
 }
 
+// An end row (open curves' first and last).
 row_x row_at(curve_rows k, int i) {
   if (k.on_x) {
     int segments = k.closed ? int(k.n) : int(k.n) - 1;
