@@ -244,10 +244,8 @@ void image_engine::upscale(const image& in, const upscale_spec& spec, image_resu
 recorded_upscale gpu_image_engine::prepare_upscale(std::uint32_t width, std::uint32_t height,
                                                    const upscale_spec& spec) {
   // upscale()'s errors first (the size, the method, the space's range), then record mode's own.
-  upscale_spec eight = spec;
-  if (eight.bits == 0) eight.bits = 8;
-  detail::upscale_job job = detail::make_upscale_job(width, height, 8, eight);
-  job.spec = &spec;
+  // An 8-bit input: spec.bits 0 means 8 bits out.
+  const detail::upscale_job job = detail::make_upscale_job(width, height, 8, spec);
   if (spec.raw) throw input_error("prepare_upscale: raw colours are not returned in record mode; use upscale()");
   if (spec.space != colour_space::srgb && spec.space != colour_space::linear) {
     throw input_error(
