@@ -97,6 +97,7 @@ add_library(vkinterp
   src/core/natural_blocks.cpp
   src/core/replace_file.cpp
   src/core/replan.cpp
+  src/core/series.cpp
   ${vkinterp_twin_sources}
   src/cpu/cpu_evaluator.cpp
   src/gpu/vk_dispatch.cpp
@@ -115,6 +116,7 @@ add_library(vkinterp
   src/gpu/pipeline_cache.cpp
   src/gpu/gpu_image_engine.cpp
   src/gpu/gpu_surface_engine.cpp
+  src/gpu/series_runner.cpp
   src/surface/surface.cpp
   src/gpu/resources.cpp)
 add_library(vkinterp::vkinterp ALIAS vkinterp)

@@ -479,6 +479,28 @@ void run_abscissae(benchmark::State& state, evaluator& e, curve_type type) {
   time_passes(state, e, b, {}, sink, rows, 4);
 }
 
+// The same series through evaluate_series, the Python classes' path (docs/MATH.md section 17):
+// what depends on x alone once for all of them. Each pass validates the batch and evaluates it,
+// as a caller's call does, into one float a value.
+void run_abscissae_series(benchmark::State& state, evaluator& e, curve_type type) {
+  const abscissa_series d = abscissa_data(static_cast<std::uint64_t>(state.range(0)), 1000, 1000);
+  const batch b = abscissa_batch(d, type);
+  const std::uint64_t rows = batch_layout(b).total_samples();
+  std::vector<float> out(rows);
+  e.evaluate_series(b, {}, out.data());  // warm
+  double device_seconds = 0;
+  for (auto _ : state) {
+    e.evaluate_series(b, {}, out.data());
+    device_seconds += e.last_stats().device_seconds;
+    benchmark::DoNotOptimize(out.data());
+  }
+  set_rates(state, rows, 0, sizeof(float));
+  if (device_seconds > 0) {
+    state.counters["kernel_items_per_second"] =
+        benchmark::Counter(static_cast<double>(state.iterations() * rows) / device_seconds);
+  }
+}
+
 void run_abscissae_parallel(benchmark::State& state, cpu_parallel& e, curve_type type) {
   const abscissa_series d = abscissa_data(static_cast<std::uint64_t>(state.range(0)), 1000, 1000);
   const validated_batch b(abscissa_batch(d, type));
@@ -1175,9 +1197,15 @@ void register_all() {
     reg(
         n + "/cpu_parallel",
         [parallel, type = type](benchmark::State& s) { run_abscissae_parallel(s, *parallel, type); }, series);
-    if (gpu)
+    reg(
+        n + "/cpu_reference_series", [cpu, type = type](benchmark::State& s) { run_abscissae_series(s, *cpu, type); },
+        series);
+    if (gpu) {
       reg(
           n + "/gpu", [gpu, type = type](benchmark::State& s) { run_abscissae(s, *gpu, type); }, series);
+      reg(
+          n + "/gpu_series", [gpu, type = type](benchmark::State& s) { run_abscissae_series(s, *gpu, type); }, series);
+    }
   }
   // One natural curve of 10 M points: a single tridiagonal system.
   reg(

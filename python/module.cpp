@@ -310,7 +310,15 @@ py::array_t<float> evaluate(const std::string& family, array<double> x, array<fl
   }
   py::array_t<float> out({static_cast<py::ssize_t>(series), static_cast<py::ssize_t>(m)});
   if (m == 0 || series == 0) return out;  // (no queries would mean the default sampling)
-  evaluate_into(b, out.mutable_data(), nu, 1, device, series * m);
+  // Series on one abscissa: what depends on x alone is computed once for all of them.
+  const std::shared_ptr<engine> e = engine_for(device);
+  float* to = out.mutable_data();
+  run_cancellable(*e, [&](const std::atomic<bool>& cancel) {
+    eval_options options;
+    options.derivatives = nu;
+    options.cancel = &cancel;
+    e->eval->evaluate_series(b, options, to);
+  });
   return out;
 }
 

@@ -30,6 +30,7 @@ add_executable(vkinterp_cpu_tests
   cpu/frames_test.cpp
   cpu/natural_blocks_test.cpp
   cpu/sampling_test.cpp
+  cpu/series_test.cpp
   cpu/surface_test.cpp
   core/agreement_test.cpp
   core/chunking_test.cpp
@@ -55,7 +56,8 @@ add_executable(vkinterp_gpu_tests
   gpu/pipeline_cache_test.cpp
   gpu/packed_rows_test.cpp
   gpu/surface_conformance_test.cpp
-  gpu/frames_conformance_test.cpp)
+  gpu/frames_conformance_test.cpp
+  gpu/series_conformance_test.cpp)
 target_link_libraries(vkinterp_gpu_tests PRIVATE vkinterp::vkinterp vkinterp_internal GTest::gtest GTest::gtest_main
                                                  vkinterp_test_flags vkinterp_warnings vkinterp_executable)
 # The engine tests reach into the context's internals.

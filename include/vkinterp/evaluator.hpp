@@ -16,6 +16,7 @@ namespace vkinterp {
 namespace detail {
 struct prepared_inputs;
 struct arc_table;
+struct series_plan;
 }  // namespace detail
 
 struct eval_options {
@@ -71,6 +72,15 @@ class evaluator {
   samples evaluate(const batch& b, const eval_options& options = {});
   samples evaluate(const validated_batch& b, const eval_options& options = {});
 
+  // Series on one abscissa, as numpy holds them: the options.derivatives-th derivative alone
+  // (d^k/dx^k) of every curve of `b`, one float a sample, curve after curve into `out`, which
+  // holds every curve's samples. The curves must have one component. Where they share their x
+  // and their at_x, are open and are of one family among natural (its ends alike), pchip, akima,
+  // makima, monotone, cardinal and hermite (docs/MATH.md section 17), what depends on x alone is
+  // computed once for all of them; any other batch is evaluated as evaluate() does. Throws as
+  // evaluate() does.
+  void evaluate_series(const batch& b, const eval_options& options, float* out);
+
   // The arc length of every curve of `b` with a bound on its error (docs/FAMILIES.md).
   std::vector<arc_length> arc_lengths(const batch& b);
   std::vector<arc_length> arc_lengths(const validated_batch& b);
@@ -98,6 +108,10 @@ class evaluator {
   // Whether run() delivers packed rows (row_format) itself to a sink that asks for them; when
   // not, evaluate() packs the back end's vec4 rows on the host.
   virtual bool packs_rows() const { return false; }
+  // Evaluates series on one abscissa as `plan` has them (core/series.hpp) into `out`; false,
+  // with nothing written, where the back end cannot hold them (evaluate_series then takes the
+  // batch path). By default the CPU reference's twins (src/cpu/series.cpp), on this thread.
+  virtual bool run_series(const detail::series_plan& plan, const eval_options& options, float* out);
   // The tangents of natural curves `curves` of `b`, each point_count() * components floats.
   virtual std::vector<std::vector<float>> solve_natural(const batch& b, const std::vector<std::size_t>& curves,
                                                         const eval_options& options) = 0;
@@ -110,6 +124,8 @@ class evaluator {
   // Set while evaluate() or arc_lengths() runs.
   std::atomic<bool> busy_{false};
   void evaluate_valid(const batch& b, const eval_options& options, sample_sink& sink);
+  // evaluate_valid's work, once it holds the call and the lock.
+  void evaluate_held(const batch& b, const eval_options& options, sample_sink& sink);
   samples evaluate_valid(const batch& b, const eval_options& options);
   std::vector<arc_length> arc_lengths_valid(const batch& b);
   detail::prepared_inputs prepare(const batch& b, const eval_options& options);

@@ -219,4 +219,30 @@
   VKI_UINT row_width;               \
   VKI_UINT row_base[7];
 
+// ---- series on one abscissa (series.comp; src/gpu/series_runner.cpp, src/core/series.hpp) ----
+// Set 0: uniform texel buffers of the chunk's values (one float each), the factored rows (vec4
+// each), the series' end values (two floats each), the slopes (one float each), the queries'
+// intervals (one uint each) and weights (vec4 each); then storage texel buffers of the slopes
+// (the solve's results and scratch) and of the values evaluated (one float each).
+#define VKI_SERIES_BINDING_Y 0
+#define VKI_SERIES_BINDING_ROWS 1
+#define VKI_SERIES_BINDING_ENDS 2
+#define VKI_SERIES_BINDING_SLOPES 3
+#define VKI_SERIES_BINDING_INTERVALS 4
+#define VKI_SERIES_BINDING_WEIGHTS 5
+#define VKI_SERIES_BINDING_SOLVED 6
+#define VKI_SERIES_BINDING_OUT 7
+#define VKI_SERIES_BINDINGS 8
+// Specialization constants (0 is VKI_CONSTANT_LOCAL_SIZE): 1 for the solve, 0 for the values.
+#define VKI_SERIES_CONSTANT_SOLVE 1
+#define VKI_SERIES_CONSTANTS 2
+// Push constants of a series dispatch: points a series, series in the chunk, queries, the first
+// query of the dispatch, and the end rows' weights of the end values.
+#define VKI_SERIES_CONSTANTS_BLOCK \
+  VKI_UINT n;                      \
+  VKI_UINT series;                 \
+  VKI_UINT queries;                \
+  VKI_UINT query_base;             \
+  VKI_VEC2 end_weights;
+
 #endif

@@ -28,7 +28,7 @@ std::uint64_t batch_layout::curve_of_sample(std::uint64_t row) const noexcept {
 
 void validate(const batch& b) {
   if (b.curves.empty()) throw input_error("the batch has no curves");
-  for (std::size_t i = 0; i < b.curves.size(); ++i) validate(b.curves[i], i);
+  for (std::size_t i = 0; i < b.curves.size(); ++i) detail::validate(b.curves[i], i, i ? &b.curves[i - 1] : nullptr);
 }
 
 validated_batch::validated_batch(batch b) {

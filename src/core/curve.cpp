@@ -91,8 +91,18 @@ void check_magnitudes(const curve& c, std::uint64_t index, double p, double tang
   }
 }
 
-// The rules of docs/JOB_FORMAT.md for "x", "period", "at_x" and "extrapolate".
-void validate_abscissae(const curve& c, std::uint64_t index) {
+// The rules of docs/JOB_FORMAT.md for "x", "period", "at_x" and "extrapolate"; the loops over x
+// and at_x are skipped where `previous` passed them on the same arrays (a batch's series on one
+// abscissa share them: 10,000 series would check the same 1,000 abscissae 10,000 times).
+void validate_abscissae(const curve& c, std::uint64_t index, const curve* previous) {
+  const auto same = [](const values<double>& a, const values<double>& b) {
+    return a.size() == b.size() && a.data() == b.data();
+  };
+  const bool x_checked = previous && !c.x.empty() && same(c.x, previous->x) && previous->uses_abscissae() &&
+                         previous->point_count() == c.point_count();
+  const bool at_x_checked = x_checked && same(c.at_x, previous->at_x) && c.closed == previous->closed &&
+                            c.period == previous->period &&
+                            effective_extrapolation(c) == effective_extrapolation(*previous);
   if (c.end == end_condition::not_a_knot && c.closed) fail(index, "a closed curve has no ends for \"not-a-knot\"");
   if (!c.uses_abscissae()) {
     if (c.extrapolate != extrapolation::automatic) fail(index, "\"extrapolate\" applies to samples at \"at_x\"");
@@ -113,7 +123,7 @@ void validate_abscissae(const curve& c, std::uint64_t index) {
     fail(index, "\"x\" gives a cardinal curve its knots; drop \"exponent\" (or \"parameterization\")");
   }
   const std::uint64_t n = c.point_count();
-  if (!c.x.empty()) {
+  if (!c.x.empty() && !x_checked) {
     if (c.x.size() != n) fail(index, fmt::format("\"x\" has {} values for {} points", c.x.size(), n));
     for (std::size_t i = 0; i < c.x.size(); ++i) {
       if (!std::isfinite(c.x[i]))
@@ -151,7 +161,7 @@ void validate_abscissae(const curve& c, std::uint64_t index) {
   const double hi = c.closed ? lo + (c.x.empty() ? static_cast<double>(n) : c.period)
                              : (c.x.empty() ? static_cast<double>(n - 1) : c.x.back());
   const bool refuse = effective_extrapolation(c) == extrapolation::error;
-  for (std::size_t i = 0; i < c.at_x.size(); ++i) {
+  for (std::size_t i = 0; i < (at_x_checked ? 0 : c.at_x.size()); ++i) {
     const double v = c.at_x[i];
     if (!std::isfinite(v)) fail(index, fmt::format("\"at_x\"[{}] is {}", i, std::isnan(v) ? "NaN" : "infinite"));
     if (refuse && !(v >= lo && v <= hi)) {
@@ -219,6 +229,10 @@ end_condition effective_last_end(const curve& c) {
 }
 
 void validate(const curve& c, std::uint64_t index) {
+  detail::validate(c, index, nullptr);
+}
+
+void detail::validate(const curve& c, std::uint64_t index, const curve* previous) {
   if (c.components < 1 || c.components > 4) {
     fail(index, fmt::format("points have {} components; 1 to 4 are supported", c.components));
   }
@@ -327,7 +341,7 @@ void validate(const curve& c, std::uint64_t index) {
       fail(index, fmt::format("\"at\"[{}] = {} is outside [0, {}]", i, c.at[i], c.segment_count()));
     }
   }
-  validate_abscissae(c, index);
+  validate_abscissae(c, index, previous);
 }
 
 std::string_view to_string(curve_type t) noexcept {

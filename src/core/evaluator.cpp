@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -9,6 +10,8 @@
 #include "core/arc_length.hpp"
 #include "core/chunking.hpp"
 #include "core/evaluator_support.hpp"
+#include "core/series.hpp"
+#include "cpu/series.hpp"
 #include "vkinterp/error.hpp"
 
 namespace vkinterp {
@@ -49,6 +52,27 @@ class derivative_sink final : public sample_sink {
     std::copy_n(c.derivative, count, out.data() + first_row);
   }
   std::vector<glm::vec4> out;
+};
+
+// One column (the value or a derivative) of packed rows of one component, into `out`: in place
+// where the back end writes the sink's arrays, else copied.
+class column_sink final : public sample_sink {
+ public:
+  column_sink(float* out, int nu) : out_(out), nu_(nu) {}
+  row_format format() const override { return {1}; }
+  sample_destination destination(std::uint64_t) override {
+    sample_destination d;
+    if (nu_ == 0) d.packed[0] = out_;
+    return d;
+  }
+  void consume(std::uint64_t first_row, std::uint64_t count, const sample_columns& c) override {
+    const float* from = c.packed[nu_];
+    if (from != out_ + first_row) std::copy_n(from, count, out_ + first_row);
+  }
+
+ private:
+  float* out_;
+  int nu_;
 };
 
 // Packs a back end's vec4 rows for a sink of packed rows: into the sink's own arrays when it
@@ -329,9 +353,48 @@ samples evaluator::evaluate(const validated_batch& b, const eval_options& option
   return evaluate_valid(b.get(), options);
 }
 
+void evaluator::evaluate_series(const batch& b, const eval_options& options, float* out) {
+  check_options(options);
+  validate(b);
+  for (std::size_t i = 0; i < b.curves.size(); ++i) {
+    if (b.curves[i].components != 1) {
+      throw input_error(
+          fmt::format("curve {}: evaluate_series takes curves of one component, not {}", i, b.curves[i].components));
+    }
+  }
+  const one_call once(busy_, "evaluate_series");
+  const std::unique_lock<std::mutex> lock = entry_lock();
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<detail::series_plan> plan = detail::plan_series(b, options.derivatives, options.cancel);
+  stats_ = {};
+  if (!plan || !run_series(*plan, options, out)) {
+    column_sink sink(out, options.derivatives);
+    evaluate_held(b, options, sink);
+    return;
+  }
+  stats_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats_.samples = plan->series * plan->queries;
+}
+
+bool evaluator::run_series(const detail::series_plan& plan, const eval_options& options, float* out) {
+  std::vector<float> solved(plan.solve ? plan.n : 0);
+  for (std::uint64_t s = 0; s < plan.series; ++s) {
+    if (s % 256 == 0) detail::throw_if_cancelled(options);
+    const float* m = plan.solve ? solved.data() : plan.slopes.data() + s * plan.n;
+    if (plan.solve) detail::cpu::series_solve(plan, s, solved.data());
+    detail::cpu::series_evaluate(plan, plan.y + s * plan.n, m, out + s * plan.queries);
+  }
+  stats_.chunks = 1;
+  return true;
+}
+
 void evaluator::evaluate_valid(const batch& b, const eval_options& options, sample_sink& sink) {
   const one_call once(busy_, "evaluate");  // before the lock: a second call fails, not waits
   const std::unique_lock<std::mutex> lock = entry_lock();
+  evaluate_held(b, options, sink);
+}
+
+void evaluator::evaluate_held(const batch& b, const eval_options& options, sample_sink& sink) {
   const auto start = std::chrono::steady_clock::now();
   stats_ = {};
   const row_format format = sink.format();

@@ -121,6 +121,12 @@ struct surface_constants {
 };
 static_assert(sizeof(surface_constants) == 40, "std430: ten 32-bit words");
 
+// The series kernels.
+struct series_constants {
+  VKI_SERIES_CONSTANTS_BLOCK
+};
+static_assert(sizeof(series_constants) == 24, "std430: six 32-bit words");
+
 // The enums the image kernels switch on, by the numbers the kernels give them.
 template <class E>
 constexpr std::uint32_t value(E e) noexcept {

@@ -52,6 +52,16 @@ vulkan_evaluator::~vulkan_evaluator() {
   save_pipeline_cache();
 }
 
+bool vulkan_evaluator::run_series(const detail::series_plan& plan, const eval_options& options, float* out) {
+  return detail::watch_device(st_, [&] {
+    abandon_pending();
+    if (!series_) series_ = std::make_unique<series_runner>(st_);
+    const std::uint64_t budget = options.memory_budget ? options.memory_budget : default_budget();
+    stats_.chunks = series_->run(plan, out, budget, options.cancel, stats_.device_seconds);
+    return stats_.chunks != 0;
+  });
+}
+
 void vulkan_evaluator::run(const batch& b, const detail::prepared_inputs& prepared, const eval_options& options,
                            sample_sink& sink) {
   if (stats_.device_seconds < 0 && st_.info.limits.timestamps) stats_.device_seconds = 0.0;

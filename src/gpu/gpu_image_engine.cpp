@@ -264,7 +264,8 @@ class vulkan_image_engine final : public gpu_image_engine {
         st_(detail::state_of(*ctx_)),
         vk_(st_.vk),
         device_(st_.device),
-        chunk_bytes_(chunk_bytes ? chunk_bytes : default_chunk_bytes) {
+        chunk_bytes_(chunk_bytes ? chunk_bytes : default_chunk_bytes),
+        commands_(st_) {
     const device_limits& lim = st_.info.limits;
     max_elements_ = std::min<std::uint64_t>(lim.max_texel_buffer_elements, lim.max_storage_buffer_range / 16);
     memory_type_ = detail::choose_memory_type(st_, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
@@ -762,39 +763,7 @@ class vulkan_image_engine final : public gpu_image_engine {
         static_cast<std::uint32_t>(std::max(sizeof(gradient_constants), sizeof(upscale_constants))));
 
     const auto sizes = pool_sizes(1);
-    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.maxSets = 1;
-    pool_info.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
-    pool_info.pPoolSizes = sizes.data();
-    VkDescriptorPool pool = VK_NULL_HANDLE;
-    check(vk_.vkCreateDescriptorPool(device_, &pool_info, nullptr, &pool), "vkCreateDescriptorPool");
-    pool_ = {vk_, device_, pool};
-    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    alloc.descriptorPool = pool;
-    alloc.descriptorSetCount = 1;
-    const VkDescriptorSetLayout set_layout = set_layout_.get();
-    alloc.pSetLayouts = &set_layout;
-    check(vk_.vkAllocateDescriptorSets(device_, &alloc, &set_), "vkAllocateDescriptorSets");
-
-    command_pool_ = detail::make_command_pool(st_, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
-    const VkCommandPool cmd_pool = command_pool_.get();
-    VkCommandBufferAllocateInfo cb{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    cb.commandPool = cmd_pool;
-    cb.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    cb.commandBufferCount = 1;
-    check(vk_.vkAllocateCommandBuffers(device_, &cb, &commands_), "vkAllocateCommandBuffers");
-    VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    VkFence fence = VK_NULL_HANDLE;
-    check(vk_.vkCreateFence(device_, &fence_info, nullptr, &fence), "vkCreateFence");
-    fence_ = {vk_, device_, fence};
-    if (st_.info.limits.timestamps) {
-      VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-      q.queryType = VK_QUERY_TYPE_TIMESTAMP;
-      q.queryCount = 2;
-      VkQueryPool queries = VK_NULL_HANDLE;
-      check(vk_.vkCreateQueryPool(device_, &q, nullptr, &queries), "vkCreateQueryPool");
-      timestamps_ = {vk_, device_, queries};
-    }
+    set_ = detail::make_single_set(st_, set_layout_.get(), sizes);
     for (std::uint32_t b = b_out8; b < binding_count; ++b) ensure(b, 1);
   }
 
@@ -823,7 +792,7 @@ class vulkan_image_engine final : public gpu_image_engine {
     fresh.storage = b == b_between ? detail::make_device_buffer(st_, elements * element_size(b), usage)
                                    : detail::make_mapped_buffer(st_, elements * element_size(b), usage, memory_type_);
     VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstSet = set_;
+    write.dstSet = set_.set;
     write.dstBinding = b;
     write.descriptorCount = 1;
     write.descriptorType = descriptor_type(b);
@@ -855,15 +824,8 @@ class vulkan_image_engine final : public gpu_image_engine {
     if (raw) ensure(b_raw, pixels);
     *static_cast<std::uint32_t*>(buffers_[b_counter].storage.mapped) = 0;
     detail::flush(st_, buffers_[b_counter].storage);
-    check(vk_.vkResetCommandBuffer(commands_, 0), "vkResetCommandBuffer");
-    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    check(vk_.vkBeginCommandBuffer(commands_, &begin), "vkBeginCommandBuffer");
-    if (timestamps_) {
-      vk_.vkCmdResetQueryPool(commands_, timestamps_.get(), 0, 2);
-      vk_.vkCmdWriteTimestamp(commands_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, timestamps_.get(), 0);
-    }
-    vk_.vkCmdBindDescriptorSets(commands_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &set_, 0,
+    const VkCommandBuffer cmd = commands_.begin();
+    vk_.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &set_.set, 0,
                                 nullptr);
     for (std::size_t i = 0; i < passes.size(); ++i) {
       const pass& p = passes[i];
@@ -871,29 +833,16 @@ class vulkan_image_engine final : public gpu_image_engine {
         VkMemoryBarrier between{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
         between.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
         between.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
-        vk_.vkCmdPipelineBarrier(commands_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                                 0, 1, &between, 0, nullptr, 0, nullptr);
+        vk_.vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1,
+                                 &between, 0, nullptr, 0, nullptr);
       }
-      vk_.vkCmdBindPipeline(commands_, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
-      vk_.vkCmdPushConstants(commands_, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, p.constants_size,
+      vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
+      vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, p.constants_size,
                              p.constants);
-      vk_.vkCmdDispatch(commands_, (p.width + local_size - 1) / local_size, p.rows, 1);
+      vk_.vkCmdDispatch(cmd, (p.width + local_size - 1) / local_size, p.rows, 1);
     }
-    if (timestamps_) vk_.vkCmdWriteTimestamp(commands_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamps_.get(), 1);
     // The results, then the clip counter, become visible to the host.
-    VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-    barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    vk_.vkCmdPipelineBarrier(commands_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
-                             &barrier, 0, nullptr, 0, nullptr);
-    check(vk_.vkEndCommandBuffer(commands_), "vkEndCommandBuffer");
-    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    submit.commandBufferCount = 1;
-    submit.pCommandBuffers = &commands_;
-    const VkFence fence = fence_.get();
-    check(detail::queue_submit(st_, 1, &submit, fence), "vkQueueSubmit");
-    check(vk_.vkWaitForFences(device_, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
-    check(vk_.vkResetFences(device_, 1, &fence), "vkResetFences");
+    commands_.submit_and_wait();
   }
 
   // Unpacks a finished chunk into the result.
@@ -901,13 +850,9 @@ class vulkan_image_engine final : public gpu_image_engine {
                bool raw) {
     const std::uint64_t pixels = std::uint64_t{width} * rows, base = std::uint64_t{first_row} * width;
     for (std::uint32_t b : {b_out8, b_out16, b_raw, b_counter}) detail::invalidate(st_, buffers_[b].storage);
-    if (timestamps_) {
-      std::uint64_t ticks[2] = {};
-      check(vk_.vkGetQueryPoolResults(device_, timestamps_.get(), 0, 2, sizeof(ticks), ticks, sizeof(ticks[0]),
-                                      VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
-            "vkGetQueryPoolResults");
+    if (const double seconds = commands_.seconds(); seconds >= 0) {
       if (out.device_seconds < 0) out.device_seconds = 0;
-      out.device_seconds += detail::timestamp_seconds(st_.info.limits, ticks[0], ticks[1]);
+      out.device_seconds += seconds;
     }
     unpack_pixels(static_cast<const std::uint32_t*>(buffers_[bits == 16 ? b_out16 : b_out8].storage.mapped), pixels,
                   bits, out.pixels.rgba.data() + 4 * base);
@@ -927,12 +872,8 @@ class vulkan_image_engine final : public gpu_image_engine {
   std::uint32_t memory_type_ = 0;
   detail::unique_descriptor_set_layout set_layout_;
   detail::unique_pipeline_layout pipeline_layout_;
-  detail::unique_descriptor_pool pool_;
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
-  detail::unique_command_pool command_pool_;
-  VkCommandBuffer commands_ = VK_NULL_HANDLE;
-  detail::unique_fence fence_;
-  detail::unique_query_pool timestamps_;
+  detail::single_set set_;
+  detail::one_shot_commands commands_;
   std::map<detail::shader_id, detail::unique_shader_module> modules_;
   std::map<std::tuple<detail::shader_id, std::vector<std::uint32_t>>, detail::unique_pipeline> pipelines_;
   std::array<buffer, binding_count> buffers_;

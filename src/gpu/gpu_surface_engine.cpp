@@ -91,7 +91,8 @@ class vulkan_surface_engine final : public surface_engine {
         vk_(st_.vk),
         device_(st_.device),
         chunk_bytes_(chunk_bytes ? chunk_bytes : default_chunk_bytes),
-        output_(output) {
+        output_(output),
+        commands_(st_) {
     memory_type_ = detail::choose_memory_type(st_, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
     create_objects();
   }
@@ -333,13 +334,9 @@ class vulkan_surface_engine final : public surface_engine {
         *column[b - b_position] = rows;
       }
       if (sink) sink->consume(c.first, c.samples, columns);
-      if (timestamps_) {
-        std::uint64_t ticks[2] = {};
-        check(vk_.vkGetQueryPoolResults(device_, timestamps_.get(), 0, 2, sizeof(ticks), ticks, sizeof(ticks[0]),
-                                        VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
-              "vkGetQueryPoolResults");
+      if (const double seconds = commands_.seconds(); seconds >= 0) {
         if (out.device_seconds < 0) out.device_seconds = 0;
-        out.device_seconds += detail::timestamp_seconds(st_.info.limits, ticks[0], ticks[1]);
+        out.device_seconds += seconds;
       }
     }
   }
@@ -384,33 +381,13 @@ class vulkan_surface_engine final : public surface_engine {
     const auto gy = static_cast<std::uint32_t>((groups + gx - 1) / gx);
     detail::wire::surface_constants pc{piece_count, static_cast<std::uint32_t>(invocations), gx * local_size, {}};
     std::copy(row_base.begin(), row_base.end(), pc.row_base);
-    check(vk_.vkResetCommandBuffer(commands_, 0), "vkResetCommandBuffer");
-    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    check(vk_.vkBeginCommandBuffer(commands_, &begin), "vkBeginCommandBuffer");
-    if (timestamps_) {
-      vk_.vkCmdResetQueryPool(commands_, timestamps_.get(), 0, 2);
-      vk_.vkCmdWriteTimestamp(commands_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, timestamps_.get(), 0);
-    }
-    vk_.vkCmdBindPipeline(commands_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
-    vk_.vkCmdBindDescriptorSets(commands_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &set_, 0,
+    const VkCommandBuffer cmd = commands_.begin();
+    vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+    vk_.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &set_.set, 0,
                                 nullptr);
-    vk_.vkCmdPushConstants(commands_, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(pc), &pc);
-    vk_.vkCmdDispatch(commands_, gx, gy, 1);
-    if (timestamps_) vk_.vkCmdWriteTimestamp(commands_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamps_.get(), 1);
-    VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-    barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    vk_.vkCmdPipelineBarrier(commands_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
-                             &barrier, 0, nullptr, 0, nullptr);
-    check(vk_.vkEndCommandBuffer(commands_), "vkEndCommandBuffer");
-    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    submit.commandBufferCount = 1;
-    submit.pCommandBuffers = &commands_;
-    const VkFence fence = fence_.get();
-    check(detail::queue_submit(st_, 1, &submit, fence), "vkQueueSubmit");
-    check(vk_.vkWaitForFences(device_, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
-    check(vk_.vkResetFences(device_, 1, &fence), "vkResetFences");
+    vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(pc), &pc);
+    vk_.vkCmdDispatch(cmd, gx, gy, 1);
+    commands_.submit_and_wait();
   }
 
   void create_objects() {
@@ -420,37 +397,7 @@ class vulkan_surface_engine final : public surface_engine {
     pipeline_layout_ = detail::make_pipeline_layout(st_, set_layout_.get(), sizeof(detail::wire::surface_constants));
     const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, b_position},
                                           {descriptor_type(b_position, output_), binding_count - b_position}};
-    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.maxSets = 1;
-    pool_info.poolSizeCount = 2;
-    pool_info.pPoolSizes = sizes;
-    VkDescriptorPool pool = VK_NULL_HANDLE;
-    check(vk_.vkCreateDescriptorPool(device_, &pool_info, nullptr, &pool), "vkCreateDescriptorPool");
-    pool_ = {vk_, device_, pool};
-    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    alloc.descriptorPool = pool;
-    alloc.descriptorSetCount = 1;
-    const VkDescriptorSetLayout set_layout = set_layout_.get();
-    alloc.pSetLayouts = &set_layout;
-    check(vk_.vkAllocateDescriptorSets(device_, &alloc, &set_), "vkAllocateDescriptorSets");
-    command_pool_ = detail::make_command_pool(st_, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT);
-    VkCommandBufferAllocateInfo cb{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    cb.commandPool = command_pool_.get();
-    cb.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    cb.commandBufferCount = 1;
-    check(vk_.vkAllocateCommandBuffers(device_, &cb, &commands_), "vkAllocateCommandBuffers");
-    VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    VkFence fence = VK_NULL_HANDLE;
-    check(vk_.vkCreateFence(device_, &fence_info, nullptr, &fence), "vkCreateFence");
-    fence_ = {vk_, device_, fence};
-    if (st_.info.limits.timestamps) {
-      VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-      q.queryType = VK_QUERY_TYPE_TIMESTAMP;
-      q.queryCount = 2;
-      VkQueryPool queries = VK_NULL_HANDLE;
-      check(vk_.vkCreateQueryPool(device_, &q, nullptr, &queries), "vkCreateQueryPool");
-      timestamps_ = {vk_, device_, queries};
-    }
+    set_ = detail::make_single_set(st_, set_layout_.get(), sizes);
     for (std::uint32_t b = 0; b < binding_count; ++b) ensure(b, 1);
   }
 
@@ -492,7 +439,7 @@ class vulkan_surface_engine final : public surface_engine {
     if (own.view) {
       const VkBufferView view = own.view.get();
       VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-      write.dstSet = set_;
+      write.dstSet = set_.set;
       write.dstBinding = b;
       write.descriptorCount = 1;
       write.descriptorType = descriptor_type(b, output_);
@@ -507,7 +454,7 @@ class vulkan_surface_engine final : public surface_engine {
   void write_descriptor(std::uint32_t b, VkBuffer target, VkDeviceSize offset, VkDeviceSize range) {
     const VkDescriptorBufferInfo info{target, offset, range};
     VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstSet = set_;
+    write.dstSet = set_.set;
     write.dstBinding = b;
     write.descriptorCount = 1;
     write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
@@ -530,12 +477,8 @@ class vulkan_surface_engine final : public surface_engine {
   std::uint32_t memory_type_ = 0;
   detail::unique_descriptor_set_layout set_layout_;
   detail::unique_pipeline_layout pipeline_layout_;
-  detail::unique_descriptor_pool pool_;
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
-  detail::unique_command_pool command_pool_;
-  VkCommandBuffer commands_ = VK_NULL_HANDLE;
-  detail::unique_fence fence_;
-  detail::unique_query_pool timestamps_;
+  detail::single_set set_;
+  detail::one_shot_commands commands_;
   detail::unique_shader_module module_;
   std::map<std::array<std::uint32_t, VKI_SURFACE_CONSTANTS>, detail::unique_pipeline> pipelines_;
   std::array<buffer, binding_count> buffers_;

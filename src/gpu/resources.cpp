@@ -234,4 +234,85 @@ std::optional<imported_array> import_host_array(const context_state& st, void* d
   return out;
 }
 
+single_set make_single_set(const context_state& st, VkDescriptorSetLayout layout,
+                           std::span<const VkDescriptorPoolSize> sizes) {
+  const vk_dispatch& vk = st.vk;
+  single_set out;
+  VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  pool_info.maxSets = 1;
+  pool_info.poolSizeCount = static_cast<std::uint32_t>(sizes.size());
+  pool_info.pPoolSizes = sizes.data();
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  check(vk.vkCreateDescriptorPool(st.device, &pool_info, nullptr, &pool), "vkCreateDescriptorPool");
+  out.pool = {vk, st.device, pool};
+  VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  alloc.descriptorPool = pool;
+  alloc.descriptorSetCount = 1;
+  alloc.pSetLayouts = &layout;
+  check(vk.vkAllocateDescriptorSets(st.device, &alloc, &out.set), "vkAllocateDescriptorSets");
+  return out;
+}
+
+one_shot_commands::one_shot_commands(context_state& st)
+    : st_(st), pool_(make_command_pool(st, VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT)) {
+  const vk_dispatch& vk = st.vk;
+  VkCommandBufferAllocateInfo cb{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  cb.commandPool = pool_.get();
+  cb.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  cb.commandBufferCount = 1;
+  check(vk.vkAllocateCommandBuffers(st.device, &cb, &commands_), "vkAllocateCommandBuffers");
+  VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VkFence fence = VK_NULL_HANDLE;
+  check(vk.vkCreateFence(st.device, &fence_info, nullptr, &fence), "vkCreateFence");
+  fence_ = {vk, st.device, fence};
+  if (st.info.limits.timestamps) {
+    VkQueryPoolCreateInfo q{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    q.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    q.queryCount = 2;
+    VkQueryPool queries = VK_NULL_HANDLE;
+    check(vk.vkCreateQueryPool(st.device, &q, nullptr, &queries), "vkCreateQueryPool");
+    timestamps_ = {vk, st.device, queries};
+  }
+}
+
+VkCommandBuffer one_shot_commands::begin() {
+  const vk_dispatch& vk = st_.vk;
+  check(vk.vkResetCommandBuffer(commands_, 0), "vkResetCommandBuffer");
+  VkCommandBufferBeginInfo info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  info.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  check(vk.vkBeginCommandBuffer(commands_, &info), "vkBeginCommandBuffer");
+  if (timestamps_) {
+    vk.vkCmdResetQueryPool(commands_, timestamps_.get(), 0, 2);
+    vk.vkCmdWriteTimestamp(commands_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, timestamps_.get(), 0);
+  }
+  return commands_;
+}
+
+void one_shot_commands::submit_and_wait() {
+  const vk_dispatch& vk = st_.vk;
+  if (timestamps_) vk.vkCmdWriteTimestamp(commands_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamps_.get(), 1);
+  VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+  barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+  vk.vkCmdPipelineBarrier(commands_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &barrier,
+                          0, nullptr, 0, nullptr);
+  check(vk.vkEndCommandBuffer(commands_), "vkEndCommandBuffer");
+  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &commands_;
+  const VkFence fence = fence_.get();
+  check(queue_submit(st_, 1, &submit, fence), "vkQueueSubmit");
+  check(vk.vkWaitForFences(st_.device, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  check(vk.vkResetFences(st_.device, 1, &fence), "vkResetFences");
+}
+
+double one_shot_commands::seconds() const {
+  if (!timestamps_) return -1;
+  std::uint64_t ticks[2] = {};
+  check(st_.vk.vkGetQueryPoolResults(st_.device, timestamps_.get(), 0, 2, sizeof(ticks), ticks, sizeof(ticks[0]),
+                                     VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+        "vkGetQueryPoolResults");
+  return timestamp_seconds(st_.info.limits, ticks[0], ticks[1]);
+}
+
 }  // namespace vkinterp::detail

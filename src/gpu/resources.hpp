@@ -75,6 +75,36 @@ unique_descriptor_set_layout make_set_layout(const context_state& st, std::span<
 unique_pipeline_layout make_pipeline_layout(const context_state& st, VkDescriptorSetLayout set_layout,
                                             std::uint32_t push_bytes);
 
+// One descriptor set of `layout`, from a pool of its own holding `sizes`.
+struct single_set {
+  unique_descriptor_pool pool;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+};
+single_set make_single_set(const context_state& st, VkDescriptorSetLayout layout,
+                           std::span<const VkDescriptorPoolSize> sizes);
+
+// A command buffer of a pool of its own, recorded, submitted and waited for one use at a time,
+// with a timestamp before and after its commands where the device has them: the image, surface
+// and series engines' work.
+class one_shot_commands {
+ public:
+  explicit one_shot_commands(context_state& st);
+  // Resets the command buffer and begins it, with the first timestamp.
+  VkCommandBuffer begin();
+  // Writes the last timestamp, makes the shaders' writes visible to the host, ends the command
+  // buffer, submits it and waits for it.
+  void submit_and_wait();
+  // The seconds between the last submission's timestamps, or -1 where the device has none.
+  double seconds() const;
+
+ private:
+  context_state& st_;
+  unique_command_pool pool_;
+  VkCommandBuffer commands_ = VK_NULL_HANDLE;
+  unique_fence fence_;
+  unique_query_pool timestamps_;
+};
+
 // A compute pipeline of `module`'s main() with specialization constant i set to constants[i],
 // through `cache` (VK_NULL_HANDLE for none). Throws vulkan_error naming vkCreateComputePipelines.
 unique_pipeline make_compute_pipeline(const context_state& st, VkShaderModule module, VkPipelineLayout layout,

@@ -32,6 +32,7 @@
 #include "gpu/jobs.hpp"
 #include "gpu/pipeline_cache.hpp"
 #include "gpu/resources.hpp"
+#include "gpu/series_runner.hpp"
 #include "gpu/shaders.hpp"
 #include "vkinterp/gpu_evaluator.hpp"
 
@@ -174,6 +175,7 @@ class vulkan_evaluator final : public gpu_evaluator {
   // Packed rows come from the storage-buffer build's kernels; the texel path packs on the host.
   bool packs_rows() const override { return out_ != detail::output_binding::texel_buffer; }
   recorded_job prepare_record_valid(const batch& b, const eval_options& options) override;
+  bool run_series(const detail::series_plan& plan, const eval_options& options, float* out) override;
 
  private:
   // ---- evaluate(): runs, pipelines and dispatches (curve_dispatch.cpp) ----
@@ -349,6 +351,8 @@ class vulkan_evaluator final : public gpu_evaluator {
   // Finished jobs' resources for later jobs; goes before the context, and jobs that outlive the
   // engine free their own.
   std::shared_ptr<detail::job_cache> job_cache_ = std::make_shared<detail::job_cache>();
+  // Series on one abscissa (series_runner.cpp), made at their first evaluation.
+  std::unique_ptr<series_runner> series_;
   // Expires with the engine: a job prepared for record mode refuses to record after that.
   std::shared_ptr<char> alive_ = std::make_shared<char>();
 };

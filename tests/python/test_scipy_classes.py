@@ -158,15 +158,18 @@ def test_bad_input_names_the_datum():
 
 def test_ctrl_c_raises_keyboard_interrupt():
     # SIGINT a third of a second into a call of a few seconds: the evaluation is cancelled and
-    # the call raises KeyboardInterrupt.
+    # the call raises KeyboardInterrupt. Periodic splines take the batch path, which runs the
+    # seconds this needs; series on one abscissa are checked between chunks the same way, but
+    # 9 M values of them take a tenth of a second.
     import signal
     import threading
 
     rng = np.random.default_rng(9)
     x = np.cumsum(rng.uniform(0.5, 1.5, 2000))
     y = rng.normal(size=(3000, 2000)).astype(np.float32)
+    y[:, -1] = y[:, 0]
     xq = rng.uniform(x[0], x[-1], 3000)
-    spline = vkinterp.CubicSpline(x, y, axis=-1, device=DEVICE)
+    spline = vkinterp.CubicSpline(x, y, axis=-1, bc_type="periodic", device=DEVICE)
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
     try:

@@ -1,0 +1,215 @@
+// Series on one abscissa (evaluator::evaluate_series) on the CPU reference: natural splines
+// against a double-precision solve of SciPy's system written here (Gaussian elimination with
+// partial pivoting, not the factorization the library makes once for every series), every
+// family against the double-precision reference of the batch path's tests, and the batches that
+// are not such series.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "support/check.hpp"
+#include "support/series_batch.hpp"
+#include "vkinterp/error.hpp"
+#include "vkinterp/evaluator.hpp"
+
+namespace vkinterp::test {
+namespace {
+
+// SciPy's CubicSpline slopes of (x, y) with the ends of `s` (values v0, v1: a clamped end's
+// slope, a natural end's second derivative), by dense elimination.
+std::vector<double> scipy_slopes(const std::vector<double>& x, const std::vector<double>& y, end_condition first,
+                                 end_condition last, double v0, double v1) {
+  const std::size_t n = x.size();
+  std::vector<double> h(n - 1), d(n - 1);
+  for (std::size_t j = 0; j + 1 < n; ++j) h[j] = x[j + 1] - x[j], d[j] = (y[j + 1] - y[j]) / h[j];
+  std::vector<std::vector<double>> a(n, std::vector<double>(n + 1, 0.0));
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    a[i][i - 1] = h[i];
+    a[i][i] = 2 * (h[i - 1] + h[i]);
+    a[i][i + 1] = h[i - 1];
+    a[i][n] = 3 * (h[i] * d[i - 1] + h[i - 1] * d[i]);
+  }
+  if (first == end_condition::tangents) {
+    a[0][0] = 1, a[0][n] = v0;
+  } else if (first == end_condition::natural) {
+    a[0][0] = 2, a[0][1] = 1, a[0][n] = 3 * d[0] - 0.5 * v0 * h[0];
+  } else {
+    const double w = x[2] - x[0];
+    a[0][0] = h[1], a[0][1] = w, a[0][n] = ((h[0] + 2 * w) * h[1] * d[0] + h[0] * h[0] * d[1]) / w;
+  }
+  if (last == end_condition::tangents) {
+    a[n - 1][n - 1] = 1, a[n - 1][n] = v1;
+  } else if (last == end_condition::natural) {
+    a[n - 1][n - 2] = 1, a[n - 1][n - 1] = 2, a[n - 1][n] = 3 * d[n - 2] + 0.5 * v1 * h[n - 2];
+  } else {
+    const double w = x[n - 1] - x[n - 3];
+    a[n - 1][n - 2] = w, a[n - 1][n - 1] = h[n - 3];
+    a[n - 1][n] = (h[n - 2] * h[n - 2] * d[n - 3] + (2 * w + h[n - 2]) * h[n - 3] * d[n - 2]) / w;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t p = k;
+    for (std::size_t i = k + 1; i < n; ++i) {
+      if (std::fabs(a[i][k]) > std::fabs(a[p][k])) p = i;
+    }
+    std::swap(a[k], a[p]);
+    for (std::size_t i = k + 1; i < n; ++i) {
+      const double f = a[i][k] / a[k][k];
+      for (std::size_t j = k; j <= n; ++j) a[i][j] -= f * a[k][j];
+    }
+  }
+  std::vector<double> m(n);
+  for (std::size_t k = n; k-- > 0;) {
+    double r = a[k][n];
+    for (std::size_t j = k + 1; j < n; ++j) r -= a[k][j] * m[j];
+    m[k] = r / a[k][k];
+  }
+  return m;
+}
+
+// The nu-th derivative at q of the piecewise cubic Hermite interpolant of (x, y, m), its end
+// intervals continued.
+double hermite_at(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& m, double q,
+                  int nu) {
+  std::size_t j = 0;
+  while (j + 2 < x.size() && q >= x[j + 1]) ++j;
+  const double h = x[j + 1] - x[j], d = (y[j + 1] - y[j]) / h;
+  // y0 + m0 s + c2 s^2 + c3 s^3 in s = q - x[j]
+  const double c2 = (3 * d - 2 * m[j] - m[j + 1]) / h, c3 = (m[j] + m[j + 1] - 2 * d) / (h * h), s = q - x[j];
+  if (nu == 0) return y[j] + s * (m[j] + s * (c2 + s * c3));
+  if (nu == 1) return m[j] + s * (2 * c2 + 3 * s * c3);
+  return 2 * c2 + 6 * s * c3;
+}
+
+std::vector<float> run_series(evaluator& e, const batch& b, int nu, std::uint64_t budget = 0) {
+  std::uint64_t rows = 0;
+  for (const curve& c : b.curves) rows += c.sample_count();
+  std::vector<float> out(rows, -1.0f);
+  eval_options o;
+  o.derivatives = nu;
+  o.memory_budget = budget;
+  e.evaluate_series(b, o, out.data());
+  return out;
+}
+
+// The nu-th column of the batch path's rows.
+std::vector<float> batch_path(evaluator& e, const batch& b, int nu) {
+  eval_options o;
+  o.derivatives = nu;
+  const samples s = e.evaluate(b, o);
+  const std::vector<glm::vec4>& column = nu == 0 ? s.position : nu == 1 ? s.derivative : s.second;
+  std::vector<float> out;
+  for (const glm::vec4& v : column) out.push_back(v.x);
+  return out;
+}
+
+// The largest |a - b| over the largest |b|.
+double relative_gap(const std::vector<float>& a, const std::vector<double>& b) {
+  double gap = 0, scale = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    gap = std::max(gap, std::fabs(a[i] - b[i])), scale = std::max(scale, std::fabs(b[i]));
+  return gap / scale;
+}
+
+TEST(Series, NaturalSplinesMatchADoublePrecisionSolveOfScipysSystem) {
+  auto cpu = make_cpu_evaluator();
+  const end_condition kinds[] = {end_condition::natural, end_condition::not_a_knot, end_condition::tangents};
+  for (const end_condition first : kinds) {
+    for (const end_condition last : kinds) {
+      for (const bool second : {false, true}) {
+        if (second && first != end_condition::natural && last != end_condition::natural) continue;
+        series_shape s;
+        s.first = first, s.last = last, s.end_second = second;
+        const batch b = series_batch(40 + static_cast<std::uint32_t>(first) * 3 + static_cast<std::uint32_t>(last), s);
+        for (int nu = 0; nu <= 2; ++nu) {
+          const std::vector<float> got = run_series(*cpu, b, nu);
+          std::vector<double> want;
+          for (const curve& c : b.curves) {
+            const std::vector<double> x(c.x.data(), c.x.data() + c.x.size());
+            const std::vector<double> y(c.points.data(), c.points.data() + c.points.size());
+            const auto value = [&](std::size_t side, end_condition kind) -> double {
+              if (kind == end_condition::tangents) return c.end_tangents[side];
+              return c.end_second.empty() ? 0.0 : c.end_second[side];
+            };
+            const std::vector<double> m = scipy_slopes(x, y, first, last, value(0, first), value(1, last));
+            for (const double q : c.at_x) want.push_back(hermite_at(x, y, m, q, nu));
+          }
+          // float32 data, float32 sweeps: a few hundred ULPs of scale at most on 30 uneven points
+          // with queries 20% beyond the ends; a wrong row is several orders more.
+          EXPECT_LT(relative_gap(got, want), 2e-5)
+              << to_string(first) << "/" << to_string(last) << " second " << second << " nu " << nu;
+        }
+      }
+    }
+  }
+}
+
+TEST(Series, EveryFamilyAndExtrapolationMatchesTheDoubleReference) {
+  auto cpu = make_cpu_evaluator();
+  const curve_type types[] = {curve_type::natural,  curve_type::pchip,    curve_type::akima,  curve_type::makima,
+                              curve_type::monotone, curve_type::cardinal, curve_type::hermite};
+  const extrapolation modes[] = {extrapolation::cubic, extrapolation::clamp, extrapolation::linear,
+                                 extrapolation::periodic};
+  for (const curve_type type : types) {
+    for (const extrapolation ex : modes) {
+      series_shape s;
+      s.type = type, s.extrapolate = ex;
+      const batch b = series_batch(70 + static_cast<std::uint32_t>(type), s);
+      // The three columns of rows as the batch path's samples hold them, for the reference's check.
+      samples got;
+      std::vector<glm::vec4>* columns[] = {&got.position, &got.derivative, &got.second};
+      for (int nu = 0; nu <= 2; ++nu) {
+        for (const float v : run_series(*cpu, b, nu)) columns[nu]->push_back(glm::vec4(v, 0, 0, 0));
+      }
+      const deviation d = deviation_from_reference(b, got, true);
+      EXPECT_TRUE(d.within_budget()) << to_string(type) << " " << to_string(ex) << ": " << d.position_ulps << " "
+                                     << d.derivative_ulps << " " << d.second_ulps << " ULPs";
+      if (type == curve_type::pchip || type == curve_type::monotone) {
+        for (std::size_t r = 0; r < got.position.size(); ++r) ASSERT_FALSE(std::isnan(got.position[r].x)) << r;
+      }
+    }
+  }
+}
+
+TEST(Series, BatchesThatAreNotSeriesOnOneAbscissaTakeTheBatchPath) {
+  auto cpu = make_cpu_evaluator();
+  series_shape s;
+  s.type = curve_type::pchip;
+  batch different_x = series_batch(90, s);
+  std::vector<double> x = different_x.curves[3].x.to_vector();
+  x.back() += 0.5;
+  different_x.curves[3].x = values<double>(x);
+  batch closed = series_batch(91, s);
+  for (curve& c : closed.curves) c.closed = true, c.period = c.x.back() - c.x.front() + 1.0;
+  s.points = 3;
+  batch short_curves = series_batch(92, s);
+  for (batch* b : {&different_x, &closed, &short_curves}) {
+    for (int nu = 0; nu <= 2; ++nu) EXPECT_EQ(run_series(*cpu, *b, nu), batch_path(*cpu, *b, nu)) << nu;
+  }
+}
+
+TEST(Series, BadSeriesAreRefusedByName) {
+  auto cpu = make_cpu_evaluator();
+  batch b = series_batch(93, {});
+  std::vector<float> y = b.curves[2].points.to_vector();
+  y[5] = NAN;
+  b.curves[2].points = values<float>(y);
+  std::vector<float> out(b.curves.size() * b.curves[0].at_x.size());
+  EXPECT_THROW(
+      {
+        try {
+          cpu->evaluate_series(b, {}, out.data());
+        } catch (const input_error& e) {
+          EXPECT_STREQ(e.what(), "curve 2, point 5: coordinate x is NaN");
+          throw;
+        }
+      },
+      input_error);
+  batch two = series_batch(94, {});
+  two.curves[1].components = 2;
+  two.curves[1].points = values<float>(std::vector<float>(60, 1.0f));
+  EXPECT_THROW(cpu->evaluate_series(two, {}, out.data()), input_error);
+}
+
+}  // namespace
+}  // namespace vkinterp::test

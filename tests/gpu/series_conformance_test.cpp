@@ -1,0 +1,102 @@
+// Series on one abscissa (evaluator::evaluate_series) on the device against the CPU reference:
+// every family, derivative and extrapolation, in one chunk and in many; the bits are the CPU's
+// on a CPU-type device (lavapipe), within gpu_ulp_budget of scale elsewhere.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "support/gpu_fixture.hpp"
+#include "support/series_batch.hpp"
+
+namespace vkinterp::test {
+namespace {
+
+class SeriesGpu : public gpu_test {
+ protected:
+  static std::vector<float> run(evaluator& e, const batch& b, int nu, std::uint64_t budget) {
+    std::vector<float> out(b.curves.size() * b.curves[0].at_x.size(), -1.0f);
+    eval_options o;
+    o.derivatives = nu;
+    o.memory_budget = budget;
+    e.evaluate_series(b, o, out.data());
+    return out;
+  }
+  // The largest difference in ULPs of the largest |value|.
+  static double ulps_of_scale(const std::vector<float>& a, const std::vector<float>& b) {
+    double gap = 0, scale = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      gap = std::max(gap, std::fabs(static_cast<double>(a[i]) - b[i]));
+      scale = std::max(scale, std::fabs(static_cast<double>(b[i])));
+    }
+    return gap / (scale * 0x1p-23);
+  }
+};
+
+TEST_F(SeriesGpu, EveryFamilyAndExtrapolationMatchesTheCpuInOneChunkAndInMany) {
+  auto g = gpu();
+  auto cpu = make_cpu_evaluator();
+  const bool cpu_device = ctx_->device().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  struct family {
+    curve_type type;
+    end_condition first, last;
+    bool second;
+  };
+  const family families[] = {
+      {curve_type::natural, end_condition::automatic, end_condition::automatic, false},
+      {curve_type::natural, end_condition::natural, end_condition::tangents, true},
+      {curve_type::natural, end_condition::tangents, end_condition::not_a_knot, false},
+      {curve_type::pchip, end_condition::automatic, end_condition::automatic, false},
+      {curve_type::akima, end_condition::automatic, end_condition::automatic, false},
+      {curve_type::makima, end_condition::automatic, end_condition::automatic, false},
+      {curve_type::monotone, end_condition::automatic, end_condition::automatic, false},
+      {curve_type::cardinal, end_condition::automatic, end_condition::automatic, false},
+      {curve_type::hermite, end_condition::automatic, end_condition::automatic, false},
+  };
+  std::uint32_t seed = 200;
+  for (const family& f : families) {
+    for (const extrapolation ex : {extrapolation::cubic, extrapolation::clamp, extrapolation::linear}) {
+      series_shape s;
+      s.type = f.type, s.first = f.first, s.last = f.last, s.end_second = f.second, s.extrapolate = ex;
+      s.count = 300, s.points = 50, s.queries = 130;
+      const batch b = series_batch(++seed, s);
+      for (int nu = 0; nu <= 2; ++nu) {
+        const std::vector<float> want = run(*cpu, b, nu, 0);
+        // Default budget: one chunk. 32 KiB: a few dozen series a chunk.
+        for (const std::uint64_t budget : {0ull, 32ull << 10}) {
+          const std::vector<float> got = run(*g, b, nu, budget);
+          const std::string what = std::string(to_string(f.type)) + " " + std::string(to_string(ex)) + " nu " +
+                                   std::to_string(nu) + " budget " + std::to_string(budget);
+          if (cpu_device) {
+            EXPECT_EQ(got, want) << what;
+          } else {
+            EXPECT_LE(ulps_of_scale(got, want), gpu_ulp_budget) << what;
+          }
+          EXPECT_EQ(g->last_stats().chunks, budget ? 10u : 1u) << what;
+          EXPECT_EQ(g->last_stats().samples, want.size()) << what;
+        }
+      }
+    }
+  }
+}
+
+TEST_F(SeriesGpu, SeriesBeyondTheBudgetTakeTheBatchPath) {
+  auto g = gpu();
+  auto cpu = make_cpu_evaluator();
+  series_shape s;
+  s.type = curve_type::pchip, s.count = 8, s.points = 4000, s.queries = 50;
+  const batch b = series_batch(300, s);
+  // 64 KiB holds no series of 4,000 points (their rows alone take 64,000 bytes): the batch path
+  // evaluates them, in its own chunks.
+  const std::vector<float> got = run(*g, b, 1, 64 << 10);
+  eval_options o;
+  o.derivatives = 1;
+  std::vector<float> want;
+  for (const glm::vec4& v : cpu->evaluate(b, o).derivative) want.push_back(v.x);
+  EXPECT_LE(ulps_of_scale(got, want), gpu_ulp_budget);
+  EXPECT_GT(g->last_stats().chunks, 1u);
+}
+
+}  // namespace
+}  // namespace vkinterp::test
