@@ -27,9 +27,12 @@ struct series {
   // Segment j's chord slope and width, wrapped on closed curves.
   double slope(std::ptrdiff_t j) const { return s[wrap(j)]; }
   double width(std::ptrdiff_t j) const { return h[wrap(j)]; }
+  // (Indices stay within a few segments of the curve: a step or two, not a division.)
   std::size_t wrap(std::ptrdiff_t j) const {
     const auto m = static_cast<std::ptrdiff_t>(h.size());
-    return static_cast<std::size_t>((j % m + m) % m);
+    while (j < 0) j += m;
+    while (j >= m) j -= m;
+    return static_cast<std::size_t>(j);
   }
 };
 
