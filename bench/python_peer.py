@@ -4,7 +4,7 @@
     PYTHONPATH=build/default/python /usr/bin/python3 bench/python_peer.py [--series N] [--points N]
         [--queries N] [--repeat R]
 
-The workload of issue "Python package" and of vkinterp_bench's natural_x_1d / pchip_x_1d:
+The workload of vkinterp_bench's natural_x_1d / pchip_x_1d:
 10,000 series of 1,000 uneven points, each evaluated at 1,000 query points (10 M values), y
 C-contiguous float32 with the points along the last axis (vkinterp reads it in place; SciPy
 takes it as given and computes in float64). For each class it prints the best of R runs of SciPy,

@@ -93,12 +93,12 @@ def main():
           f"SciPy {scipy.__version__}, numpy {np.__version__} (one thread)")
     if "device" in context:
         print(f"device: {context['device']}")
-    print(f"{'workload':<14} {'back end':<16} {'M rows/s':>9} {'/ SciPy':>8}")
+    print(f"{'workload':<14} {'back end':<21} {'M rows/s':>9} {'/ SciPy':>8}")
     for workload, peer in scipy_rates.items():
-        print(f"{workload:<14} {'scipy':<16} {peer / 1e6:9.1f} {1.0:7.2f}x")
+        print(f"{workload:<14} {'scipy':<21} {peer / 1e6:9.1f} {1.0:7.2f}x")
         for (w, backend), rate in sorted(rates.items()):
             if w == workload:
-                print(f"{workload:<14} {backend:<16} {rate / 1e6:9.1f} {rate / peer:7.2f}x")
+                print(f"{workload:<14} {backend:<21} {rate / 1e6:9.1f} {rate / peer:7.2f}x")
     missing = [w for w in scipy_rates if not any(k[0] == w for k in rates)]
     if missing:
         sys.exit(f"vkinterp_bench ran none of {', '.join(missing)}")
