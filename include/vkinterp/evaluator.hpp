@@ -72,13 +72,15 @@ class evaluator {
   samples evaluate(const batch& b, const eval_options& options = {});
   samples evaluate(const validated_batch& b, const eval_options& options = {});
 
-  // Series on one abscissa, as numpy holds them: the options.derivatives-th derivative alone
-  // (d^k/dx^k) of every curve of `b`, one float a sample, curve after curve into `out`, which
-  // holds every curve's samples. The curves must have one component. Where they share their x
-  // and their at_x, are open and are of one family among natural (its ends alike), pchip, akima,
-  // makima, monotone, cardinal and hermite (docs/MATH.md section 17), what depends on x alone is
-  // computed once for all of them; any other batch is evaluated as evaluate() does. Throws as
-  // evaluate() does.
+  // Series on one abscissa, as numpy holds them: the options.derivatives-th derivative alone of
+  // every curve of `b` (d^k/dx^k on abscissae, d^k/du^k for curves without), one float a
+  // sample, curve after curve into `out`, which holds every curve's samples. The curves must
+  // have one component. Where they share their x and their at_x, are open, have the same ends
+  // and are of one family among natural, pchip, akima, makima, monotone, cardinal and hermite
+  // (docs/MATH.md section 17), what depends on x alone is computed once for all of them, in
+  // chunks of whole series within options.memory_budget (max_chunk_segments does not apply); any
+  // other batch is evaluated as evaluate() does. Throws as evaluate() does, cancelled_error
+  // between chunks.
   void evaluate_series(const batch& b, const eval_options& options, float* out);
 
   // The arc length of every curve of `b` with a bound on its error (docs/FAMILIES.md).

@@ -164,7 +164,10 @@ std::optional<series_plan> plan_series(const batch& b, int nu, const std::atomic
       return std::nullopt;
   }
   const std::uint64_t n = c0.point_count();
-  if (n < 4 || c0.x.empty() || c0.at_x.empty()) return std::nullopt;
+  // (The queries' intervals are 31-bit; a long natural curve is solved in blocks on the batch path,
+  // where the device takes many invocations to it, not one.)
+  if (n < 4 || n >= series_bounded_bit || c0.x.empty() || c0.at_x.empty()) return std::nullopt;
+  if (type == curve_type::natural && solved_in_blocks(n)) return std::nullopt;
   const extrapolation ex = effective_extrapolation(c0);
   const end_condition first = effective_end(type, c0.end), last = effective_last_end(c0);
   for (const curve& c : b.curves) {
@@ -172,9 +175,8 @@ std::optional<series_plan> plan_series(const batch& b, int nu, const std::atomic
         !same(c.at_x, c0.at_x) || effective_extrapolation(c) != ex) {
       return std::nullopt;
     }
-    if (type == curve_type::natural && (effective_end(type, c.end) != first || effective_last_end(c) != last)) {
-      return std::nullopt;
-    }
+    // One factorization, one bounded bit a query: the ends of every curve alike.
+    if (effective_end(type, c.end) != first || effective_last_end(c) != last) return std::nullopt;
     if (type == curve_type::hermite && c.tangents.size() != n) return std::nullopt;
   }
   if (type == curve_type::natural) {

@@ -53,10 +53,11 @@ struct series_plan {
 };
 
 // Whether `b` (validated) is series on one abscissa that evaluate_series can take as a plan:
-// curves of one component, none closed, of one family among natural (its ends the same for
-// every curve), pchip, akima, makima, monotone, cardinal and hermite, of at least 4 points each,
-// with the same x, the same at_x and the same extrapolation. nullopt otherwise (the batch path
-// evaluates it then). Throws input_error where a slope does not fit float32, as the batch path.
+// curves of one component, none closed, of one family among natural (below the length that is
+// solved in blocks, core/natural_blocks.hpp), pchip, akima, makima, monotone, cardinal and
+// hermite, of at least 4 points each (and fewer than 2^31), with the same x, the same at_x, the
+// same ends and the same extrapolation. nullopt otherwise (the batch path evaluates it then).
+// Throws input_error where a slope does not fit float32, as the batch path does.
 std::optional<series_plan> plan_series(const batch& b, int nu, const std::atomic<bool>* cancel);
 
 }  // namespace vkinterp::detail

@@ -55,9 +55,10 @@ vulkan_evaluator::~vulkan_evaluator() {
 bool vulkan_evaluator::run_series(const detail::series_plan& plan, const eval_options& options, float* out) {
   return detail::watch_device(st_, [&] {
     abandon_pending();
-    if (!series_) series_ = std::make_unique<series_runner>(st_);
+    if (!series_) series_ = std::make_unique<series_runner>(st_, cache_.get());
     const std::uint64_t budget = options.memory_budget ? options.memory_budget : default_budget();
     stats_.chunks = series_->run(plan, out, budget, options.cancel, stats_.device_seconds);
+    stats_.buffer_bytes = buffer_bytes() + series_->buffer_bytes();
     return stats_.chunks != 0;
   });
 }

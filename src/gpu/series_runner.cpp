@@ -37,7 +37,8 @@ VkDescriptorType descriptor_type(std::uint32_t b) {
 
 }  // namespace
 
-series_runner::series_runner(detail::context_state& st) : st_(st), vk_(st.vk), device_(st.device), commands_(st) {
+series_runner::series_runner(detail::context_state& st, VkPipelineCache cache)
+    : st_(st), vk_(st.vk), device_(st.device), cache_(cache), commands_(st) {
   memory_type_ = detail::choose_memory_type(st_, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
   std::array<VkDescriptorType, binding_count> types{};
   for (std::uint32_t b = 0; b < binding_count; ++b) types[b] = descriptor_type(b);
@@ -56,7 +57,7 @@ std::uint64_t series_runner::chunk_series(const detail::series_plan& plan, std::
   // Texel indices are 32-bit signed in the kernel.
   const std::uint64_t elements = std::min<std::uint64_t>(limits.max_texel_buffer_elements, (1ull << 31) - 1);
   if (plan.n > elements || plan.queries > elements) return 0;
-  const std::uint64_t shared = plan.n * 16 + plan.queries * 20;
+  const std::uint64_t shared = (plan.solve ? plan.n * 16 : 16) + plan.queries * 20;
   const std::uint64_t per_series = 4 * (2 * plan.n + plan.queries + 2);
   if (budget <= shared) return 0;
   std::uint64_t count = (budget - shared) / per_series;
@@ -133,12 +134,18 @@ void series_runner::dispatch(const detail::series_plan& plan, std::uint32_t seri
   if (const double seconds = commands_.seconds(); seconds >= 0) device_seconds += seconds;
 }
 
+std::uint64_t series_runner::buffer_bytes() const {
+  std::uint64_t bytes = 0;
+  for (const buffer& b : buffers_) bytes += b.storage.bytes;
+  return bytes;
+}
+
 VkPipeline series_runner::pipeline(bool solve) {
   detail::unique_pipeline& p = pipelines_[solve ? 1 : 0];
   if (p) return p.get();
   if (!module_) module_ = detail::make_shader_module(st_, detail::shader_code(detail::shader_id::series));
   const std::array<std::uint32_t, VKI_SERIES_CONSTANTS> constants = {local_size, solve ? 1u : 0u};
-  p = detail::make_compute_pipeline(st_, module_.get(), pipeline_layout_.get(), constants, VK_NULL_HANDLE);
+  p = detail::make_compute_pipeline(st_, module_.get(), pipeline_layout_.get(), constants, cache_);
   return p.get();
 }
 
@@ -169,8 +176,11 @@ void series_runner::ensure(std::uint32_t b, std::uint64_t elements) {
     writes[k].pTexelBufferView = &views[k];
   }
   vk_.vkUpdateDescriptorSets(device_, b == b_slopes ? 2u : 1u, writes.data(), 0, nullptr);
-  if (b == b_slopes) solved_view_ = std::move(solved);  // the old view goes before its buffer
-  buffers_[b] = std::move(fresh);
+  // The old views go before their buffer.
+  if (b == b_slopes) solved_view_ = std::move(solved);
+  buffers_[b].view = std::move(fresh.view);
+  buffers_[b].storage = std::move(fresh.storage);
+  buffers_[b].capacity = fresh.capacity;
 }
 
 }  // namespace vkinterp::gpu

@@ -18,7 +18,8 @@ namespace vkinterp::gpu {
 
 class series_runner {
  public:
-  explicit series_runner(detail::context_state& st);
+  // Pipelines go through `cache` (the engine's pipeline cache, or VK_NULL_HANDLE).
+  series_runner(detail::context_state& st, VkPipelineCache cache);
 
   // Evaluates `plan` into `out` (plan.series * plan.queries floats) in chunks of at most
   // `budget` bytes of buffers, and returns the number of chunks; 0, with nothing evaluated, where
@@ -26,6 +27,8 @@ class series_runner {
   // `device_seconds` where the device has timestamps (from 0 where it is negative).
   std::uint64_t run(const detail::series_plan& plan, float* out, std::uint64_t budget, const std::atomic<bool>* cancel,
                     double& device_seconds);
+  // The bytes of the buffers it keeps for the next evaluation.
+  std::uint64_t buffer_bytes() const;
 
  private:
   enum binding : std::uint32_t {
@@ -41,7 +44,7 @@ class series_runner {
   };
   struct buffer {
     detail::mapped_buffer storage;
-    detail::unique_buffer_view view;  // destroyed first
+    detail::unique_buffer_view view;  // destroyed first (and replaced first: ensure())
     std::uint64_t capacity = 0;       // elements
   };
 
@@ -57,6 +60,7 @@ class series_runner {
   detail::context_state& st_;
   const detail::vk_dispatch& vk_;
   VkDevice device_;
+  VkPipelineCache cache_;
   std::uint32_t memory_type_ = 0;
   detail::unique_descriptor_set_layout set_layout_;
   detail::unique_pipeline_layout pipeline_layout_;

@@ -5,9 +5,13 @@
 // are not such series.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include "core/series.hpp"
 #include "support/check.hpp"
 #include "support/series_batch.hpp"
 #include "vkinterp/error.hpp"
@@ -121,6 +125,7 @@ TEST(Series, NaturalSplinesMatchADoublePrecisionSolveOfScipysSystem) {
         series_shape s;
         s.first = first, s.last = last, s.end_second = second;
         const batch b = series_batch(40 + static_cast<std::uint32_t>(first) * 3 + static_cast<std::uint32_t>(last), s);
+        ASSERT_TRUE(detail::plan_series(b, 0, nullptr)) << "not taken as series";
         for (int nu = 0; nu <= 2; ++nu) {
           const std::vector<float> got = run_series(*cpu, b, nu);
           std::vector<double> want;
@@ -146,15 +151,26 @@ TEST(Series, NaturalSplinesMatchADoublePrecisionSolveOfScipysSystem) {
 
 TEST(Series, EveryFamilyAndExtrapolationMatchesTheDoubleReference) {
   auto cpu = make_cpu_evaluator();
-  const curve_type types[] = {curve_type::natural,  curve_type::pchip,    curve_type::akima,  curve_type::makima,
-                              curve_type::monotone, curve_type::cardinal, curve_type::hermite};
+  struct family {
+    curve_type type;
+    end_condition end;
+  };
+  const family families[] = {
+      {curve_type::natural, end_condition::automatic},  {curve_type::pchip, end_condition::automatic},
+      {curve_type::akima, end_condition::automatic},    {curve_type::makima, end_condition::automatic},
+      {curve_type::monotone, end_condition::automatic}, {curve_type::monotone, end_condition::tangents},
+      {curve_type::cardinal, end_condition::automatic}, {curve_type::cardinal, end_condition::tangents},
+      {curve_type::hermite, end_condition::automatic}};
   const extrapolation modes[] = {extrapolation::cubic, extrapolation::clamp, extrapolation::linear,
                                  extrapolation::periodic};
-  for (const curve_type type : types) {
+  for (const family& f : families) {
     for (const extrapolation ex : modes) {
       series_shape s;
-      s.type = type, s.extrapolate = ex;
-      const batch b = series_batch(70 + static_cast<std::uint32_t>(type), s);
+      s.type = f.type, s.first = f.end, s.extrapolate = ex;
+      const batch b = series_batch(70 + static_cast<std::uint32_t>(f.type), s);
+      const std::string what =
+          std::string(to_string(f.type)) + " " + std::string(to_string(f.end)) + " " + std::string(to_string(ex));
+      ASSERT_TRUE(detail::plan_series(b, 0, nullptr)) << what << ": not taken as series";
       // The three columns of rows as the batch path's samples hold them, for the reference's check.
       samples got;
       std::vector<glm::vec4>* columns[] = {&got.position, &got.derivative, &got.second};
@@ -162,13 +178,55 @@ TEST(Series, EveryFamilyAndExtrapolationMatchesTheDoubleReference) {
         for (const float v : run_series(*cpu, b, nu)) columns[nu]->push_back(glm::vec4(v, 0, 0, 0));
       }
       const deviation d = deviation_from_reference(b, got, true);
-      EXPECT_TRUE(d.within_budget()) << to_string(type) << " " << to_string(ex) << ": " << d.position_ulps << " "
-                                     << d.derivative_ulps << " " << d.second_ulps << " ULPs";
-      if (type == curve_type::pchip || type == curve_type::monotone) {
-        for (std::size_t r = 0; r < got.position.size(); ++r) ASSERT_FALSE(std::isnan(got.position[r].x)) << r;
+      EXPECT_TRUE(d.within_budget()) << what << ": " << d.position_ulps << " " << d.derivative_ulps << " "
+                                     << d.second_ulps << " ULPs";
+      // PCHIP and Steffen's curves (without given end slopes) never leave an interval's values.
+      if (f.type != curve_type::pchip && !(f.type == curve_type::monotone && f.end != end_condition::tangents)) {
+        continue;
+      }
+      std::size_t row = 0;
+      for (const curve& c : b.curves) {
+        for (double q : c.at_x) {
+          const float v = got.position[row++].x;
+          if (ex == extrapolation::periodic) {  // as the curve takes it: wrapped into [x[0], x[0] + period)
+            const double period = c.x.back() - c.x.front();
+            double r = std::fmod(q - c.x.front(), period);
+            if (r < 0) r += period;
+            q = c.x.front() + r;
+          }
+          if (q < c.x.front() || q > c.x.back()) continue;
+          std::size_t j = 0;
+          while (j + 2 < c.x.size() && q >= c.x[j + 1]) ++j;
+          const float y0 = c.points[j], y1 = c.points[j + 1];
+          ASSERT_TRUE(v >= std::min(y0, y1) && v <= std::max(y0, y1)) << what << ": " << v << " at " << q;
+        }
       }
     }
   }
+}
+
+TEST(Series, SeriesInArraysOfTheirOwnGiveTheSameBits) {
+  auto cpu = make_cpu_evaluator();
+  for (const curve_type type : {curve_type::natural, curve_type::akima}) {
+    series_shape s;
+    s.type = type;
+    const batch together = series_batch(80, s);
+    batch apart = together;
+    for (curve& c : apart.curves) c.points = values<float>(c.points.to_vector());
+    ASSERT_TRUE(detail::plan_series(apart, 1, nullptr));
+    EXPECT_EQ(run_series(*cpu, apart, 1), run_series(*cpu, together, 1)) << to_string(type);
+  }
+}
+
+TEST(Series, ACancelledEvaluationThrowsAndWritesNothing) {
+  auto cpu = make_cpu_evaluator();
+  const batch b = series_batch(81, {});
+  std::vector<float> out(b.curves.size() * b.curves[0].at_x.size(), -1.0f);
+  const std::atomic<bool> cancel{true};
+  eval_options o;
+  o.cancel = &cancel;
+  EXPECT_THROW(cpu->evaluate_series(b, o, out.data()), cancelled_error);
+  EXPECT_EQ(std::count(out.begin(), out.end(), -1.0f), static_cast<std::ptrdiff_t>(out.size()));
 }
 
 TEST(Series, BatchesThatAreNotSeriesOnOneAbscissaTakeTheBatchPath) {
@@ -181,9 +239,13 @@ TEST(Series, BatchesThatAreNotSeriesOnOneAbscissaTakeTheBatchPath) {
   different_x.curves[3].x = values<double>(x);
   batch closed = series_batch(91, s);
   for (curve& c : closed.curves) c.closed = true, c.period = c.x.back() - c.x.front() + 1.0;
+  s.type = curve_type::monotone;
+  batch mixed_ends = series_batch(93, s);
+  mixed_ends.curves[4].end = end_condition::duplicate;
   s.points = 3;
   batch short_curves = series_batch(92, s);
-  for (batch* b : {&different_x, &closed, &short_curves}) {
+  for (batch* b : {&different_x, &closed, &mixed_ends, &short_curves}) {
+    ASSERT_FALSE(detail::plan_series(*b, 0, nullptr));
     for (int nu = 0; nu <= 2; ++nu) EXPECT_EQ(run_series(*cpu, *b, nu), batch_path(*cpu, *b, nu)) << nu;
   }
 }
@@ -205,6 +267,20 @@ TEST(Series, BadSeriesAreRefusedByName) {
         }
       },
       input_error);
+  // The curves before share x and at_x (checked once); this one has an at_x of its own beyond x.
+  series_shape inside;
+  inside.extrapolate = extrapolation::error;
+  inside.queries = 0;
+  batch own = series_batch(95, inside);
+  const auto at_start = std::make_shared<const std::vector<double>>(1, own.curves[0].x.front());
+  for (curve& c : own.curves) c.at_x = values<double>::borrow(at_start->data(), 1, at_start);
+  own.curves[7].at_x = values<double>(std::vector<double>{own.curves[7].x.back() + 1.0});
+  try {
+    cpu->evaluate_series(own, {}, out.data());
+    ADD_FAILURE() << "a query beyond x with extrapolation 'error' was taken";
+  } catch (const input_error& e) {
+    EXPECT_NE(std::string(e.what()).find("curve 7: \"at_x\"[0]"), std::string::npos) << e.what();
+  }
   batch two = series_batch(94, {});
   two.curves[1].components = 2;
   two.curves[1].points = values<float>(std::vector<float>(60, 1.0f));

@@ -3,12 +3,14 @@
 // on a CPU-type device (lavapipe), within gpu_ulp_budget of scale elsewhere.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "support/gpu_fixture.hpp"
 #include "support/series_batch.hpp"
+#include "vkinterp/error.hpp"
 
 namespace vkinterp::test {
 namespace {
@@ -87,15 +89,30 @@ TEST_F(SeriesGpu, SeriesBeyondTheBudgetTakeTheBatchPath) {
   series_shape s;
   s.type = curve_type::pchip, s.count = 8, s.points = 4000, s.queries = 50;
   const batch b = series_batch(300, s);
-  // 64 KiB holds no series of 4,000 points (their rows alone take 64,000 bytes): the batch path
-  // evaluates them, in its own chunks.
-  const std::vector<float> got = run(*g, b, 1, 64 << 10);
+  // 16 KiB holds no series of 4,000 points (their values and slopes take 32,000 bytes): the
+  // batch path evaluates them, in its own chunks.
+  const std::vector<float> got = run(*g, b, 1, 16 << 10);
   eval_options o;
   o.derivatives = 1;
   std::vector<float> want;
   for (const glm::vec4& v : cpu->evaluate(b, o).derivative) want.push_back(v.x);
   EXPECT_LE(ulps_of_scale(got, want), gpu_ulp_budget);
   EXPECT_GT(g->last_stats().chunks, 1u);
+}
+
+TEST_F(SeriesGpu, ACancelledEvaluationThrowsBetweenChunks) {
+  auto g = gpu();
+  series_shape s;
+  s.count = 300, s.points = 50, s.queries = 130;
+  const batch b = series_batch(310, s);
+  std::vector<float> out(b.curves.size() * s.queries);
+  const std::atomic<bool> cancel{true};
+  eval_options o;
+  o.cancel = &cancel;
+  o.memory_budget = 32 << 10;
+  EXPECT_THROW(g->evaluate_series(b, o, out.data()), cancelled_error);
+  // The engine goes on: the next evaluation is whole.
+  EXPECT_EQ(run(*g, b, 0, 0), run(*make_cpu_evaluator(), b, 0, 0));
 }
 
 }  // namespace

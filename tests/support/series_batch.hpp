@@ -1,6 +1,7 @@
 #pragma once
 // Batches of series on one abscissa (evaluator::evaluate_series): `count` curves of one family
-// and one component on a shared, uneven x, sampled at shared queries that reach beyond both ends.
+// and one component on a shared, uneven x, sampled at shared queries that reach beyond both ends
+// (and include the knots); the values of all the curves lie in one array, one after another.
 
 #include <algorithm>
 #include <cstdint>
@@ -41,7 +42,9 @@ inline batch series_batch(std::uint32_t seed, const series_shape& s) {
       (*t)[c * s.points + i] = step(rng);
     }
   }
-  const values<double> xs(x), qs(q);
+  // Every curve borrows the one x and the one at_x, as a numpy caller's do.
+  const auto xs = std::make_shared<const std::vector<double>>(std::move(x));
+  const auto qs = std::make_shared<const std::vector<double>>(std::move(q));
   batch b;
   b.curves.resize(s.count);
   for (std::size_t c = 0; c < s.count; ++c) {
@@ -50,8 +53,8 @@ inline batch series_batch(std::uint32_t seed, const series_shape& s) {
     k.components = 1;
     k.points = values<float>::borrow(y->data() + c * s.points, s.points, y);
     if (s.type == curve_type::hermite) k.tangents = values<float>::borrow(t->data() + c * s.points, s.points, t);
-    k.x = xs;
-    k.at_x = qs;
+    k.x = values<double>::borrow(xs->data(), xs->size(), xs);
+    k.at_x = values<double>::borrow(qs->data(), qs->size(), qs);
     k.extrapolate = s.extrapolate;
     k.end = s.first;
     k.end_last = s.last;
