@@ -1,6 +1,7 @@
 // vkinterp eval: a job file in, a CSV or .npy table out.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -13,9 +14,46 @@
 
 #include "cli/cli.hpp"
 #include "cli/output.hpp"
+#include "core/series.hpp"
 #include "vkinterp/error.hpp"
 
 namespace vkinterp::cli {
+
+namespace {
+
+// Series on one abscissa into dense arrays (docs/MATH.md section 17): each array's derivative by
+// evaluate_series, for groups of whole series of about 4 M values at a time, handed to `sink` as
+// packed rows of one float. Returns the calls' statistics, summed.
+eval_stats eval_series(evaluator& e, const batch& b, const eval_options& options, sample_sink& sink) {
+  const std::uint64_t queries = b.curves[0].at_x.size();
+  const std::uint64_t group = std::max<std::uint64_t>(1, (std::uint64_t{4} << 20) / queries);
+  std::vector<std::vector<float>> columns(static_cast<std::size_t>(options.derivatives) + 1);
+  eval_stats total;
+  for (std::uint64_t first = 0; first < b.curves.size(); first += group) {
+    const std::uint64_t count = std::min<std::uint64_t>(group, b.curves.size() - first);
+    batch part;
+    part.curves.assign(b.curves.begin() + static_cast<std::ptrdiff_t>(first),
+                       b.curves.begin() + static_cast<std::ptrdiff_t>(first + count));
+    sample_columns rows;
+    for (int nu = 0; nu <= options.derivatives; ++nu) {
+      std::vector<float>& column = columns[static_cast<std::size_t>(nu)];
+      column.resize(count * queries);
+      eval_options o = options;
+      o.derivatives = nu;
+      e.evaluate_series(part, o, column.data());
+      const eval_stats& s = e.last_stats();
+      total.wall_seconds += s.wall_seconds;
+      if (s.device_seconds >= 0) total.device_seconds = std::max(total.device_seconds, 0.0) + s.device_seconds;
+      total.chunks += s.chunks;
+      rows.packed[nu] = column.data();
+    }
+    total.samples += count * queries;
+    sink.consume(first * queries, count * queries, rows);
+  }
+  return total;
+}
+
+}  // namespace
 
 int run_eval(const common_options& common, const eval_args& args) {
   const validated_batch b = read_job(args.job, common);
@@ -75,8 +113,17 @@ int run_eval(const common_options& common, const eval_args& args) {
   options.max_chunk_segments = args.max_chunk_segments;
   options.memory_budget = args.memory_budget;
   options.cancel = &interrupted;
+  // A dense output of series on one abscissa takes evaluate_series: what depends on x alone is
+  // made once for all of them.
+  const bool series = args.dense && detail::takes_as_series(b.get());
+  eval_stats stats;
   try {
-    be.eval->evaluate(b, options, progress);
+    if (series) {
+      stats = eval_series(*be.eval, b.get(), options, progress);
+    } else {
+      be.eval->evaluate(b, options, progress);
+      stats = be.eval->last_stats();
+    }
   } catch (...) {
     // The layer's messages often explain the failure; an interruption is not one.
     report_validation(be);
@@ -93,7 +140,7 @@ int run_eval(const common_options& common, const eval_args& args) {
   }
   progress.finish();  // the summary goes on a line of its own
   if (!common.quiet) {
-    const eval_stats& s = be.eval->last_stats();
+    const eval_stats& s = stats;
     const std::string kernels = s.device_seconds >= 0 ? fmt::format(" (kernels {:.3f} s)", s.device_seconds) : "";
     fmt::print(stderr, "vkinterp: {} samples of {} curve{} on {} in {:.3f} s{} -> {}\n", total, b->curves.size(),
                b->curves.size() == 1 ? "" : "s", be.description, s.wall_seconds, kernels,

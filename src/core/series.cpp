@@ -147,8 +147,8 @@ void compute_slopes(const batch& b, std::uint64_t n, const std::atomic<bool>* ca
 
 }  // namespace
 
-std::optional<series_plan> plan_series(const batch& b, int nu, const std::atomic<bool>* cancel) {
-  if (b.curves.empty()) return std::nullopt;
+bool takes_as_series(const batch& b) {
+  if (b.curves.empty()) return false;
   const curve& c0 = b.curves.front();
   const curve_type type = c0.type;
   switch (type) {
@@ -161,32 +161,41 @@ std::optional<series_plan> plan_series(const batch& b, int nu, const std::atomic
     case curve_type::hermite:
       break;
     default:
-      return std::nullopt;
+      return false;
   }
   const std::uint64_t n = c0.point_count();
   // (The queries' intervals are 31-bit; a long natural curve is solved in blocks on the batch path,
   // where the device takes many invocations to it, not one.)
-  if (n < 4 || n >= series_bounded_bit || c0.x.empty() || c0.at_x.empty()) return std::nullopt;
-  if (type == curve_type::natural && solved_in_blocks(n)) return std::nullopt;
+  if (n < 4 || n >= series_bounded_bit || c0.x.empty() || c0.at_x.empty()) return false;
+  if (type == curve_type::natural && solved_in_blocks(n)) return false;
   const extrapolation ex = effective_extrapolation(c0);
   const end_condition first = effective_end(type, c0.end), last = effective_last_end(c0);
   for (const curve& c : b.curves) {
     if (c.type != type || c.components != 1 || c.closed || c.point_count() != n || !same(c.x, c0.x) ||
         !same(c.at_x, c0.at_x) || effective_extrapolation(c) != ex) {
-      return std::nullopt;
+      return false;
     }
     // One factorization, one bounded bit a query: the ends of every curve alike.
-    if (effective_end(type, c.end) != first || effective_last_end(c) != last) return std::nullopt;
-    if (type == curve_type::hermite && c.tangents.size() != n) return std::nullopt;
+    if (effective_end(type, c.end) != first || effective_last_end(c) != last) return false;
+    if (type == curve_type::hermite && c.tangents.size() != n) return false;
   }
   if (type == curve_type::natural) {
     for (const end_condition e : {first, last}) {
       if (e != end_condition::natural && e != end_condition::not_a_knot && e != end_condition::tangents) {
-        return std::nullopt;
+        return false;
       }
     }
   }
 
+  return true;
+}
+
+std::optional<series_plan> plan_series(const batch& b, int nu, const std::atomic<bool>* cancel) {
+  if (!takes_as_series(b)) return std::nullopt;
+  const curve& c0 = b.curves.front();
+  const curve_type type = c0.type;
+  const std::uint64_t n = c0.point_count();
+  const end_condition first = effective_end(type, c0.end), last = effective_last_end(c0);
   series_plan p;
   p.series = b.curves.size();
   p.n = n;

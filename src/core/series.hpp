@@ -60,4 +60,7 @@ struct series_plan {
 // Throws input_error where a slope does not fit float32, as the batch path does.
 std::optional<series_plan> plan_series(const batch& b, int nu, const std::atomic<bool>* cancel);
 
+// Whether plan_series takes `b` (validated), without making the plan.
+bool takes_as_series(const batch& b);
+
 }  // namespace vkinterp::detail
