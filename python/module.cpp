@@ -94,30 +94,6 @@ std::shared_ptr<engine> engine_for(const std::string& asked) {
   return e;
 }
 
-// Writes one column (the value or a derivative: its first `k` components) of every row into `out`,
-// as packed rows: the values in place where the back end can (the GPU imports `out`), else
-// copied.
-class column_sink final : public sample_sink {
- public:
-  column_sink(float* out, int nu, std::uint32_t k) : out_(out), nu_(nu), k_(k) {}
-  row_format format() const override { return {k_}; }
-  sample_destination destination(std::uint64_t) override {
-    sample_destination d;
-    if (nu_ == 0) d.packed[0] = out_;
-    return d;
-  }
-  void consume(std::uint64_t first_row, std::uint64_t count, const sample_columns& c) override {
-    const float* from = c.packed[nu_];
-    float* to = out_ + first_row * k_;
-    if (from != to) std::memcpy(to, from, count * k_ * sizeof(float));
-  }
-
- private:
-  float* out_;
-  int nu_;
-  std::uint32_t k_;
-};
-
 template <typename T>
 using array = py::array_t<T, py::array::c_style | py::array::forcecast>;
 

@@ -89,4 +89,20 @@ class samples_sink final : public sample_sink {
   samples& out_;
 };
 
+// A sink that writes one column of every row (the position, or the derivative `nu`) as packed
+// rows of `components` floats into `out`, which holds the whole batch's rows: in place where the
+// back end writes the sink's array (the position), else copied from each block.
+class column_sink final : public sample_sink {
+ public:
+  column_sink(float* out, int nu, std::uint32_t components) : out_(out), nu_(nu), components_(components) {}
+  row_format format() const override { return {components_}; }
+  sample_destination destination(std::uint64_t rows) override;
+  void consume(std::uint64_t first_row, std::uint64_t count, const sample_columns& columns) override;
+
+ private:
+  float* out_;
+  int nu_;
+  std::uint32_t components_;
+};
+
 }  // namespace vkinterp

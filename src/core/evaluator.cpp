@@ -54,27 +54,6 @@ class derivative_sink final : public sample_sink {
   std::vector<glm::vec4> out;
 };
 
-// One column (the value or a derivative) of packed rows of one component, into `out`: in place
-// where the back end writes the sink's arrays, else copied.
-class column_sink final : public sample_sink {
- public:
-  column_sink(float* out, int nu) : out_(out), nu_(nu) {}
-  row_format format() const override { return {1}; }
-  sample_destination destination(std::uint64_t) override {
-    sample_destination d;
-    if (nu_ == 0) d.packed[0] = out_;
-    return d;
-  }
-  void consume(std::uint64_t first_row, std::uint64_t count, const sample_columns& c) override {
-    const float* from = c.packed[nu_];
-    if (from != out_ + first_row) std::copy_n(from, count, out_ + first_row);
-  }
-
- private:
-  float* out_;
-  int nu_;
-};
-
 // Packs a back end's vec4 rows for a sink of packed rows: into the sink's own arrays when it
 // offers them, else through a buffer per column.
 class packing_sink final : public sample_sink {
@@ -141,6 +120,18 @@ void samples_sink::consume(std::uint64_t first_row, std::uint64_t count, const s
   take(c.position, out_.position);
   take(c.derivative, out_.derivative);
   take(c.second, out_.second);
+}
+
+sample_destination column_sink::destination(std::uint64_t) {
+  sample_destination d;
+  if (nu_ == 0) d.packed[0] = out_;
+  return d;
+}
+
+void column_sink::consume(std::uint64_t first_row, std::uint64_t count, const sample_columns& c) {
+  const float* from = c.packed[nu_];
+  float* to = out_ + first_row * components_;
+  if (from != to) std::copy_n(from, count * components_, to);
 }
 
 sample_destination samples_sink::destination(std::uint64_t rows) {
@@ -368,7 +359,7 @@ void evaluator::evaluate_series(const batch& b, const eval_options& options, flo
   std::optional<detail::series_plan> plan = detail::plan_series(b, options.derivatives, options.cancel);
   stats_ = {};
   if (!plan || !run_series(*plan, options, out)) {
-    column_sink sink(out, options.derivatives);
+    column_sink sink(out, options.derivatives, 1);
     evaluate_held(b, options, sink);
     return;
   }
