@@ -2,13 +2,11 @@
 
 #include <algorithm>
 #include <cstring>
-#include <exception>
-#include <mutex>
-#include <system_error>
 #include <thread>
 
 #include "core/abscissae.hpp"
 #include "core/natural_blocks.hpp"
+#include "core/parallel.hpp"
 #include "vkinterp/error.hpp"
 
 namespace vkinterp::detail {
@@ -104,45 +102,22 @@ void plan_queries(const curve& c, std::span<const double> x, int nu, bool bounde
 // plan.slopes: every curve's slopes as the batch path computes them, on the host's threads.
 void compute_slopes(const batch& b, std::uint64_t n, const std::atomic<bool>* cancel, series_plan& p) {
   p.slopes.resize(b.curves.size() * n);
-  const std::size_t count = b.curves.size();
-  std::exception_ptr failure;
-  std::size_t failed_at = count;
-  std::mutex failure_mutex;
-  const auto part = [&](std::size_t begin, std::size_t end) {
-    try {
-      for (std::size_t i = begin; i < end; ++i) {
-        if (cancel && cancel->load(std::memory_order_relaxed)) throw cancelled_error();
-        const curve& c = b.curves[i];
-        float* to = p.slopes.data() + i * n;
-        if (c.type == curve_type::hermite) {
-          std::copy_n(c.tangents.data(), n, to);
-        } else {
-          const std::vector<float> s = abscissa_slopes(c, i);
-          std::copy(s.begin(), s.end(), to);
-        }
+  const auto part = [&](std::uint64_t begin, std::uint64_t end) {
+    for (std::uint64_t i = begin; i < end; ++i) {
+      if (cancel && cancel->load(std::memory_order_relaxed)) throw cancelled_error();
+      const curve& c = b.curves[i];
+      float* to = p.slopes.data() + i * n;
+      if (c.type == curve_type::hermite) {
+        std::copy_n(c.tangents.data(), n, to);
+      } else {
+        const std::vector<float> s = abscissa_slopes(c, i);
+        std::copy(s.begin(), s.end(), to);
       }
-    } catch (...) {
-      const std::lock_guard lock(failure_mutex);
-      if (begin < failed_at) failure = std::current_exception(), failed_at = begin;  // the first curve's error
     }
   };
-  const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
-  if (threads == 1 || count * n < 65536) {
-    part(0, count);
-  } else {
-    std::vector<std::thread> pool;
-    const std::size_t step = (count + threads - 1) / threads;
-    for (std::size_t at = step; at < count; at += step) {
-      try {
-        pool.emplace_back(part, at, std::min(count, at + step));
-      } catch (const std::system_error&) {
-        part(at, std::min(count, at + step));  // no thread to be had: this one does it
-      }
-    }
-    part(0, std::min(count, step));
-    for (std::thread& t : pool) t.join();
-  }
-  if (failure) std::rethrow_exception(failure);
+  // (A batch this small is done before a thread would start.)
+  const std::uint64_t threads = b.curves.size() * n < 65536 ? 1 : std::min(8u, std::thread::hardware_concurrency());
+  parallel_ranges(b.curves.size(), threads, part);  // the first curve's error, as the batch path's
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "colour/image_jobs.hpp"
+#include "core/parallel.hpp"
 #include "core/wire.hpp"
 #include "gpu/context_state.hpp"
 #include "gpu/handles.hpp"
@@ -349,28 +350,10 @@ class vulkan_surface_engine final : public surface_engine {
       r.patch_rows(first, count, to);
       return;
     }
-    std::vector<std::thread> pool;
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    const std::uint32_t step = (count + threads - 1) / threads;
-    const auto part = [&](std::uint32_t at, std::uint32_t n) {
-      try {
-        r.patch_rows(first + at, n, to + std::uint64_t{at} * r.pu * detail::patch_vectors);
-      } catch (...) {
-        const std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    };
-    for (std::uint32_t at = 0; at < count; at += step) {
-      const std::uint32_t n = std::min(step, count - at);
-      try {
-        pool.emplace_back(part, at, n);
-      } catch (const std::system_error&) {
-        part(at, n);  // no thread to be had: this one does it
-      }
-    }
-    for (std::thread& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
+    detail::parallel_ranges(count, threads, [&](std::uint64_t at, std::uint64_t end) {
+      r.patch_rows(first + static_cast<std::uint32_t>(at), static_cast<std::uint32_t>(end - at),
+                   to + at * r.pu * detail::patch_vectors);
+    });
   }
 
   void dispatch(VkPipeline pipeline, std::uint32_t piece_count, std::uint64_t invocations,
