@@ -112,6 +112,41 @@ const CLI::Validator scale_text(
     },
     "S|SXxSY");
 
+// A whole number from 0 to `most`, digits only (strtoull would take "-1" and saturate a longer
+// number). With `units`, a byte count may end in a unit of powers of 1024, in either case: K, M,
+// G or T, alone or with B or iB after it (64M, 2GiB); the value is rewritten as the count.
+CLI::Validator whole_number(std::uint64_t most, bool units = false) {
+  return CLI::Validator(
+      [most, units](std::string& text) {
+        std::size_t digits = 0;
+        while (digits < text.size() && text[digits] >= '0' && text[digits] <= '9') ++digits;
+        std::string unit = text.substr(digits);
+        for (char& c : unit) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        int shift = -1;
+        if (unit.empty() || unit == "b") shift = 0;
+        const std::string_view prefixes = "kmgt";
+        if (units && !unit.empty() && prefixes.find(unit[0]) != std::string_view::npos &&
+            (unit.size() == 1 || unit.substr(1) == "b" || unit.substr(1) == "ib")) {
+          shift = 10 * (1 + static_cast<int>(prefixes.find(unit[0])));
+        }
+        if (!units && !unit.empty()) shift = -1;
+        std::uint64_t value = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + digits, value);
+        const bool ok =
+            digits > 0 && shift >= 0 && ec == std::errc() && end == text.data() + digits && value <= (most >> shift);
+        if (!ok) {
+          return units ? fmt::format(
+                             "'{}' is not a byte count from 0 to {} (a whole number, or one with a unit of "
+                             "1024s: 64M, 2G)",
+                             text, most)
+                       : fmt::format("'{}' is not a whole number from 0 to {}", text, most);
+        }
+        text = std::to_string(value << shift);
+        return std::string();
+      },
+      units ? "BYTES" : "UINT");
+}
+
 }  // namespace
 
 std::string describe(const device_info& d) {
@@ -277,11 +312,12 @@ int main(int argc, char** argv) {
   eval_cmd
       ->add_option("--max-chunk-segments", eval.max_chunk_segments,
                    "Cap on segments per chunk (0: device limits and memory budget decide)")
-      ->check(CLI::NonNegativeNumber & CLI::Range(0ull, 1ull << 30));
+      ->transform(whole_number(1ull << 30));
   eval_cmd
       ->add_option("--memory-budget", eval.memory_budget,
-                   "Bytes of buffer memory for the chunks in flight (0: automatic), at most 2^40")
-      ->check(CLI::NonNegativeNumber & CLI::Range(0ull, 1ull << 40));
+                   "Bytes of buffer memory for the chunks in flight (0: automatic), at most 2^40; a unit of "
+                   "1024s may follow (64M, 2G)")
+      ->transform(whole_number(1ull << 40, true));
 
   surface_args surf;
   CLI::App* surface_cmd =
@@ -351,18 +387,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1000ull, 200'000'000ull));
   demo_cmd->add_option("--samples", demo.samples, "Samples per segment")->check(CLI::Range(1u, 256u));
   demo_cmd->add_option("--out", demo.out, "Picture of some of the curves (SVG)");
-  demo_cmd->add_option("--seed", demo.seed, "Seed of the random batch")
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            // Digits only, within 64 bits: strtoull would take "-1" and saturate a longer number.
-            std::uint64_t value = 0;
-            const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-            const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
-            return digits && ec == std::errc() && end == text.data() + text.size()
-                       ? std::string()
-                       : fmt::format("'{}' is not a whole number from 0 to {}", text, UINT64_MAX);
-          },
-          "UINT64"));
+  demo_cmd->add_option("--seed", demo.seed, "Seed of the random batch")->transform(whole_number(UINT64_MAX));
 
   plot_args plot;
   CLI::App* plot_cmd = app.add_subcommand(

@@ -14,6 +14,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "support/cli_fixture.hpp"
 #include "support/reference.hpp"
 #include "support/sanitizers.hpp"
@@ -591,6 +593,27 @@ TEST_F(Cli, EvalUnderTheValidationLayerIsClean) {
   write("job.json", two_curves);
   const result r = run("--validation eval --job job.json --out out.csv --max-chunk-segments 1");
   EXPECT_EQ(r.status, 0) << r.output;
+}
+
+// --memory-budget takes units of 1024s: the same budget, written three ways, gives the same
+// refusal of a natural curve too long for one solve within it (the points it could hold scale
+// with the budget), and 1000000 bytes another.
+TEST_F(Cli, MemoryBudgetTakesUnitsOf1024s) {
+  std::string points;
+  for (int i = 0; i < 20000; ++i) points += fmt::format("{}[{}, {}]", i ? ", " : "", i, i % 7);
+  write("job.json", R"({"curves": [{"type": "natural", "points": [)" + points + "]}]}");
+  const auto refusal = [&](const char* budget) {
+    const result r = run(fmt::format("eval --job job.json --out out.npy --memory-budget {}", budget));
+    EXPECT_EQ(r.status, 1) << budget << ": " << r.output;
+    EXPECT_NE(r.output.find("exceed what one natural-spline solve can hold"), std::string::npos) << r.output;
+    return r.output;
+  };
+  const std::string bytes = refusal("1048576");
+  EXPECT_EQ(refusal("1M"), bytes);
+  EXPECT_EQ(refusal("1MiB"), bytes);
+  EXPECT_EQ(refusal("1024kb"), bytes);
+  EXPECT_NE(refusal("1000000"), bytes);
+  EXPECT_FALSE(fs::exists(dir_ / "out.npy"));
 }
 
 // A billion equally spaced rows stream within a 1 GB address-space limit: rows reach the
