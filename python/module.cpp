@@ -217,21 +217,21 @@ py::array image_call(const std::string& device, F&& render, bool raw) {
   return std::move(out);
 }
 
-// evaluate(family, x, y, xq, nu, bc, end_slopes, dydx, extrapolate, period, device) -> (batch, m)
+// The batch of series of evaluate() and prepare(): one curve per row of y, sharing x and the
+// queries xq (none for prepare()); the arrays are borrowed.
 //   family: natural, pchip, akima, makima or hermite; x (n,) float64 strictly increasing; y
-//   (batch, n) float32 (C-contiguous: borrowed, not copied); xq (m,) float64; nu 0-2;
+//   (batch, n) float32 (C-contiguous: borrowed, not copied); xq (m,) float64;
 //   bc: natural, not-a-knot, clamped (end_slopes (batch, 2): dy/dx at the ends) or periodic
 //   (y's n points, x's n + 1 abscissae: the last the period's end); dydx (batch, n) for hermite;
 //   extrapolate: cubic, clamp, linear or periodic.
-py::array_t<float> evaluate(const std::string& family, array<double> x, array<float> y, array<double> xq, int nu,
-                            const std::string& bc, const std::string& bc_last, std::optional<array<float>> end_slopes,
-                            std::optional<array<float>> end_second, std::optional<array<float>> dydx,
-                            const std::string& extrapolate, const std::string& device) {
+batch series_batch(const std::string& family, const array<double>& x, const array<float>& y,
+                   const std::optional<array<double>>& xq, const std::string& bc, const std::string& bc_last,
+                   const std::optional<array<float>>& end_slopes, const std::optional<array<float>>& end_second,
+                   const std::optional<array<float>>& dydx, const std::string& extrapolate) {
   if (y.ndim() != 2) throw input_error("y must be 2-D (series, points)");
-  if (x.ndim() != 1 || xq.ndim() != 1) throw input_error("x and the query points must be 1-D");
-  if (nu < 0 || nu > 2) throw input_error("nu " + std::to_string(nu) + ": vkinterp gives derivatives 0, 1 and 2");
+  if (x.ndim() != 1 || (xq && xq->ndim() != 1)) throw input_error("x and the query points must be 1-D");
   const auto series = static_cast<std::uint64_t>(y.shape(0)), n = static_cast<std::uint64_t>(y.shape(1));
-  const auto m = static_cast<std::uint64_t>(xq.shape(0));
+  const auto m = xq ? static_cast<std::uint64_t>(xq->shape(0)) : 0;
   const bool periodic = bc == "periodic";
   if (static_cast<std::uint64_t>(x.shape(0)) != n + (periodic ? 1 : 0)) {
     throw input_error("x has " + std::to_string(x.shape(0)) + " abscissae for " + std::to_string(n) + " points");
@@ -241,7 +241,8 @@ py::array_t<float> evaluate(const std::string& family, array<double> x, array<fl
   extrapolation ex;
   if (!parse_extrapolation(extrapolate, ex)) throw input_error("extrapolate '" + extrapolate + "' is not known");
   // The arrays stay alive as long as the batch borrows them.
-  auto keep_x = std::make_shared<array<double>>(x), keep_q = std::make_shared<array<double>>(xq);
+  auto keep_x = std::make_shared<array<double>>(x);
+  auto keep_q = xq ? std::make_shared<array<double>>(*xq) : nullptr;
   auto keep_y = std::make_shared<array<float>>(y);
   std::shared_ptr<array<float>> keep_t = dydx ? std::make_shared<array<float>>(*dydx) : nullptr;
   if (keep_t && (keep_t->ndim() != 2 || static_cast<std::uint64_t>(keep_t->shape(0)) != series ||
@@ -254,7 +255,7 @@ py::array_t<float> evaluate(const std::string& family, array<double> x, array<fl
     }
   }
   const values<double> xs = values<double>::borrow(keep_x->data(), n, keep_x);
-  const values<double> qs = values<double>::borrow(keep_q->data(), m, keep_q);
+  const values<double> qs = keep_q ? values<double>::borrow(keep_q->data(), m, keep_q) : values<double>{};
   batch b;
   b.curves.resize(series);
   for (std::uint64_t i = 0; i < series; ++i) {
@@ -284,7 +285,24 @@ py::array_t<float> evaluate(const std::string& family, array<double> x, array<fl
     }
     if (end_second) c.end_second = {end_second->data()[2 * i], end_second->data()[2 * i + 1]};
   }
-  py::array_t<float> out({static_cast<py::ssize_t>(series), static_cast<py::ssize_t>(m)});
+  return b;
+}
+
+void check_nu(int nu) {
+  if (nu < 0 || nu > 2) throw input_error("nu " + std::to_string(nu) + ": vkinterp gives derivatives 0, 1 and 2");
+}
+
+// evaluate(family, x, y, xq, nu, bc, bc_last, end_slopes, end_second, dydx, extrapolate, device)
+// -> (batch, m), series_batch()'s series at xq.
+py::array_t<float> evaluate(const std::string& family, array<double> x, array<float> y, array<double> xq, int nu,
+                            const std::string& bc, const std::string& bc_last, std::optional<array<float>> end_slopes,
+                            std::optional<array<float>> end_second, std::optional<array<float>> dydx,
+                            const std::string& extrapolate, const std::string& device) {
+  if (xq.ndim() != 1) throw input_error("x and the query points must be 1-D");
+  check_nu(nu);
+  const batch b = series_batch(family, x, y, xq, bc, bc_last, end_slopes, end_second, dydx, extrapolate);
+  const auto series = static_cast<py::ssize_t>(y.shape(0)), m = static_cast<py::ssize_t>(xq.shape(0));
+  py::array_t<float> out({series, m});
   if (m == 0 || series == 0) return out;  // (no queries would mean the default sampling)
   // Series on one abscissa: what depends on x alone is computed once for all of them.
   const std::shared_ptr<engine> e = engine_for(device);
@@ -294,6 +312,43 @@ py::array_t<float> evaluate(const std::string& family, array<double> x, array<fl
     options.derivatives = nu;
     options.cancel = &cancel;
     e->eval->evaluate_series(b, options, to);
+  });
+  return out;
+}
+
+// prepare(family, x, y, bc, ...) -> a Prepared, or None where the series are not the kind
+// prepare_series takes (a periodic spline; a natural one long enough to be solved in blocks):
+// series_batch()'s series, their values copied and their slopes or factored system made once.
+std::optional<prepared_series> prepare(const std::string& family, array<double> x, array<float> y,
+                                       const std::string& bc, const std::string& bc_last,
+                                       std::optional<array<float>> end_slopes, std::optional<array<float>> end_second,
+                                       std::optional<array<float>> dydx, const std::string& device) {
+  const batch b = series_batch(family, x, y, std::nullopt, bc, bc_last, end_slopes, end_second, dydx, "automatic");
+  if (b.curves.empty()) return std::nullopt;
+  std::optional<prepared_series> p;
+  const std::shared_ptr<engine> e = engine_for(device);
+  run_cancellable(*e, [&](const std::atomic<bool>& cancel) { p = prepare_series(b, &cancel); });
+  return p;
+}
+
+// evaluate_prepared(prepared, xq, nu, extrapolate, device) -> (series, m): as evaluate().
+py::array_t<float> evaluate_prepared(const prepared_series& p, array<double> xq, int nu, const std::string& extrapolate,
+                                     const std::string& device) {
+  if (xq.ndim() != 1) throw input_error("the query points must be 1-D");
+  check_nu(nu);
+  extrapolation ex;
+  if (!parse_extrapolation(extrapolate, ex)) throw input_error("extrapolate '" + extrapolate + "' is not known");
+  const auto m = static_cast<py::ssize_t>(xq.shape(0));
+  py::array_t<float> out({static_cast<py::ssize_t>(p.series()), m});
+  if (m == 0) return out;
+  const std::shared_ptr<engine> e = engine_for(device);
+  float* to = out.mutable_data();
+  const std::span<const double> queries(xq.data(), static_cast<std::size_t>(m));
+  run_cancellable(*e, [&](const std::atomic<bool>& cancel) {
+    eval_options options;
+    options.derivatives = nu;
+    options.cancel = &cancel;
+    e->eval->evaluate_series(p, queries, ex, options, to);
   });
   return out;
 }
@@ -586,6 +641,18 @@ PYBIND11_MODULE(_vkinterp, m) {
         py::arg("device") = "auto",
         "Evaluates each row of y (series, points), float32, on the abscissae x at the points xq: (series, m) "
         "float32.");
+  py::class_<prepared_series>(m, "Prepared", "Series on one abscissa prepared once (prepare())")
+      .def_property_readonly("series", &prepared_series::series)
+      .def_property_readonly("points", &prepared_series::points);
+  m.def("prepare", &prepare, py::arg("family"), py::arg("x"), py::arg("y"), py::arg("bc") = "", py::arg("bc_last") = "",
+        py::arg("end_slopes") = py::none(), py::arg("end_second") = py::none(), py::arg("dydx") = py::none(),
+        py::arg("device") = "auto",
+        "Prepares each row of y (series, points), float32, on the abscissae x for evaluate_prepared: their values "
+        "copied, their slopes (or a natural spline's factored system) made once; None where they are not series "
+        "that can be prepared (periodic; long natural splines).");
+  m.def("evaluate_prepared", &evaluate_prepared, py::arg("prepared"), py::arg("xq"), py::arg("nu") = 0,
+        py::arg("extrapolate") = "cubic", py::arg("device") = "auto",
+        "Evaluates prepared series at the points xq: (series, m) float32.");
   m.def("evaluate_curves", &evaluate_curves, py::arg("family"), py::arg("points"), py::arg("closed") = false,
         py::arg("tension") = 0.5f, py::arg("exponent") = 0.0f, py::arg("tcb") = py::none(), py::arg("end") = "",
         py::arg("at") = py::none(), py::arg("samples_per_segment") = 16, py::arg("arc_length_samples") = 0,

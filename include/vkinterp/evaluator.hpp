@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,7 +19,30 @@ namespace detail {
 struct prepared_inputs;
 struct arc_table;
 struct series_plan;
+struct series_basis;
 }  // namespace detail
+
+// Series on one abscissa prepared once (prepare_series) for evaluations at any number of query
+// sets (evaluator::evaluate_series): their values copied, and what depends on x and the values
+// alone made, as SciPy's interpolants do when they are built: a natural spline's factored
+// system, the other families' slopes. Immutable; copies share it.
+class prepared_series {
+ public:
+  std::uint64_t series() const noexcept;
+  std::uint64_t points() const noexcept;
+  explicit prepared_series(std::shared_ptr<const detail::series_basis> basis) : basis_(std::move(basis)) {}
+  const std::shared_ptr<const detail::series_basis>& basis() const noexcept { return basis_; }
+
+ private:
+  std::shared_ptr<const detail::series_basis> basis_;
+};
+
+// The curves of `b` prepared as series on one abscissa, or nullopt where they are not the kind
+// evaluate_series computes once for all (its conditions, but for at_x and the extrapolation,
+// which each evaluation gives): evaluate them with evaluate_series(batch) then. Throws
+// input_error naming the curve where `b` is not valid (validate()) or a slope does not fit
+// float32, cancelled_error where `cancel` becomes true.
+std::optional<prepared_series> prepare_series(const batch& b, const std::atomic<bool>* cancel = nullptr);
 
 struct eval_options {
   // 0: positions only; 1: also the first derivative d/du; 2: also d2/du2.
@@ -82,6 +107,12 @@ class evaluator {
   // other batch is evaluated as evaluate() does. Throws as evaluate() does, cancelled_error
   // between chunks.
   void evaluate_series(const batch& b, const eval_options& options, float* out);
+  // The same for prepared series, at the queries `at_x` (finite; outside the series' x only where
+  // `ex` extrapolates there, extrapolation::automatic taking the family's default), into `out`,
+  // which holds series() * at_x.size() floats. Throws input_error naming the query as
+  // evaluate_series names a curve's at_x.
+  void evaluate_series(const prepared_series& s, std::span<const double> at_x, extrapolation ex,
+                       const eval_options& options, float* out);
 
   // The arc length of every curve of `b` with a bound on its error (docs/FAMILIES.md).
   std::vector<arc_length> arc_lengths(const batch& b);

@@ -76,6 +76,7 @@ class _Series:
 
     _family = None
     _lazy = None
+    _prepared = None  # _prepare(): None until the first call, False where the series cannot be
 
     def _defer(self, x, y, axis, kwargs, dydx=None):
         """Keeps a Dask y (and dydx) for evaluation block by block on its workers: each block a
@@ -146,14 +147,29 @@ class _Series:
             i = int(np.flatnonzero(~np.isfinite(flat))[0])
             raise ValueError(f"x[{i}] = {flat[i]!r}: query points must be finite")
         mode, nan_outside = self._extrapolation(extrapolate)
-        out = _vkinterp.evaluate(self._family, self._abscissae(), self._y, flat, nu=nu, bc=self._bc,
-                                 bc_last=self._bc_last, end_slopes=self._slopes, end_second=self._second,
-                                 dydx=self._dydx, extrapolate=mode, device=self.device)
+        prepared = self._prepare()
+        if prepared is not None:
+            out = _vkinterp.evaluate_prepared(prepared, flat, nu=nu, extrapolate=mode, device=self.device)
+        else:
+            out = _vkinterp.evaluate(self._family, self._abscissae(), self._y, flat, nu=nu, bc=self._bc,
+                                     bc_last=self._bc_last, end_slopes=self._slopes, end_second=self._second,
+                                     dydx=self._dydx, extrapolate=mode, device=self.device)
         if nan_outside:
             out[:, (flat < self.x[0]) | (flat > self.x[-1])] = np.nan
         out = out.reshape(self._shape + xq.shape)
         k = len(self._shape)
         return np.moveaxis(out, list(range(k, k + xq.ndim)), list(range(self.axis, self.axis + xq.ndim)))
+
+    def _prepare(self):
+        """The series prepared at the first call, as SciPy's classes are at construction: the
+        values copied, the slopes or the spline's system made once for every later call (and
+        every derivative() of this object made after it). None where they cannot be (periodic)."""
+        if self._prepared is None and self._y.size:
+            p = _vkinterp.prepare(self._family, self._abscissae(), self._y, bc=self._bc, bc_last=self._bc_last,
+                                  end_slopes=self._slopes, end_second=self._second, dydx=self._dydx,
+                                  device=self.device)
+            self._prepared = False if p is None else p
+        return self._prepared or None
 
     def _call_blocks(self, xq, flat, nu, extrapolate):
         """A Dask array: each block of series evaluated where it lies (dask.array.map_blocks)."""

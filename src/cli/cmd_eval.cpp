@@ -22,8 +22,8 @@ namespace vkinterp::cli {
 namespace {
 
 // Series on one abscissa into dense arrays (docs/MATH.md section 17): each array's derivative by
-// evaluate_series, for groups of whole series of about 4 M values at a time, handed to `sink` as
-// packed rows of one float. Returns the calls' statistics, summed.
+// evaluate_series, for groups of whole series of about 4 M values at a time (prepared once for
+// all derivatives), handed to `sink` as packed rows of one float. Returns the calls' statistics, summed.
 eval_stats eval_series(evaluator& e, const batch& b, const eval_options& options, sample_sink& sink) {
   const std::uint64_t queries = b.curves[0].at_x.size();
   const std::uint64_t group = std::max<std::uint64_t>(1, (std::uint64_t{4} << 20) / queries);
@@ -35,12 +35,19 @@ eval_stats eval_series(evaluator& e, const batch& b, const eval_options& options
     part.curves.assign(b.curves.begin() + static_cast<std::ptrdiff_t>(first),
                        b.curves.begin() + static_cast<std::ptrdiff_t>(first + count));
     sample_columns rows;
+    // Prepared once for every derivative asked: the slopes are made once.
+    const std::optional<prepared_series> prepared =
+        options.derivatives > 0 ? prepare_series(part, options.cancel) : std::nullopt;
     for (int nu = 0; nu <= options.derivatives; ++nu) {
       std::vector<float>& column = columns[static_cast<std::size_t>(nu)];
       column.resize(count * queries);
       eval_options o = options;
       o.derivatives = nu;
-      e.evaluate_series(part, o, column.data());
+      if (prepared) {
+        e.evaluate_series(*prepared, part.curves[0].at_x.span(), part.curves[0].extrapolate, o, column.data());
+      } else {
+        e.evaluate_series(part, o, column.data());
+      }
       const eval_stats& s = e.last_stats();
       total.wall_seconds += s.wall_seconds;
       if (s.device_seconds >= 0) total.device_seconds = std::max(total.device_seconds, 0.0) + s.device_seconds;

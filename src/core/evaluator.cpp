@@ -364,16 +364,62 @@ void evaluator::evaluate_series(const batch& b, const eval_options& options, flo
     return;
   }
   stats_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  stats_.samples = plan->series * plan->queries;
+  stats_.samples = plan->basis->series * plan->queries;
+}
+
+void evaluator::evaluate_series(const prepared_series& s, std::span<const double> at_x, extrapolation ex,
+                                const eval_options& options, float* out) {
+  check_options(options);
+  const detail::series_basis& basis = *s.basis();
+  // The queries are every series' own: curve 0 stands for them all.
+  const values<double> queries = values<double>::borrow(at_x);
+  curve probe = basis.curves.front();
+  probe.at_x = queries;
+  probe.extrapolate = ex;
+  detail::validate(probe, 0, nullptr);
+  const one_call once(busy_, "evaluate_series");
+  const std::unique_lock<std::mutex> lock = entry_lock();
+  const auto start = std::chrono::steady_clock::now();
+  stats_ = {};
+  if (at_x.empty()) return;
+  const detail::series_plan plan = detail::plan_queries(s.basis(), queries, ex, options.derivatives);
+  if (!run_series(plan, options, out)) {
+    batch b;
+    b.curves = basis.curves;
+    for (curve& c : b.curves) {
+      c.at_x = queries;
+      c.extrapolate = ex;
+    }
+    column_sink sink(out, options.derivatives, 1);
+    evaluate_held(b, options, sink);
+    return;
+  }
+  stats_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats_.samples = basis.series * plan.queries;
+}
+
+std::uint64_t prepared_series::series() const noexcept {
+  return basis_->series;
+}
+
+std::uint64_t prepared_series::points() const noexcept {
+  return basis_->n;
+}
+
+std::optional<prepared_series> prepare_series(const batch& b, const std::atomic<bool>* cancel) {
+  validate(b);
+  if (!detail::takes_as_series(b, false)) return std::nullopt;
+  return prepared_series(detail::make_series_basis(b, true, cancel));
 }
 
 bool evaluator::run_series(const detail::series_plan& plan, const eval_options& options, float* out) {
-  std::vector<float> solved(plan.solve ? plan.n : 0);
-  for (std::uint64_t s = 0; s < plan.series; ++s) {
+  const detail::series_basis& basis = *plan.basis;
+  std::vector<float> solved(basis.solve ? basis.n : 0);
+  for (std::uint64_t s = 0; s < basis.series; ++s) {
     if (s % 256 == 0) detail::throw_if_cancelled(options);
-    const float* m = plan.solve ? solved.data() : plan.slopes.data() + s * plan.n;
-    if (plan.solve) detail::cpu::series_solve(plan, s, solved.data());
-    detail::cpu::series_evaluate(plan, plan.y + s * plan.n, m, out + s * plan.queries);
+    const float* m = basis.solve ? solved.data() : basis.slopes.data() + s * basis.n;
+    if (basis.solve) detail::cpu::series_solve(basis, s, solved.data());
+    detail::cpu::series_evaluate(plan, basis.y + s * basis.n, m, out + s * plan.queries);
   }
   stats_.chunks = 1;
   return true;

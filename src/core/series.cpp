@@ -7,6 +7,7 @@
 #include "core/abscissae.hpp"
 #include "core/natural_blocks.hpp"
 #include "core/parallel.hpp"
+#include "cpu/series.hpp"
 #include "vkinterp/error.hpp"
 
 namespace vkinterp::detail {
@@ -31,7 +32,7 @@ glm::dvec4 hermite_weights_at(double t, double h, int nu) {
 
 // The factored system of SciPy's CubicSpline on x with ends `first` and `last` (natural,
 // not-a-knot or tangents): see series_plan.
-void factor_natural(std::span<const double> x, end_condition first, end_condition last, series_plan& p) {
+void factor_natural(std::span<const double> x, end_condition first, end_condition last, series_basis& p) {
   const std::size_t n = x.size();
   std::vector<double> h(n - 1);
   for (std::size_t j = 0; j + 1 < n; ++j) h[j] = x[j + 1] - x[j];
@@ -73,7 +74,7 @@ void factor_natural(std::span<const double> x, end_condition first, end_conditio
 }
 
 // Each query's interval and weights.
-void plan_queries(const curve& c, std::span<const double> x, int nu, bool bounded, series_plan& p) {
+void plan_each_query(const curve& c, std::span<const double> x, int nu, bool bounded, series_plan& p) {
   const std::size_t n = x.size();
   const extrapolation ex = effective_extrapolation(c);
   p.interval.resize(c.at_x.size());
@@ -100,7 +101,7 @@ void plan_queries(const curve& c, std::span<const double> x, int nu, bool bounde
 }
 
 // plan.slopes: every curve's slopes as the batch path computes them, on the host's threads.
-void compute_slopes(const batch& b, std::uint64_t n, const std::atomic<bool>* cancel, series_plan& p) {
+void compute_slopes(const batch& b, std::uint64_t n, const std::atomic<bool>* cancel, series_basis& p) {
   p.slopes.resize(b.curves.size() * n);
   const auto part = [&](std::uint64_t begin, std::uint64_t end) {
     for (std::uint64_t i = begin; i < end; ++i) {
@@ -122,7 +123,7 @@ void compute_slopes(const batch& b, std::uint64_t n, const std::atomic<bool>* ca
 
 }  // namespace
 
-bool takes_as_series(const batch& b) {
+bool takes_as_series(const batch& b, bool queries) {
   if (b.curves.empty()) return false;
   const curve& c0 = b.curves.front();
   const curve_type type = c0.type;
@@ -141,15 +142,13 @@ bool takes_as_series(const batch& b) {
   const std::uint64_t n = c0.point_count();
   // (The queries' intervals are 31-bit; a long natural curve is solved in blocks on the batch path,
   // where the device takes many invocations to it, not one.)
-  if (n < 4 || n >= series_bounded_bit || c0.x.empty() || c0.at_x.empty()) return false;
+  if (n < 4 || n >= series_bounded_bit || c0.x.empty() || (queries && c0.at_x.empty())) return false;
   if (type == curve_type::natural && solved_in_blocks(n)) return false;
   const extrapolation ex = effective_extrapolation(c0);
   const end_condition first = effective_end(type, c0.end), last = effective_last_end(c0);
   for (const curve& c : b.curves) {
-    if (c.type != type || c.components != 1 || c.closed || c.point_count() != n || !same(c.x, c0.x) ||
-        !same(c.at_x, c0.at_x) || effective_extrapolation(c) != ex) {
-      return false;
-    }
+    if (c.type != type || c.components != 1 || c.closed || c.point_count() != n || !same(c.x, c0.x)) return false;
+    if (queries && (!same(c.at_x, c0.at_x) || effective_extrapolation(c) != ex)) return false;
     // One factorization, one bounded bit a query: the ends of every curve alike.
     if (effective_end(type, c.end) != first || effective_last_end(c) != last) return false;
     if (type == curve_type::hermite && c.tangents.size() != n) return false;
@@ -165,44 +164,90 @@ bool takes_as_series(const batch& b) {
   return true;
 }
 
-std::optional<series_plan> plan_series(const batch& b, int nu, const std::atomic<bool>* cancel) {
-  if (!takes_as_series(b)) return std::nullopt;
+std::shared_ptr<const series_basis> make_series_basis(const batch& b, bool copy, const std::atomic<bool>* cancel) {
   const curve& c0 = b.curves.front();
   const curve_type type = c0.type;
   const std::uint64_t n = c0.point_count();
   const end_condition first = effective_end(type, c0.end), last = effective_last_end(c0);
-  series_plan p;
-  p.series = b.curves.size();
-  p.n = n;
-  p.queries = c0.at_x.size();
-  p.nu = nu;
-  bool contiguous = true;
+  auto p = std::make_shared<series_basis>();
+  p->series = b.curves.size();
+  p->n = n;
+  bool contiguous = !copy;
   for (std::size_t i = 0; i < b.curves.size() && contiguous; ++i) {
     contiguous = b.curves[i].points.data() == c0.points.data() + i * n;
   }
   if (contiguous) {
-    p.y = c0.points.data();
+    p->y = c0.points.data();
   } else {
-    p.y_copy.resize(p.series * n);
-    for (std::size_t i = 0; i < b.curves.size(); ++i) std::copy_n(b.curves[i].points.data(), n, &p.y_copy[i * n]);
-    p.y = p.y_copy.data();
+    p->y_copy.resize(p->series * n);
+    for (std::size_t i = 0; i < b.curves.size(); ++i) std::copy_n(b.curves[i].points.data(), n, &p->y_copy[i * n]);
+    p->y = p->y_copy.data();
   }
   const std::span<const double> x = c0.x.span();
   if (type == curve_type::natural) {
-    p.solve = true;
-    factor_natural(x, first, last, p);
-    p.end_values.resize(2 * p.series);
+    p->solve = true;
+    factor_natural(x, first, last, *p);
+    p->end_values.resize(2 * p->series);
     for (std::size_t i = 0; i < b.curves.size(); ++i) {
       const natural_end_kinds e = natural_ends_of(b.curves[i]);
-      p.end_values[2 * i] = e.values[0].x;
-      p.end_values[2 * i + 1] = e.values[1].x;
+      p->end_values[2 * i] = e.values[0].x;
+      p->end_values[2 * i + 1] = e.values[1].x;
     }
   } else {
-    compute_slopes(b, n, cancel, p);
+    compute_slopes(b, n, cancel, *p);
   }
-  const bool bounded = type == curve_type::pchip || (type == curve_type::monotone && first != end_condition::tangents);
-  plan_queries(c0, x, nu, bounded, p);
+  p->bounded = type == curve_type::pchip || (type == curve_type::monotone && first != end_condition::tangents);
+  p->model = c0;
+  p->model.points = {};
+  p->model.tangents = {};
+  p->model.at_x = {};
+  if (copy && p->solve) {
+    // Solved once, here, for every later evaluation: the CPU twin's sweeps (the device's on
+    // lavapipe give the same bits), on the host's threads.
+    p->slopes.resize(p->series * n);
+    const std::uint64_t threads = p->series * n < 65536 ? 1 : std::min(8u, std::thread::hardware_concurrency());
+    parallel_ranges(p->series, threads, [&](std::uint64_t begin, std::uint64_t end) {
+      for (std::uint64_t s = begin; s < end; ++s) {
+        if (s % 256 == 0 && cancel && cancel->load(std::memory_order_relaxed)) throw cancelled_error();
+        cpu::series_solve(*p, s, p->slopes.data() + s * n);
+      }
+    });
+    p->solve = false;
+  }
+  if (copy) {
+    // Borrowed from the basis without a keeper: the basis holds them (no cycle).
+    auto xs = std::make_shared<const std::vector<double>>(c0.x.begin(), c0.x.end());
+    p->model.x = values<double>::borrow(xs->data(), xs->size(), xs);
+    p->curves.reserve(b.curves.size());
+    for (std::size_t i = 0; i < b.curves.size(); ++i) {
+      curve c = b.curves[i];
+      c.points = values<float>::borrow(p->y + i * n, n);
+      if (type == curve_type::hermite) c.tangents = values<float>::borrow(p->slopes.data() + i * n, n);
+      c.x = p->model.x;
+      c.at_x = {};
+      p->curves.push_back(std::move(c));
+    }
+  }
   return p;
+}
+
+series_plan plan_queries(std::shared_ptr<const series_basis> basis, const values<double>& at_x, extrapolation ex,
+                         int nu) {
+  curve c = basis->model;
+  c.at_x = at_x;
+  c.extrapolate = ex;
+  series_plan p;
+  p.queries = at_x.size();
+  p.nu = nu;
+  plan_each_query(c, c.x.span(), nu, basis->bounded, p);
+  p.basis = std::move(basis);
+  return p;
+}
+
+std::optional<series_plan> plan_series(const batch& b, int nu, const std::atomic<bool>* cancel) {
+  if (!takes_as_series(b)) return std::nullopt;
+  const curve& c0 = b.curves.front();
+  return plan_queries(make_series_basis(b, false, cancel), c0.at_x, c0.extrapolate, nu);
 }
 
 }  // namespace vkinterp::detail

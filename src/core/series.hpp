@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -22,13 +23,17 @@ namespace vkinterp::detail {
 // points (PCHIP and Steffen's monotone curves, which stay there in exact arithmetic).
 inline constexpr std::uint32_t series_bounded_bit = 0x80000000u;
 
-struct series_plan {
-  std::uint64_t series = 0;   // curves
-  std::uint64_t n = 0;        // points a series
-  std::uint64_t queries = 0;  // values a series
-  int nu = 0;                 // the derivative evaluated
+// What depends on the series' x and values alone: made once per call of evaluate_series, or
+// once for many by prepare_series (vkinterp::prepared_series).
+struct series_basis {
+  series_basis() = default;
+  series_basis(const series_basis&) = delete;  // `curves` point into it
+  series_basis& operator=(const series_basis&) = delete;
+
+  std::uint64_t series = 0;  // curves
+  std::uint64_t n = 0;       // points a series
   // The series' values, series * n floats: borrowed from the batch where its curves lie one
-  // after another in one array, else copied into `y_copy`.
+  // after another in one array (for one call), else copied into `y_copy`.
   const float* y = nullptr;
   std::vector<float> y_copy;
 
@@ -43,9 +48,25 @@ struct series_plan {
   std::vector<float> end_values;  // series * 2: each series' first and last end value
 
   // The other families: dy/dx at every point, series * n floats, computed as the batch path
-  // computes them (core/abscissae.hpp), or the hermite curves' given tangents.
+  // computes them (core/abscissae.hpp), or the hermite curves' given tangents. A basis with its
+  // own copy of the values (prepare_series) holds a natural spline's slopes too, solved once by
+  // the sweeps above (then `solve` is false).
   std::vector<float> slopes;
 
+  // Whether values are clamped to their interval's two points (PCHIP, Steffen's curves).
+  bool bounded = false;
+  // Curve 0 without its points and queries: the family, x, the ends, the extrapolation.
+  curve model;
+  // A basis made with its own copy of the values: the curves as they were given, their points
+  // (and a hermite curve's tangents) in this basis, x in one copy, no queries; for the batch
+  // path, where a back end cannot hold the series.
+  std::vector<curve> curves;
+};
+
+struct series_plan {
+  std::shared_ptr<const series_basis> basis;
+  std::uint64_t queries = 0;  // values a series
+  int nu = 0;                 // the derivative evaluated
   // Per query: its interval j (plus series_bounded_bit) and the weights of (y[j], y[j + 1], m[j],
   // m[j + 1]) in the nu-th derivative of the curve there, its extrapolation included.
   std::vector<std::uint32_t> interval;
@@ -55,12 +76,22 @@ struct series_plan {
 // Whether `b` (validated) is series on one abscissa that evaluate_series can take as a plan:
 // curves of one component, none closed, of one family among natural (below the length that is
 // solved in blocks, core/natural_blocks.hpp), pchip, akima, makima, monotone, cardinal and
-// hermite, of at least 4 points each (and fewer than 2^31), with the same x, the same at_x, the
-// same ends and the same extrapolation. nullopt otherwise (the batch path evaluates it then).
-// Throws input_error where a slope does not fit float32, as the batch path does.
-std::optional<series_plan> plan_series(const batch& b, int nu, const std::atomic<bool>* cancel);
+// hermite, of at least 4 points each (and fewer than 2^31), with the same x, the same ends and,
+// where `queries` asks, the same at_x (not empty) and the same extrapolation.
+bool takes_as_series(const batch& b, bool queries = true);
 
-// Whether plan_series takes `b` (validated), without making the plan.
-bool takes_as_series(const batch& b);
+// The basis of `b`, which takes_as_series(b, false) accepts; `copy` copies the values even where
+// they could be borrowed. Throws input_error where a slope does not fit float32, as the batch
+// path does, and cancelled_error.
+std::shared_ptr<const series_basis> make_series_basis(const batch& b, bool copy, const std::atomic<bool>* cancel);
+
+// The plan of the nu-th derivative of `basis` at the queries `at_x` (checked: finite, and inside
+// x where `ex` does not extrapolate), extrapolated as `ex`.
+series_plan plan_queries(std::shared_ptr<const series_basis> basis, const values<double>& at_x, extrapolation ex,
+                         int nu);
+
+// Both, for the batch's own queries; nullopt where takes_as_series(b) does not hold (the batch
+// path evaluates it then).
+std::optional<series_plan> plan_series(const batch& b, int nu, const std::atomic<bool>* cancel);
 
 }  // namespace vkinterp::detail

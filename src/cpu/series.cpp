@@ -5,13 +5,13 @@
 
 namespace vkinterp::detail::cpu {
 
-void series_solve(const series_plan& plan, std::uint64_t s, float* m) {
-  const std::uint64_t n = plan.n;
-  const float* y = plan.y + s * n;
-  const glm::vec4* r = plan.rows.data();
+void series_solve(const series_basis& basis, std::uint64_t s, float* m) {
+  const std::uint64_t n = basis.n;
+  const float* y = basis.y + s * n;
+  const glm::vec4* r = basis.rows.data();
   float before = y[1] - y[0], after = y[2] - y[1];  // D[j], D[j + 1] of the row
   float t = r[0].x * before + r[0].y * after;
-  float d = t + plan.e_first * plan.end_values[2 * s];
+  float d = t + basis.e_first * basis.end_values[2 * s];
   m[0] = d;
   for (std::uint64_t i = 1; i + 1 < n; ++i) {
     if (i > 1) {
@@ -23,7 +23,7 @@ void series_solve(const series_plan& plan, std::uint64_t s, float* m) {
     m[i] = d;
   }
   t = r[n - 1].x * before + r[n - 1].y * after;
-  t = t + plan.e_last * plan.end_values[2 * s + 1];
+  t = t + basis.e_last * basis.end_values[2 * s + 1];
   d = t - r[n - 1].z * d;
   m[n - 1] = d;
   for (std::uint64_t i = n - 1; i-- > 0;) {

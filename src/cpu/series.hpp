@@ -7,9 +7,9 @@
 
 namespace vkinterp::detail::cpu {
 
-// The slopes of series s of a natural plan into m (plan.n floats): the forward sweep of the
+// The slopes of series s of a natural basis into m (basis.n floats): the forward sweep of the
 // factored system, then the backward one.
-void series_solve(const series_plan& plan, std::uint64_t s, float* m);
+void series_solve(const series_basis& basis, std::uint64_t s, float* m);
 
 // The plan's value of series s at every query into out (plan.queries floats), from its values
 // and its slopes m (plan.n floats each).

@@ -56,12 +56,12 @@ std::uint64_t series_runner::chunk_series(const detail::series_plan& plan, std::
   const device_limits& limits = st_.info.limits;
   // Texel indices are 32-bit signed in the kernel.
   const std::uint64_t elements = std::min<std::uint64_t>(limits.max_texel_buffer_elements, (1ull << 31) - 1);
-  if (plan.n > elements || plan.queries > elements) return 0;
-  const std::uint64_t shared = (plan.solve ? plan.n * 16 : 16) + plan.queries * 20;
-  const std::uint64_t per_series = 4 * (2 * plan.n + plan.queries + 2);
+  if (plan.basis->n > elements || plan.queries > elements) return 0;
+  const std::uint64_t shared = (plan.basis->solve ? plan.basis->n * 16 : 16) + plan.queries * 20;
+  const std::uint64_t per_series = 4 * (2 * plan.basis->n + plan.queries + 2);
   if (budget <= shared) return 0;
   std::uint64_t count = (budget - shared) / per_series;
-  count = std::min({count, elements / plan.n, elements / plan.queries, elements / 2, plan.series,
+  count = std::min({count, elements / plan.basis->n, elements / plan.queries, elements / 2, plan.basis->series,
                     std::uint64_t{limits.max_compute_work_group_count[1]},
                     std::uint64_t{limits.max_compute_work_group_count[0]} * local_size});
   return count;
@@ -71,26 +71,27 @@ std::uint64_t series_runner::run(const detail::series_plan& plan, float* out, st
                                  const std::atomic<bool>* cancel, double& device_seconds) {
   const std::uint64_t most = chunk_series(plan, budget);
   if (most == 0) return 0;
-  const std::uint64_t n = plan.n, q = plan.queries;
-  ensure(b_rows, plan.solve ? n : 1);
+  const std::uint64_t n = plan.basis->n, q = plan.queries;
+  ensure(b_rows, plan.basis->solve ? n : 1);
   ensure(b_intervals, q);
   ensure(b_weights, q);
   ensure(b_y, most * n);
   ensure(b_slopes, most * n);
   ensure(b_ends, 2 * most);
   ensure(b_out, most * q);
-  if (plan.solve) std::memcpy(buffers_[b_rows].storage.mapped, plan.rows.data(), n * sizeof(glm::vec4));
+  if (plan.basis->solve) std::memcpy(buffers_[b_rows].storage.mapped, plan.basis->rows.data(), n * sizeof(glm::vec4));
   std::memcpy(buffers_[b_intervals].storage.mapped, plan.interval.data(), q * sizeof(std::uint32_t));
   std::memcpy(buffers_[b_weights].storage.mapped, plan.weights.data(), q * sizeof(glm::vec4));
   if (st_.info.limits.timestamps && device_seconds < 0) device_seconds = 0;
-  for (std::uint64_t first = 0; first < plan.series; first += most) {
+  for (std::uint64_t first = 0; first < plan.basis->series; first += most) {
     if (cancel && cancel->load(std::memory_order_relaxed)) throw cancelled_error();
-    const std::uint64_t count = std::min(most, plan.series - first);
-    std::memcpy(buffers_[b_y].storage.mapped, plan.y + first * n, count * n * sizeof(float));
-    if (plan.solve) {
-      std::memcpy(buffers_[b_ends].storage.mapped, plan.end_values.data() + 2 * first, 2 * count * sizeof(float));
+    const std::uint64_t count = std::min(most, plan.basis->series - first);
+    std::memcpy(buffers_[b_y].storage.mapped, plan.basis->y + first * n, count * n * sizeof(float));
+    if (plan.basis->solve) {
+      std::memcpy(buffers_[b_ends].storage.mapped, plan.basis->end_values.data() + 2 * first,
+                  2 * count * sizeof(float));
     } else {
-      std::memcpy(buffers_[b_slopes].storage.mapped, plan.slopes.data() + first * n, count * n * sizeof(float));
+      std::memcpy(buffers_[b_slopes].storage.mapped, plan.basis->slopes.data() + first * n, count * n * sizeof(float));
     }
     for (const std::uint32_t b : {b_rows, b_intervals, b_weights, b_y, b_ends, b_slopes}) {
       detail::flush(st_, buffers_[b].storage);
@@ -99,19 +100,19 @@ std::uint64_t series_runner::run(const detail::series_plan& plan, float* out, st
     detail::invalidate(st_, buffers_[b_out].storage);
     std::memcpy(out + first * q, buffers_[b_out].storage.mapped, count * q * sizeof(float));
   }
-  return (plan.series + most - 1) / most;
+  return (plan.basis->series + most - 1) / most;
 }
 
 void series_runner::dispatch(const detail::series_plan& plan, std::uint32_t series, double& device_seconds) {
   const device_limits& limits = st_.info.limits;
   const VkCommandBuffer cmd = commands_.begin();
   vk_.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &set_.set, 0, nullptr);
-  detail::wire::series_constants pc{static_cast<std::uint32_t>(plan.n),
+  detail::wire::series_constants pc{static_cast<std::uint32_t>(plan.basis->n),
                                     series,
                                     static_cast<std::uint32_t>(plan.queries),
                                     0,
-                                    {plan.e_first, plan.e_last}};
-  if (plan.solve) {
+                                    {plan.basis->e_first, plan.basis->e_last}};
+  if (plan.basis->solve) {
     vk_.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline(true));
     vk_.vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(pc), &pc);
     vk_.vkCmdDispatch(cmd, (series + local_size - 1) / local_size, 1, 1);

@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/series.hpp"
@@ -285,6 +287,116 @@ TEST(Series, BadSeriesAreRefusedByName) {
   two.curves[1].components = 2;
   two.curves[1].points = values<float>(std::vector<float>(60, 1.0f));
   EXPECT_THROW(cpu->evaluate_series(two, {}, out.data()), input_error);
+}
+
+// Prepared series (prepare_series): each evaluation at a set of queries gives the bits that
+// evaluate_series of the same series at those queries gives (which the tests above hold to the
+// references), for every family, end, extrapolation and derivative; and the values are the
+// preparation's own: changing the caller's array afterwards changes nothing.
+TEST(Series, PreparedSeriesGiveTheBitsOfEachEvaluation) {
+  auto cpu = make_cpu_evaluator();
+  struct family {
+    curve_type type;
+    end_condition first, last;
+    bool end_second;
+  };
+  const family families[] = {{curve_type::natural, end_condition::not_a_knot, end_condition::not_a_knot, false},
+                             {curve_type::natural, end_condition::natural, end_condition::tangents, true},
+                             {curve_type::pchip, end_condition::automatic, end_condition::automatic, false},
+                             {curve_type::akima, end_condition::automatic, end_condition::automatic, false},
+                             {curve_type::makima, end_condition::automatic, end_condition::automatic, false},
+                             {curve_type::monotone, end_condition::automatic, end_condition::automatic, false},
+                             {curve_type::cardinal, end_condition::tangents, end_condition::automatic, false},
+                             {curve_type::hermite, end_condition::automatic, end_condition::automatic, false}};
+  const extrapolation modes[] = {extrapolation::cubic, extrapolation::clamp, extrapolation::linear,
+                                 extrapolation::periodic};
+  for (const family& f : families) {
+    series_shape s;
+    s.type = f.type, s.first = f.first, s.last = f.last, s.end_second = f.end_second;
+    batch b = series_batch(120 + static_cast<std::uint32_t>(f.type), s);
+    // Two query sets of their own: the batch's, and another drawn from the same range.
+    const std::vector<double> first_queries = b.curves[0].at_x.to_vector();
+    const std::vector<double> second_queries =
+        series_batch(121 + static_cast<std::uint32_t>(f.type), s).curves[0].at_x.to_vector();
+    std::optional<prepared_series> p = prepare_series(b);
+    ASSERT_TRUE(p) << to_string(f.type) << ": not prepared";
+    EXPECT_EQ(p->series(), b.curves.size());
+    EXPECT_EQ(p->points(), b.curves[0].point_count());
+    for (const extrapolation ex : modes) {
+      for (const std::vector<double>* queries :
+           std::initializer_list<const std::vector<double>*>{&first_queries, &second_queries}) {
+        batch asked = b;
+        for (curve& c : asked.curves) c.at_x = values<double>(*queries), c.extrapolate = ex;
+        for (int nu = 0; nu <= 2; ++nu) {
+          std::vector<float> got(b.curves.size() * queries->size(), -1.0f);
+          eval_options o;
+          o.derivatives = nu;
+          cpu->evaluate_series(*p, *queries, ex, o, got.data());
+          EXPECT_EQ(got, run_series(*cpu, asked, nu)) << to_string(f.type) << " " << to_string(ex) << " nu " << nu;
+        }
+      }
+    }
+  }
+  // The values were copied: the caller's array changed after preparing changes nothing.
+  series_shape s;
+  s.type = curve_type::pchip;
+  batch b = series_batch(130, s);
+  const std::vector<float> before = run_series(*cpu, b, 0);
+  std::optional<prepared_series> p = prepare_series(b);
+  ASSERT_TRUE(p);
+  std::fill_n(const_cast<float*>(b.curves[0].points.data()), b.curves.size() * s.points, 3.0f);
+  std::vector<float> got(before.size());
+  cpu->evaluate_series(*p, b.curves[0].at_x.span(), b.curves[0].extrapolate, {}, got.data());
+  EXPECT_EQ(got, before);
+}
+
+TEST(Series, WhatCannotBePreparedIsSaidAndBadQueriesAreRefusedByName) {
+  auto cpu = make_cpu_evaluator();
+  series_shape s;
+  s.type = curve_type::pchip;
+  batch closed = series_batch(140, s);
+  for (curve& c : closed.curves) c.closed = true, c.period = c.x.back() - c.x.front() + 1.0;
+  EXPECT_FALSE(prepare_series(closed));
+  s.points = 3;
+  EXPECT_FALSE(prepare_series(series_batch(141, s)));
+  s.points = 30;
+  // Queries are not needed to prepare; the batch's own are not used.
+  batch no_queries = series_batch(142, s);
+  for (curve& c : no_queries.curves) c.at_x = {};
+  std::optional<prepared_series> p = prepare_series(no_queries);
+  ASSERT_TRUE(p);
+  // A bad value is refused by name, as evaluate() refuses it.
+  batch bad = no_queries;
+  std::vector<float> y = bad.curves[4].points.to_vector();
+  y[2] = INFINITY;
+  bad.curves[4].points = values<float>(y);
+  try {
+    prepare_series(bad);
+    ADD_FAILURE() << "an infinite value was prepared";
+  } catch (const input_error& e) {
+    EXPECT_STREQ(e.what(), "curve 4, point 2: coordinate x is infinite");
+  }
+  // Queries: finite, and inside x where the extrapolation does not reach beyond it.
+  const double beyond = no_queries.curves[0].x.back() + 1.0;
+  std::vector<float> out(p->series() * 2, -1.0f);
+  for (const auto& [queries, ex, message] :
+       {std::tuple{std::vector<double>{beyond - 1.0, NAN}, extrapolation::cubic, "curve 0: \"at_x\"[1] is NaN"},
+        std::tuple{std::vector<double>{beyond, 0.0}, extrapolation::error, "curve 0: \"at_x\"[0] = "}}) {
+    try {
+      cpu->evaluate_series(*p, queries, ex, {}, out.data());
+      ADD_FAILURE() << message;
+    } catch (const input_error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(message, 0), 0u) << e.what();
+    }
+    EXPECT_EQ(std::count(out.begin(), out.end(), -1.0f), static_cast<std::ptrdiff_t>(out.size()));
+  }
+  // Cancelled: nothing written.
+  const std::atomic<bool> cancel{true};
+  eval_options o;
+  o.cancel = &cancel;
+  const std::vector<double> inside{no_queries.curves[0].x.front(), beyond - 1.0};
+  EXPECT_THROW(cpu->evaluate_series(*p, inside, extrapolation::cubic, o, out.data()), cancelled_error);
+  EXPECT_EQ(std::count(out.begin(), out.end(), -1.0f), static_cast<std::ptrdiff_t>(out.size()));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -98,6 +99,54 @@ TEST_F(SeriesGpu, SeriesBeyondTheBudgetTakeTheBatchPath) {
   for (const glm::vec4& v : cpu->evaluate(b, o).derivative) want.push_back(v.x);
   EXPECT_LE(ulps_of_scale(got, want), gpu_ulp_budget);
   EXPECT_GT(g->last_stats().chunks, 1u);
+}
+
+// Prepared series (prepare_series) on the device: the CPU's bits for each query set on a
+// CPU-type device, in one chunk and in many; beyond the budget the batch path, from the
+// preparation's own copy of the values.
+TEST_F(SeriesGpu, PreparedSeriesMatchTheCpuAndTakeTheBatchPathBeyondTheBudget) {
+  auto g = gpu();
+  auto cpu = make_cpu_evaluator();
+  const bool cpu_device = ctx_->device().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  std::uint32_t seed = 320;
+  for (const curve_type type : {curve_type::natural, curve_type::pchip, curve_type::hermite}) {
+    series_shape s;
+    s.type = type, s.count = 300, s.points = 50, s.queries = 130;
+    const batch b = series_batch(++seed, s);
+    const std::optional<prepared_series> p = prepare_series(b);
+    ASSERT_TRUE(p);
+    const std::vector<double> other = series_batch(++seed, s).curves[0].at_x.to_vector();
+    for (const std::vector<double>& queries : {b.curves[0].at_x.to_vector(), other}) {
+      for (const std::uint64_t budget : {0ull, 32ull << 10}) {
+        eval_options o;
+        o.derivatives = 1;
+        o.memory_budget = budget;
+        std::vector<float> got(b.curves.size() * queries.size()), want(got.size());
+        g->evaluate_series(*p, queries, extrapolation::cubic, o, got.data());
+        EXPECT_EQ(g->last_stats().chunks, budget ? 10u : 1u);
+        cpu->evaluate_series(*p, queries, extrapolation::cubic, o, want.data());
+        if (cpu_device) {
+          EXPECT_EQ(got, want) << to_string(type) << " budget " << budget;
+        } else {
+          EXPECT_LE(ulps_of_scale(got, want), gpu_ulp_budget) << to_string(type) << " budget " << budget;
+        }
+      }
+    }
+  }
+  series_shape s;
+  s.type = curve_type::pchip, s.count = 8, s.points = 4000, s.queries = 50;
+  const batch b = series_batch(330, s);
+  const std::optional<prepared_series> p = prepare_series(b);
+  ASSERT_TRUE(p);
+  eval_options o;
+  o.derivatives = 1;
+  o.memory_budget = 16 << 10;  // no series fits: the batch path, in its own chunks
+  std::vector<float> got(s.count * s.queries);
+  g->evaluate_series(*p, b.curves[0].at_x.span(), b.curves[0].extrapolate, o, got.data());
+  EXPECT_GT(g->last_stats().chunks, 1u);
+  std::vector<float> want;
+  for (const glm::vec4& v : cpu->evaluate(b, o).derivative) want.push_back(v.x);
+  EXPECT_LE(ulps_of_scale(got, want), gpu_ulp_budget);
 }
 
 TEST_F(SeriesGpu, ACancelledEvaluationThrowsBetweenChunks) {

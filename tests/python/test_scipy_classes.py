@@ -138,6 +138,26 @@ def test_one_series_and_derivative_objects():
         d.derivative(2)
 
 
+@pytest.mark.parametrize("cls", ["CubicSpline", "PchipInterpolator", "Akima1DInterpolator", "Monotone"])
+def test_an_object_evaluated_again_gives_a_new_objects_values(cls):
+    # Prepared at the first call (the slopes or the spline's system made once), an object gives at
+    # later calls, at other points and other derivatives, what a new object gives there, bit for
+    # bit; its values are its own from then on, as a SciPy object's are from its construction.
+    rng, x, y = series(11, shape=(4,))
+    y = y.astype(np.float32)
+    make = getattr(vkinterp, cls)
+    first, second = queries(rng, x, beyond=False), queries(rng, x, beyond=True)
+    s = make(x, y, device=DEVICE)
+    s(first)
+    later = [s(second, nu) for nu in range(3)] + [s(second, extrapolate=False)]
+    fresh = [make(x, y, device=DEVICE)(second, nu) for nu in range(3)] + [
+        make(x, y, device=DEVICE)(second, extrapolate=False)]
+    for a, b in zip(later, fresh):
+        assert np.array_equal(a, b, equal_nan=True)
+    y[:] = 0
+    assert np.array_equal(s(second), fresh[0], equal_nan=True)
+
+
 def test_bad_input_names_the_datum():
     x = np.array([0.0, 1.0, 1.0, 2.0])
     with pytest.raises(ValueError, match=r"strictly increasing: x\[2\] = 1.0 follows x\[1\] = 1.0"):
