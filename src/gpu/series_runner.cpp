@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <optional>
 
 #include "gpu/shaders.hpp"
 #include "vkinterp/error.hpp"
@@ -47,6 +48,7 @@ series_runner::series_runner(detail::context_state& st, VkPipelineCache cache)
   const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, b_solved},
                                         {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, binding_count - b_solved}};
   set_ = detail::make_single_set(st_, set_layout_.get(), sizes);
+  in_place_ = detail::make_single_set(st_, set_layout_.get(), sizes);
   for (std::uint32_t b = 0; b < binding_count; ++b) {
     if (b != b_solved) ensure(b, 1);
   }
@@ -71,18 +73,17 @@ std::uint64_t series_runner::run(const detail::series_plan& plan, float* out, st
                                  const std::atomic<bool>* cancel, double& device_seconds) {
   const std::uint64_t most = chunk_series(plan, budget);
   if (most == 0) return 0;
+  if (st_.info.limits.timestamps && device_seconds < 0) device_seconds = 0;
+  if (most >= plan.basis->series) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) throw cancelled_error();
+    if (run_in_place(plan, out, device_seconds)) return 1;
+  }
   const std::uint64_t n = plan.basis->n, q = plan.queries;
-  ensure(b_rows, plan.basis->solve ? n : 1);
-  ensure(b_intervals, q);
-  ensure(b_weights, q);
+  fill_shared(plan);
   ensure(b_y, most * n);
   ensure(b_slopes, most * n);
   ensure(b_ends, 2 * most);
   ensure(b_out, most * q);
-  if (plan.basis->solve) std::memcpy(buffers_[b_rows].storage.mapped, plan.basis->rows.data(), n * sizeof(glm::vec4));
-  std::memcpy(buffers_[b_intervals].storage.mapped, plan.interval.data(), q * sizeof(std::uint32_t));
-  std::memcpy(buffers_[b_weights].storage.mapped, plan.weights.data(), q * sizeof(glm::vec4));
-  if (st_.info.limits.timestamps && device_seconds < 0) device_seconds = 0;
   for (std::uint64_t first = 0; first < plan.basis->series; first += most) {
     if (cancel && cancel->load(std::memory_order_relaxed)) throw cancelled_error();
     const std::uint64_t count = std::min(most, plan.basis->series - first);
@@ -96,17 +97,79 @@ std::uint64_t series_runner::run(const detail::series_plan& plan, float* out, st
     for (const std::uint32_t b : {b_rows, b_intervals, b_weights, b_y, b_ends, b_slopes}) {
       detail::flush(st_, buffers_[b].storage);
     }
-    dispatch(plan, static_cast<std::uint32_t>(count), device_seconds);
+    dispatch(plan, static_cast<std::uint32_t>(count), set_.set, device_seconds);
     detail::invalidate(st_, buffers_[b_out].storage);
     std::memcpy(out + first * q, buffers_[b_out].storage.mapped, count * q * sizeof(float));
   }
   return (plan.basis->series + most - 1) / most;
 }
 
-void series_runner::dispatch(const detail::series_plan& plan, std::uint32_t series, double& device_seconds) {
+void series_runner::fill_shared(const detail::series_plan& plan) {
+  const std::uint64_t n = plan.basis->n, q = plan.queries;
+  ensure(b_rows, plan.basis->solve ? n : 1);
+  ensure(b_intervals, q);
+  ensure(b_weights, q);
+  if (plan.basis->solve) std::memcpy(buffers_[b_rows].storage.mapped, plan.basis->rows.data(), n * sizeof(glm::vec4));
+  std::memcpy(buffers_[b_intervals].storage.mapped, plan.interval.data(), q * sizeof(std::uint32_t));
+  std::memcpy(buffers_[b_weights].storage.mapped, plan.weights.data(), q * sizeof(glm::vec4));
+}
+
+bool series_runner::run_in_place(const detail::series_plan& plan, float* out, double& device_seconds) {
+  const detail::series_basis& basis = *plan.basis;
+  const std::uint64_t series = basis.series, n = basis.n, q = plan.queries;
+  const VkDeviceSize align = st_.info.limits.min_texel_buffer_offset_alignment;
+  // The device only reads the values and the slopes.
+  const std::optional<detail::imported_array> y = detail::import_host_array(
+      st_, const_cast<float*>(basis.y), series * n * sizeof(float), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, align);
+  if (!y) return false;
+  std::optional<detail::imported_array> slopes;
+  if (!basis.solve) {
+    slopes = detail::import_host_array(st_, const_cast<float*>(basis.slopes.data()), series * n * sizeof(float),
+                                       VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, align);
+    if (!slopes) return false;
+  }
+  const std::optional<detail::imported_array> results =
+      detail::import_host_array(st_, out, series * q * sizeof(float), VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT, align);
+  if (!results) return false;
+  fill_shared(plan);
+  ensure(b_ends, basis.solve ? 2 * series : 1);
+  ensure(b_slopes, basis.solve ? series * n : 1);  // a solve's slopes, written by the device
+  if (basis.solve) {
+    std::memcpy(buffers_[b_ends].storage.mapped, basis.end_values.data(), 2 * series * sizeof(float));
+  }
+  for (const std::uint32_t b : {b_rows, b_intervals, b_weights, b_ends}) detail::flush(st_, buffers_[b].storage);
+  const auto view = [&](const detail::imported_array& a, std::uint32_t b, std::uint64_t elements) {
+    return detail::make_view(st_, a.buffer.get(), format_of(b), a.offset, elements * element_size(b));
+  };
+  const detail::unique_buffer_view y_view = view(*y, b_y, series * n);
+  const detail::unique_buffer_view slopes_view =
+      slopes ? view(*slopes, b_slopes, series * n) : detail::unique_buffer_view{};
+  const detail::unique_buffer_view out_view = view(*results, b_out, series * q);
+  std::array<VkBufferView, binding_count> views{};
+  for (std::uint32_t b = 0; b < binding_count; ++b) views[b] = buffers_[b].view.get();
+  views[b_solved] = solved_view_.get();
+  views[b_y] = y_view.get();
+  if (slopes) views[b_slopes] = slopes_view.get();
+  views[b_out] = out_view.get();
+  std::array<VkWriteDescriptorSet, binding_count> writes{};
+  for (std::uint32_t b = 0; b < binding_count; ++b) {
+    writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    writes[b].dstSet = in_place_.set;
+    writes[b].dstBinding = b;
+    writes[b].descriptorCount = 1;
+    writes[b].descriptorType = descriptor_type(b);
+    writes[b].pTexelBufferView = &views[b];
+  }
+  vk_.vkUpdateDescriptorSets(device_, binding_count, writes.data(), 0, nullptr);
+  dispatch(plan, static_cast<std::uint32_t>(series), in_place_.set, device_seconds);
+  return true;
+}
+
+void series_runner::dispatch(const detail::series_plan& plan, std::uint32_t series, VkDescriptorSet set,
+                             double& device_seconds) {
   const device_limits& limits = st_.info.limits;
   const VkCommandBuffer cmd = commands_.begin();
-  vk_.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &set_.set, 0, nullptr);
+  vk_.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &set, 0, nullptr);
   detail::wire::series_constants pc{static_cast<std::uint32_t>(plan.basis->n),
                                     series,
                                     static_cast<std::uint32_t>(plan.queries),

@@ -2,7 +2,8 @@
 // Series on one abscissa on the device (core/series.hpp, shaders/series.comp): the Vulkan
 // engine's run_series. Chunks of whole series go through one set of host-visible buffers: the
 // values (and the slopes, or the end values for a solve) copied in, the natural solve and the
-// values' dispatches, the values copied out.
+// values' dispatches, the values copied out. Where every series fits one chunk and the device
+// imports host memory, the values, the slopes and the results are read and written in place.
 
 #include <array>
 #include <atomic>
@@ -54,8 +55,14 @@ class series_runner {
   // descriptors at it.
   void ensure(std::uint32_t b, std::uint64_t elements);
   VkPipeline pipeline(bool solve);
-  // Records and submits the chunk's dispatches, and waits for them.
-  void dispatch(const detail::series_plan& plan, std::uint32_t series, double& device_seconds);
+  // Records and submits the chunk's dispatches with the descriptors of `set`, and waits for them.
+  void dispatch(const detail::series_plan& plan, std::uint32_t series, VkDescriptorSet set, double& device_seconds);
+  // The whole plan in one chunk with the values, the slopes (but a solve's) and `out` imported
+  // (VK_EXT_external_memory_host) through in_place_ (the rest through the buffers, filled);
+  // false, with nothing done, where the device does not take the arrays.
+  bool run_in_place(const detail::series_plan& plan, float* out, double& device_seconds);
+  // Copies the plan's rows, intervals and weights into their buffers (grown to fit).
+  void fill_shared(const detail::series_plan& plan);
 
   detail::context_state& st_;
   const detail::vk_dispatch& vk_;
@@ -65,6 +72,7 @@ class series_runner {
   detail::unique_descriptor_set_layout set_layout_;
   detail::unique_pipeline_layout pipeline_layout_;
   detail::single_set set_;
+  detail::single_set in_place_;  // run_in_place's descriptors, written at each use
   detail::one_shot_commands commands_;
   detail::unique_shader_module module_;
   std::array<detail::unique_pipeline, 2> pipelines_;  // values, solve
