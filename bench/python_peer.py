@@ -8,7 +8,9 @@ The workload of vkinterp_bench's natural_x_1d / pchip_x_1d:
 10,000 series of 1,000 uneven points, each evaluated at 1,000 query points (10 M values), y
 C-contiguous float32 with the points along the last axis (vkinterp reads it in place; SciPy
 takes it as given and computes in float64). For each class it prints the best of R runs of SciPy,
-of vkinterp on the CPU reference and on the device ("auto"), and the ratios.
+of vkinterp on the CPU reference and on the device ("auto"), and the ratios; then the same for
+a call of an object already built and called once ("later calls": SciPy's object evaluates what
+it built, vkinterp's what it prepared at its first call), at the same queries and at 10.
 """
 
 import argparse
@@ -52,6 +54,16 @@ def main():
             t = best(lambda: ours(x, y, axis=-1, device=device)(xq), a.repeat)
             row += f" | {device} {values / t / 1e6:6.2f} M/s ({t_scipy / t:.2f}x)"
         print(row)
+        for q in (xq, xq[:: max(1, xq.size // 10)][:10]):
+            built = theirs(x, y, axis=-1)
+            t_scipy = best(lambda: built(q), a.repeat)
+            row = f"  later calls at {q.size:>5} queries: SciPy {t_scipy * 1e3:7.2f} ms"
+            for device in ("cpu", "auto"):
+                s = ours(x, y, axis=-1, device=device)
+                s(q)
+                t = best(lambda: s(q), a.repeat)
+                row += f" | {device} {t * 1e3:7.2f} ms ({t_scipy / t:.2f}x)"
+            print(row)
 
 
 if __name__ == "__main__":

@@ -39,7 +39,13 @@ void series_evaluate(const series_plan& plan, const float* y, const float* m, fl
     const glm::vec4 w = plan.weights[q];
     const float y0 = y[j], y1 = y[j + 1];
     float v = w.x * y0 + w.y * y1 + w.z * m[j] + w.w * m[j + 1];
-    if ((word & series_bounded_bit) != 0u) v = std::clamp(v, std::min(y0, y1), std::max(y0, y1));
+    if ((word & series_bounded_bit) != 0u) {
+      // std::clamp(v, std::min(y0, y1), std::max(y0, y1)), written on values so that the
+      // compiler makes minss and maxss of it, not branches on the data.
+      const float lo = y1 < y0 ? y1 : y0, hi = y0 < y1 ? y1 : y0;
+      v = v < lo ? lo : v;
+      v = hi < v ? hi : v;
+    }
     out[q] = v;
   }
 }
