@@ -50,7 +50,9 @@ struct eval_options {
   // Upper bound on the segments evaluated per chunk; 0 lets the device limits and the memory
   // budget decide. Tests set it tiny to exercise chunking on small inputs.
   std::uint64_t max_chunk_segments = 0;
-  // Bytes of buffer memory the chunks in flight may use; 0 picks a share of the device heap.
+  // Bytes of buffer memory the chunks in flight may use; 0 picks a share of the device heap
+  // (on a CPU-type device, at most 32 MiB for rows streamed to a sink through the engine's
+  // buffers, which then stay in cache and fault in few pages).
   // A job of any size streams through this much memory. Rows the GPU back end writes straight
   // into the sink's arrays (sample_sink::destination, imported host memory) take none of it.
   std::uint64_t memory_budget = 0;

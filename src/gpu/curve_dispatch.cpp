@@ -15,7 +15,9 @@ namespace vkinterp::gpu {
 std::vector<vulkan_evaluator::run_plan> vulkan_evaluator::plan_runs(const batch& b, const eval_options& options,
                                                                     bool direct) {
   const device_limits& lim = st_.info.limits;
-  const std::uint64_t budget = options.memory_budget ? options.memory_budget : default_budget();
+  const std::uint64_t budget = options.memory_budget ? options.memory_budget
+                               : direct              ? default_budget()
+                                                     : streaming_budget();
   const int d = options.derivatives;
   std::vector<run_plan> plans;
   for (const detail::run& r : detail::split_runs(b)) {

@@ -25,6 +25,15 @@ std::uint64_t vulkan_evaluator::default_budget() const {
   return std::clamp<std::uint64_t>(heap / 8, 8ull << 20, 256ull << 20);
 }
 
+std::uint64_t vulkan_evaluator::streaming_budget() const {
+  // On a CPU-type device the chunk buffers are the host's memory, and a process's first use of
+  // each page costs a fault: chunks of a few MiB, reused, keep that small and stay in cache
+  // (`vkinterp eval` of 192 MB: kernels 0.068-0.077 s against 0.089-0.119 s with 256 MiB).
+  constexpr std::uint64_t cpu_device_streaming = 32ull << 20;
+  return st_.info.type == VK_PHYSICAL_DEVICE_TYPE_CPU ? std::min(default_budget(), cpu_device_streaming)
+                                                      : default_budget();
+}
+
 VkDescriptorType vulkan_evaluator::output_descriptor_type() const {
   return out_ == detail::output_binding::texel_buffer ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER
                                                       : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;

@@ -287,6 +287,9 @@ class vulkan_evaluator final : public gpu_evaluator {
   // The bytes of the slots' buffers, and the memory budget when eval_options gives none.
   std::uint64_t buffer_bytes() const;
   std::uint64_t default_budget() const;
+  // The budget of a curve evaluation whose results go through the engine's buffers to the sink
+  // (not into imported arrays): default_budget(), at most 32 MiB on a CPU-type device.
+  std::uint64_t streaming_budget() const;
 
   void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src_stage, VkAccessFlags src,
                       VkPipelineStageFlags dst_stage, VkAccessFlags dst);
