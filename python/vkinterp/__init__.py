@@ -171,6 +171,12 @@ class _Series:
             self._prepared = False if p is None else p
         return self._prepared or None
 
+    def __getstate__(self):
+        """Pickled (multiprocessing, Dask) without its preparation, which a copy makes again."""
+        state = self.__dict__.copy()
+        state.pop("_prepared", None)
+        return state
+
     def _call_blocks(self, xq, flat, nu, extrapolate):
         """A Dask array: each block of series evaluated where it lies (dask.array.map_blocks)."""
         import dask.array as da

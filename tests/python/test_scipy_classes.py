@@ -7,6 +7,7 @@ under the validation layer: any message fails).
 """
 
 import os
+import pickle
 import sys
 
 import numpy as np
@@ -156,6 +157,8 @@ def test_an_object_evaluated_again_gives_a_new_objects_values(cls):
         assert np.array_equal(a, b, equal_nan=True)
     y[:] = 0
     assert np.array_equal(s(second), fresh[0], equal_nan=True)
+    # A pickled object (multiprocessing, Dask) is prepared again where it lands.
+    assert np.array_equal(pickle.loads(pickle.dumps(s))(second), fresh[0], equal_nan=True)
 
 
 def test_bad_input_names_the_datum():
