@@ -76,7 +76,8 @@ class _Series:
 
     _family = None
     _lazy = None
-    _prepared = None  # _prepare(): None until the first call, False where the series cannot be
+    _prepared = None  # _prepare(): None until the second call, False where the series cannot be
+    _called = False
 
     def _defer(self, x, y, axis, kwargs, dydx=None):
         """Keeps a Dask y (and dydx) for evaluation block by block on its workers: each block a
@@ -161,20 +162,26 @@ class _Series:
         return np.moveaxis(out, list(range(k, k + xq.ndim)), list(range(self.axis, self.axis + xq.ndim)))
 
     def _prepare(self):
-        """The series prepared at the first call, as SciPy's classes are at construction: the
-        values copied, the slopes or the spline's system made once for every later call (and
-        every derivative() of this object made after it). None where they cannot be (periodic)."""
-        if self._prepared is None and self._y.size:
-            p = _vkinterp.prepare(self._family, self._abscissae(), self._y, bc=self._bc, bc_last=self._bc_last,
-                                  end_slopes=self._slopes, end_second=self._second, dydx=self._dydx,
-                                  device=self.device)
-            self._prepared = False if p is None else p
+        """The series prepared at the second call, as SciPy's classes are at construction: the
+        values copied, the slopes (a natural spline's solved) made once for every later call and
+        every derivative() of this object made after it. None at the first call, which evaluates
+        at once (an object called once, the common case, costs no copy), and where the series
+        cannot be prepared (periodic)."""
+        if self._prepared is None:
+            if not self._called:
+                self._called = True
+            elif self._y.size:
+                p = _vkinterp.prepare(self._family, self._abscissae(), self._y, bc=self._bc,
+                                      bc_last=self._bc_last, end_slopes=self._slopes, end_second=self._second,
+                                      dydx=self._dydx, device=self.device)
+                self._prepared = False if p is None else p
         return self._prepared or None
 
     def __getstate__(self):
         """Pickled (multiprocessing, Dask) without its preparation, which a copy makes again."""
         state = self.__dict__.copy()
         state.pop("_prepared", None)
+        state.pop("_called", None)
         return state
 
     def _call_blocks(self, xq, flat, nu, extrapolate):

@@ -141,9 +141,18 @@ def test_one_series_and_derivative_objects():
 
 @pytest.mark.parametrize("cls", ["CubicSpline", "PchipInterpolator", "Akima1DInterpolator", "Monotone"])
 def test_an_object_evaluated_again_gives_a_new_objects_values(cls):
-    # Prepared at the first call (the slopes or the spline's system made once), an object gives at
-    # later calls, at other points and other derivatives, what a new object gives there, bit for
-    # bit; its values are its own from then on, as a SciPy object's are from its construction.
+    # Prepared at the second call (the slopes, a natural spline's solved, made once), an object
+    # gives at later calls, at other points and other derivatives, what a new object gives there,
+    # bit for bit on the CPU reference and lavapipe (a first call solves a natural spline on the
+    # device, a preparation with the CPU reference's sweeps: elsewhere within 4 ULPs of scale);
+    # its values are its own from then on, as a SciPy object's are from its construction.
+    exact = DEVICE == "cpu" or "llvmpipe" in vkinterp.device_name(DEVICE)
+
+    def same(a, b):
+        if exact:
+            return np.array_equal(a, b, equal_nan=True)
+        return np.allclose(a, b, rtol=0, atol=4 * np.finfo(np.float32).eps * np.nanmax(np.abs(b)), equal_nan=True)
+
     rng, x, y = series(11, shape=(4,))
     y = y.astype(np.float32)
     make = getattr(vkinterp, cls)
@@ -151,14 +160,15 @@ def test_an_object_evaluated_again_gives_a_new_objects_values(cls):
     s = make(x, y, device=DEVICE)
     s(first)
     later = [s(second, nu) for nu in range(3)] + [s(second, extrapolate=False)]
+    assert s._prepared
     fresh = [make(x, y, device=DEVICE)(second, nu) for nu in range(3)] + [
         make(x, y, device=DEVICE)(second, extrapolate=False)]
     for a, b in zip(later, fresh):
-        assert np.array_equal(a, b, equal_nan=True)
+        assert same(a, b)
     y[:] = 0
-    assert np.array_equal(s(second), fresh[0], equal_nan=True)
+    assert same(s(second), fresh[0])
     # A pickled object (multiprocessing, Dask) is prepared again where it lands.
-    assert np.array_equal(pickle.loads(pickle.dumps(s))(second), fresh[0], equal_nan=True)
+    assert same(pickle.loads(pickle.dumps(s))(second), fresh[0])
 
 
 def test_bad_input_names_the_datum():
