@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -35,9 +36,12 @@ eval_stats eval_series(evaluator& e, const batch& b, const eval_options& options
     part.curves.assign(b.curves.begin() + static_cast<std::ptrdiff_t>(first),
                        b.curves.begin() + static_cast<std::ptrdiff_t>(first + count));
     sample_columns rows;
-    // Prepared once for every derivative asked: the slopes are made once.
+    // Prepared once for every derivative asked: the slopes are made once (and counted in the
+    // evaluation's time).
+    const auto start = std::chrono::steady_clock::now();
     const std::optional<prepared_series> prepared =
         options.derivatives > 0 ? prepare_series(part, options.cancel) : std::nullopt;
+    total.wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (int nu = 0; nu <= options.derivatives; ++nu) {
       std::vector<float>& column = columns[static_cast<std::size_t>(nu)];
       column.resize(count * queries);
