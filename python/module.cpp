@@ -318,7 +318,8 @@ py::array_t<float> evaluate(const std::string& family, array<double> x, array<fl
 
 // prepare(family, x, y, bc, ...) -> a Prepared, or None where the series are not the kind
 // prepare_series takes (a periodic spline; a natural one long enough to be solved in blocks):
-// series_batch()'s series, their values copied and their slopes or factored system made once.
+// series_batch()'s series, their values copied and their slopes (a natural spline's solved) made
+// once; None also for series of fewer than 4 points.
 std::optional<prepared_series> prepare(const std::string& family, array<double> x, array<float> y,
                                        const std::string& bc, const std::string& bc_last,
                                        std::optional<array<float>> end_slopes, std::optional<array<float>> end_second,
@@ -648,8 +649,8 @@ PYBIND11_MODULE(_vkinterp, m) {
         py::arg("end_slopes") = py::none(), py::arg("end_second") = py::none(), py::arg("dydx") = py::none(),
         py::arg("device") = "auto",
         "Prepares each row of y (series, points), float32, on the abscissae x for evaluate_prepared: their values "
-        "copied, their slopes (or a natural spline's factored system) made once; None where they are not series "
-        "that can be prepared (periodic; long natural splines).");
+        "copied, their slopes (a natural spline's solved) made once; None where they are not series "
+        "that can be prepared (periodic; long natural splines; fewer than 4 points).");
   m.def("evaluate_prepared", &evaluate_prepared, py::arg("prepared"), py::arg("xq"), py::arg("nu") = 0,
         py::arg("extrapolate") = "cubic", py::arg("device") = "auto",
         "Evaluates prepared series at the points xq: (series, m) float32.");

@@ -24,8 +24,9 @@ struct series_basis;
 
 // Series on one abscissa prepared once (prepare_series) for evaluations at any number of query
 // sets (evaluator::evaluate_series): their values copied, and what depends on x and the values
-// alone made, as SciPy's interpolants do when they are built: a natural spline's factored
-// system, the other families' slopes. Immutable; copies share it.
+// alone made, as SciPy's interpolants do when they are built: every series' slopes, a natural
+// spline's solved by the CPU reference's sweeps (docs/MATH.md section 17). Immutable; copies
+// share it.
 class prepared_series {
  public:
   std::uint64_t series() const noexcept;

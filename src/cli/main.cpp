@@ -1,4 +1,5 @@
 // vkinterp: the command-line tool (docs/CLI.md).
+#include <cctype>
 #include <charconv>
 #include <csignal>
 #include <cstdint>

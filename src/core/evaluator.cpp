@@ -370,6 +370,9 @@ void evaluator::evaluate_series(const batch& b, const eval_options& options, flo
 void evaluator::evaluate_series(const prepared_series& s, std::span<const double> at_x, extrapolation ex,
                                 const eval_options& options, float* out) {
   check_options(options);
+  if (!s.basis() || s.basis()->curves.empty()) {
+    throw input_error("evaluate_series: the prepared series hold nothing (moved from, or not made by prepare_series)");
+  }
   const detail::series_basis& basis = *s.basis();
   // The queries are every series' own: curve 0 stands for them all.
   const values<double> queries = values<double>::borrow(at_x);
@@ -407,9 +410,15 @@ std::uint64_t prepared_series::points() const noexcept {
 }
 
 std::optional<prepared_series> prepare_series(const batch& b, const std::atomic<bool>* cancel) {
-  validate(b);
-  if (!detail::takes_as_series(b, false)) return std::nullopt;
-  return prepared_series(detail::make_series_basis(b, true, cancel));
+  // The batch's own queries are not used: not checked either.
+  batch series = b;
+  for (curve& c : series.curves) {
+    c.at_x = {};
+    c.extrapolate = extrapolation::automatic;
+  }
+  validate(series);
+  if (!detail::takes_as_series(series, false)) return std::nullopt;
+  return prepared_series(detail::make_series_basis(series, true, cancel));
 }
 
 bool evaluator::run_series(const detail::series_plan& plan, const eval_options& options, float* out) {

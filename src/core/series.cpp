@@ -148,6 +148,7 @@ bool takes_as_series(const batch& b, bool queries) {
   const end_condition first = effective_end(type, c0.end), last = effective_last_end(c0);
   for (const curve& c : b.curves) {
     if (c.type != type || c.components != 1 || c.closed || c.point_count() != n || !same(c.x, c0.x)) return false;
+    if (!c.at.empty() || c.arc_length_samples != 0) return false;  // sampled in the parameter, not at x
     if (queries && (!same(c.at_x, c0.at_x) || effective_extrapolation(c) != ex)) return false;
     // One factorization, one bounded bit a query: the ends of every curve alike.
     if (effective_end(type, c.end) != first || effective_last_end(c) != last) return false;
@@ -223,6 +224,13 @@ std::shared_ptr<const series_basis> make_series_basis(const batch& b, bool copy,
       curve c = b.curves[i];
       c.points = values<float>::borrow(p->y + i * n, n);
       if (type == curve_type::hermite) c.tangents = values<float>::borrow(p->slopes.data() + i * n, n);
+      if (type == curve_type::natural) {  // solved above: the batch path takes its slopes as given
+        c.type = curve_type::hermite;
+        c.tangents = values<float>::borrow(p->slopes.data() + i * n, n);
+        c.end = c.end_last = end_condition::automatic;
+        c.end_tangents.clear();
+        c.end_second.clear();
+      }
       c.x = p->model.x;
       c.at_x = {};
       p->curves.push_back(std::move(c));

@@ -59,7 +59,8 @@ struct series_basis {
   curve model;
   // A basis made with its own copy of the values: the curves as they were given, their points
   // (and a hermite curve's tangents) in this basis, x in one copy, no queries; for the batch
-  // path, where a back end cannot hold the series.
+  // path, where a back end cannot hold the series. Natural curves are there as hermite curves
+  // with their solved slopes (the batch path need not solve them again).
   std::vector<curve> curves;
 };
 

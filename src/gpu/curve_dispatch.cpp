@@ -13,10 +13,10 @@
 namespace vkinterp::gpu {
 
 std::vector<vulkan_evaluator::run_plan> vulkan_evaluator::plan_runs(const batch& b, const eval_options& options,
-                                                                    bool direct) {
+                                                                    bool direct, bool streamed) {
   const device_limits& lim = st_.info.limits;
   const std::uint64_t budget = options.memory_budget ? options.memory_budget
-                               : direct              ? default_budget()
+                               : direct || !streamed ? default_budget()
                                                      : streaming_budget();
   const int d = options.derivatives;
   std::vector<run_plan> plans;

@@ -23,7 +23,7 @@ detail::job_plan vulkan_evaluator::plan_job(const batch& b, const eval_options& 
   plan.total_samples = layout.total_samples();
   plan.derivatives = d;
   const VkDeviceSize align = job_alignment();
-  for (const run_plan& rp : plan_runs(b, options)) {
+  for (const run_plan& rp : plan_runs(b, options, false, /*streamed=*/false)) {
     detail::chunk_planner planner(b, layout, rp.r, rp.cap);
     detail::chunk c;
     while (planner.next(c)) {

@@ -188,7 +188,10 @@ class vulkan_evaluator final : public gpu_evaluator {
   };
   // Every run's chunk capacity, checked against the device before any work is submitted.
   // `direct`: the rows go straight into the caller's arrays, so they take none of the budget.
-  std::vector<run_plan> plan_runs(const batch& b, const eval_options& options, bool direct = false);
+  // `streamed`: the rows go through the slots to a sink (streaming_budget() by default), not
+  // into a submitted job's own buffers (default_budget()).
+  std::vector<run_plan> plan_runs(const batch& b, const eval_options& options, bool direct = false,
+                                  bool streamed = true);
   // Streams every chunk of every run through the slots to `sink`.
   void evaluate_runs(const batch& b, const detail::prepared_inputs& prepared, const eval_options& options,
                      sample_sink& sink);

@@ -360,6 +360,18 @@ TEST(Series, WhatCannotBePreparedIsSaidAndBadQueriesAreRefusedByName) {
   s.points = 3;
   EXPECT_FALSE(prepare_series(series_batch(141, s)));
   s.points = 30;
+  // Sampled in the parameter, not at x: not series.
+  batch at = series_batch(143, s);
+  for (curve& c : at.curves) c.at_x = {}, c.at = {0.5, 1.25};
+  EXPECT_FALSE(prepare_series(at));
+  for (curve& c : at.curves) c.at = {}, c.arc_length_samples = 7;
+  EXPECT_FALSE(prepare_series(at));
+  // The batch's own queries are neither used nor checked: one beyond x with extrapolation
+  // "error" does not stop the preparation.
+  batch stale = series_batch(144, s);
+  for (curve& c : stale.curves)
+    c.at_x = values<double>(std::vector<double>{c.x.back() + 5.0}), c.extrapolate = extrapolation::error;
+  EXPECT_TRUE(prepare_series(stale));
   // Queries are not needed to prepare; the batch's own are not used.
   batch no_queries = series_batch(142, s);
   for (curve& c : no_queries.curves) c.at_x = {};
@@ -397,6 +409,10 @@ TEST(Series, WhatCannotBePreparedIsSaidAndBadQueriesAreRefusedByName) {
   const std::vector<double> inside{no_queries.curves[0].x.front(), beyond - 1.0};
   EXPECT_THROW(cpu->evaluate_series(*p, inside, extrapolation::cubic, o, out.data()), cancelled_error);
   EXPECT_EQ(std::count(out.begin(), out.end(), -1.0f), static_cast<std::ptrdiff_t>(out.size()));
+  // Moved from: refused, not a crash.
+  prepared_series moved = std::move(*p);
+  EXPECT_THROW(cpu->evaluate_series(*p, inside, extrapolation::cubic, {}, out.data()), input_error);
+  EXPECT_NO_THROW(cpu->evaluate_series(moved, inside, extrapolation::cubic, {}, out.data()));
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gpu/context_state.hpp"
 #include "support/gpu_fixture.hpp"
 #include "support/series_batch.hpp"
 #include "vkinterp/error.hpp"
@@ -133,20 +134,63 @@ TEST_F(SeriesGpu, PreparedSeriesMatchTheCpuAndTakeTheBatchPathBeyondTheBudget) {
       }
     }
   }
+  for (const curve_type type : {curve_type::pchip, curve_type::natural, curve_type::hermite}) {
+    series_shape s;
+    s.type = type, s.count = 8, s.points = 4000, s.queries = 50;
+    const batch b = series_batch(330, s);
+    const std::optional<prepared_series> p = prepare_series(b);
+    ASSERT_TRUE(p);
+    eval_options o;
+    o.derivatives = 1;
+    o.memory_budget = 16 << 10;  // no series fits: the batch path, in its own chunks
+    std::vector<float> got(s.count * s.queries);
+    g->evaluate_series(*p, b.curves[0].at_x.span(), b.curves[0].extrapolate, o, got.data());
+    EXPECT_GT(g->last_stats().chunks, 1u) << to_string(type);
+    // The CPU reference's batch path on the same curves; a natural curve's fallback takes the
+    // slopes its preparation solved, as a hermite curve: those slopes, the prepared d/dx at the
+    // knots (exactly: the weights there are 0, 0, 1 and 0), are its tangents.
+    batch same = b;
+    if (type == curve_type::natural) {
+      const std::vector<double> knots = b.curves[0].x.to_vector();
+      std::vector<float> slopes(s.count * s.points);
+      cpu->evaluate_series(*p, knots, extrapolation::cubic, o, slopes.data());
+      for (std::size_t i = 0; i < same.curves.size(); ++i) {
+        curve& c = same.curves[i];
+        c.type = curve_type::hermite;
+        c.end = c.end_last = end_condition::automatic;
+        c.end_tangents.clear();
+        c.end_second.clear();
+        c.tangents =
+            values<float>(std::vector<float>(slopes.begin() + i * s.points, slopes.begin() + (i + 1) * s.points));
+      }
+    }
+    std::vector<float> want;
+    for (const glm::vec4& v : cpu->evaluate(same, o).derivative) want.push_back(v.x);
+    EXPECT_LE(ulps_of_scale(got, want), gpu_ulp_budget) << to_string(type);
+  }
+}
+
+// Where the device imports host memory, series in one chunk are read and written in place: the
+// engine's buffers do not grow to hold them.
+TEST_F(SeriesGpu, SeriesInOneChunkAreReadAndWrittenInPlace) {
+  if (!detail::state_of(*ctx_).host_import) GTEST_SKIP() << "the device does not import host memory";
+  auto g = gpu();
   series_shape s;
-  s.type = curve_type::pchip, s.count = 8, s.points = 4000, s.queries = 50;
-  const batch b = series_batch(330, s);
+  s.type = curve_type::pchip, s.count = 400, s.points = 500, s.queries = 300;
+  const batch b = series_batch(340, s);
   const std::optional<prepared_series> p = prepare_series(b);
   ASSERT_TRUE(p);
-  eval_options o;
-  o.derivatives = 1;
-  o.memory_budget = 16 << 10;  // no series fits: the batch path, in its own chunks
-  std::vector<float> got(s.count * s.queries);
-  g->evaluate_series(*p, b.curves[0].at_x.span(), b.curves[0].extrapolate, o, got.data());
-  EXPECT_GT(g->last_stats().chunks, 1u);
-  std::vector<float> want;
-  for (const glm::vec4& v : cpu->evaluate(b, o).derivative) want.push_back(v.x);
-  EXPECT_LE(ulps_of_scale(got, want), gpu_ulp_budget);
+  std::vector<float> out(s.count * s.queries);
+  for (int prepared = 0; prepared < 2; ++prepared) {
+    if (prepared) {
+      g->evaluate_series(*p, b.curves[0].at_x.span(), b.curves[0].extrapolate, {}, out.data());
+    } else {
+      g->evaluate_series(b, {}, out.data());
+    }
+    EXPECT_EQ(g->last_stats().chunks, 1u);
+    // The values alone would take 800 KB, the results 480 KB.
+    EXPECT_LT(g->last_stats().buffer_bytes, s.count * s.queries * sizeof(float)) << prepared;
+  }
 }
 
 TEST_F(SeriesGpu, ACancelledEvaluationThrowsBetweenChunks) {

@@ -144,8 +144,9 @@ def test_an_object_evaluated_again_gives_a_new_objects_values(cls):
     # Prepared at the second call (the slopes, a natural spline's solved, made once), an object
     # gives at later calls, at other points and other derivatives, what a new object gives there,
     # bit for bit on the CPU reference and lavapipe (a first call solves a natural spline on the
-    # device, a preparation with the CPU reference's sweeps: elsewhere within 4 ULPs of scale);
-    # its values are its own from then on, as a SciPy object's are from its construction.
+    # device, a preparation with the CPU reference's sweeps: elsewhere within 4 ULPs of scale).
+    # y float32 with the points along the last axis is read in place until the preparation,
+    # which copies it: changing it afterwards changes nothing.
     exact = DEVICE == "cpu" or "llvmpipe" in vkinterp.device_name(DEVICE)
 
     def same(a, b):
@@ -154,21 +155,38 @@ def test_an_object_evaluated_again_gives_a_new_objects_values(cls):
         return np.allclose(a, b, rtol=0, atol=4 * np.finfo(np.float32).eps * np.nanmax(np.abs(b)), equal_nan=True)
 
     rng, x, y = series(11, shape=(4,))
-    y = y.astype(np.float32)
+    y = np.ascontiguousarray(y.T, dtype=np.float32)  # (series, points): borrowed, not copied
     make = getattr(vkinterp, cls)
     first, second = queries(rng, x, beyond=False), queries(rng, x, beyond=True)
-    s = make(x, y, device=DEVICE)
+    s = make(x, y, axis=-1, device=DEVICE)
+    assert np.shares_memory(s._y, y)
     s(first)
+    assert not s._prepared
+    d = s.derivative()
     later = [s(second, nu) for nu in range(3)] + [s(second, extrapolate=False)]
-    assert s._prepared
-    fresh = [make(x, y, device=DEVICE)(second, nu) for nu in range(3)] + [
-        make(x, y, device=DEVICE)(second, extrapolate=False)]
+    assert s._prepared and d(second) is not None and d._prepared is not s._prepared
+    e = s.derivative()
+    assert e._prepared is s._prepared  # made after the preparation: shared
+    fresh = [make(x, y, axis=-1, device=DEVICE)(second, nu) for nu in range(3)] + [
+        make(x, y, axis=-1, device=DEVICE)(second, extrapolate=False)]
     for a, b in zip(later, fresh):
         assert same(a, b)
-    y[:] = 0
-    assert same(s(second), fresh[0])
+    assert same(e(second), fresh[1])
     # A pickled object (multiprocessing, Dask) is prepared again where it lands.
     assert same(pickle.loads(pickle.dumps(s))(second), fresh[0])
+    y[:] = 0
+    assert same(s(second), fresh[0])
+    assert not np.array_equal(make(x, y, axis=-1, device=DEVICE)(second), fresh[0], equal_nan=True)
+
+
+def test_a_periodic_spline_is_evaluated_at_every_call_without_preparation():
+    rng, x, y = series(12, shape=(3,))
+    y[-1] = y[0]
+    q = queries(rng, x, beyond=True)
+    s = vkinterp.CubicSpline(x, y, bc_type="periodic", device=DEVICE)
+    values = [s(q) for _ in range(3)]
+    assert s._prepared is False
+    assert all(np.array_equal(v, values[0]) for v in values)
 
 
 def test_bad_input_names_the_datum():
