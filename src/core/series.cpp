@@ -216,7 +216,8 @@ std::shared_ptr<const series_basis> make_series_basis(const batch& b, bool copy,
     p->solve = false;
   }
   if (copy) {
-    // Borrowed from the basis without a keeper: the basis holds them (no cycle).
+    // The curves' points and tangents are borrowed from the basis without a keeper (the basis
+    // holds them; a keeper would be a cycle); x is one copy with its own keeper.
     auto xs = std::make_shared<const std::vector<double>>(c0.x.begin(), c0.x.end());
     p->model.x = values<double>::borrow(xs->data(), xs->size(), xs);
     p->curves.reserve(b.curves.size());
