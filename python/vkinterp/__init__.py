@@ -76,8 +76,9 @@ class _Series:
 
     _family = None
     _lazy = None
-    _prepared = None  # _prepare(): None until the second call, False where the series cannot be
-    _called = False
+    # _prepare()'s state, {"prepared": None until the second call, False where the series cannot
+    # be, "called": whether a first call was made}, shared with the derivative() objects.
+    _shared = None
 
     def _defer(self, x, y, axis, kwargs, dydx=None):
         """Keeps a Dask y (and dydx) for evaluation block by block on its workers: each block a
@@ -163,25 +164,34 @@ class _Series:
 
     def _prepare(self):
         """The series prepared at the second call, as SciPy's classes are at construction: the
-        values copied, the slopes (a natural spline's solved) made once for every later call and
-        every derivative() of this object made after it. None at the first call, which evaluates
-        at once (an object called once, the common case, costs no copy), and where the series
-        cannot be prepared (periodic)."""
-        if self._prepared is None:
-            if not self._called:
-                self._called = True
+        values copied, the slopes (a natural spline's solved) made once for every later call of
+        this object and of its derivative() objects, which share it. None at the first call,
+        which evaluates at once (an object called once, the common case, costs no copy), and
+        where the series cannot be prepared (periodic)."""
+        state = self._state()
+        if state["prepared"] is None:
+            if not state["called"]:
+                state["called"] = True
             elif self._y.size:
                 p = _vkinterp.prepare(self._family, self._abscissae(), self._y, bc=self._bc,
                                       bc_last=self._bc_last, end_slopes=self._slopes, end_second=self._second,
                                       dydx=self._dydx, device=self.device)
-                self._prepared = False if p is None else p
-        return self._prepared or None
+                state["prepared"] = False if p is None else p
+        return state["prepared"] or None
+
+    def _state(self):
+        if self._shared is None:
+            self._shared = {"prepared": None, "called": False}
+        return self._shared
+
+    @property
+    def _prepared(self):
+        return self._shared["prepared"] if self._shared else None
 
     def __getstate__(self):
         """Pickled (multiprocessing, Dask) without its preparation, which a copy makes again."""
         state = self.__dict__.copy()
-        state.pop("_prepared", None)
-        state.pop("_called", None)
+        state.pop("_shared", None)
         return state
 
     def _call_blocks(self, xq, flat, nu, extrapolate):
@@ -205,6 +215,8 @@ class _Series:
         """An interpolant of the same class evaluating the nu-th derivative (up to the second)."""
         if nu < 0 or self._nu + nu > 2:
             raise ValueError(f"derivative of order {self._nu + nu}: vkinterp gives up to the second")
+        if self._lazy is None:
+            self._state()  # one preparation for this object and its derivatives
         d = object.__new__(type(self))
         d.__dict__.update(self.__dict__)
         d._nu = self._nu + nu

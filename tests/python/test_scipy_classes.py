@@ -164,9 +164,8 @@ def test_an_object_evaluated_again_gives_a_new_objects_values(cls):
     assert not s._prepared
     d = s.derivative()
     later = [s(second, nu) for nu in range(3)] + [s(second, extrapolate=False)]
-    assert s._prepared and d(second) is not None and d._prepared is not s._prepared
     e = s.derivative()
-    assert e._prepared is s._prepared  # made after the preparation: shared
+    assert s._prepared and d._prepared is s._prepared and e._prepared is s._prepared  # one preparation
     fresh = [make(x, y, axis=-1, device=DEVICE)(second, nu) for nu in range(3)] + [
         make(x, y, axis=-1, device=DEVICE)(second, extrapolate=False)]
     for a, b in zip(later, fresh):
