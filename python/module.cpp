@@ -298,7 +298,6 @@ py::array_t<float> evaluate(const std::string& family, array<double> x, array<fl
                             const std::string& bc, const std::string& bc_last, std::optional<array<float>> end_slopes,
                             std::optional<array<float>> end_second, std::optional<array<float>> dydx,
                             const std::string& extrapolate, const std::string& device) {
-  if (xq.ndim() != 1) throw input_error("x and the query points must be 1-D");
   check_nu(nu);
   const batch b = series_batch(family, x, y, xq, bc, bc_last, end_slopes, end_second, dydx, extrapolate);
   const auto series = static_cast<py::ssize_t>(y.shape(0)), m = static_cast<py::ssize_t>(xq.shape(0));

@@ -153,25 +153,21 @@ TEST(Series, NaturalSplinesMatchADoublePrecisionSolveOfScipysSystem) {
 
 TEST(Series, EveryFamilyAndExtrapolationMatchesTheDoubleReference) {
   auto cpu = make_cpu_evaluator();
-  struct family {
-    curve_type type;
-    end_condition end;
-  };
-  const family families[] = {
-      {curve_type::natural, end_condition::automatic},  {curve_type::pchip, end_condition::automatic},
-      {curve_type::akima, end_condition::automatic},    {curve_type::makima, end_condition::automatic},
-      {curve_type::monotone, end_condition::automatic}, {curve_type::monotone, end_condition::tangents},
-      {curve_type::cardinal, end_condition::automatic}, {curve_type::cardinal, end_condition::tangents},
-      {curve_type::hermite, end_condition::automatic}};
   const extrapolation modes[] = {extrapolation::cubic, extrapolation::clamp, extrapolation::linear,
                                  extrapolation::periodic};
-  for (const family& f : families) {
+  std::uint32_t seed = 70;
+  for (const series_shape& f : series_families()) {
+    // Natural ends given values (slopes, second derivatives): the test above, against SciPy's
+    // system; the batch path's reference takes the default ends.
+    if (f.type == curve_type::natural && (f.first != end_condition::automatic || f.last != end_condition::automatic)) {
+      continue;
+    }
     for (const extrapolation ex : modes) {
-      series_shape s;
-      s.type = f.type, s.first = f.end, s.extrapolate = ex;
-      const batch b = series_batch(70 + static_cast<std::uint32_t>(f.type), s);
-      const std::string what =
-          std::string(to_string(f.type)) + " " + std::string(to_string(f.end)) + " " + std::string(to_string(ex));
+      series_shape s = f;
+      s.extrapolate = ex;
+      const batch b = series_batch(++seed, s);
+      const std::string what = std::string(to_string(f.type)) + " " + std::string(to_string(f.first)) + "/" +
+                               std::string(to_string(f.last)) + " " + std::string(to_string(ex));
       ASSERT_TRUE(detail::plan_series(b, 0, nullptr)) << what << ": not taken as series";
       // The three columns of rows as the batch path's samples hold them, for the reference's check.
       samples got;
@@ -183,7 +179,7 @@ TEST(Series, EveryFamilyAndExtrapolationMatchesTheDoubleReference) {
       EXPECT_TRUE(d.within_budget()) << what << ": " << d.position_ulps << " " << d.derivative_ulps << " "
                                      << d.second_ulps << " ULPs";
       // PCHIP and Steffen's curves (without given end slopes) never leave an interval's values.
-      if (f.type != curve_type::pchip && !(f.type == curve_type::monotone && f.end != end_condition::tangents)) {
+      if (f.type != curve_type::pchip && !(f.type == curve_type::monotone && f.first != end_condition::tangents)) {
         continue;
       }
       std::size_t row = 0;
@@ -295,31 +291,16 @@ TEST(Series, BadSeriesAreRefusedByName) {
 // preparation's own: changing the caller's array afterwards changes nothing.
 TEST(Series, PreparedSeriesGiveTheBitsOfEachEvaluation) {
   auto cpu = make_cpu_evaluator();
-  struct family {
-    curve_type type;
-    end_condition first, last;
-    bool end_second;
-  };
-  const family families[] = {{curve_type::natural, end_condition::not_a_knot, end_condition::not_a_knot, false},
-                             {curve_type::natural, end_condition::natural, end_condition::tangents, true},
-                             {curve_type::pchip, end_condition::automatic, end_condition::automatic, false},
-                             {curve_type::akima, end_condition::automatic, end_condition::automatic, false},
-                             {curve_type::makima, end_condition::automatic, end_condition::automatic, false},
-                             {curve_type::monotone, end_condition::automatic, end_condition::automatic, false},
-                             {curve_type::cardinal, end_condition::tangents, end_condition::automatic, false},
-                             {curve_type::hermite, end_condition::automatic, end_condition::automatic, false}};
   const extrapolation modes[] = {extrapolation::cubic, extrapolation::clamp, extrapolation::linear,
                                  extrapolation::periodic};
-  for (const family& f : families) {
-    series_shape s;
-    s.type = f.type, s.first = f.first, s.last = f.last, s.end_second = f.end_second;
-    batch b = series_batch(120 + static_cast<std::uint32_t>(f.type), s);
+  std::uint32_t seed = 120;
+  for (const series_shape& s : series_families()) {
+    batch b = series_batch(seed += 2, s);
     // Two query sets of their own: the batch's, and another drawn from the same range.
     const std::vector<double> first_queries = b.curves[0].at_x.to_vector();
-    const std::vector<double> second_queries =
-        series_batch(121 + static_cast<std::uint32_t>(f.type), s).curves[0].at_x.to_vector();
+    const std::vector<double> second_queries = series_batch(seed + 1, s).curves[0].at_x.to_vector();
     std::optional<prepared_series> p = prepare_series(b);
-    ASSERT_TRUE(p) << to_string(f.type) << ": not prepared";
+    ASSERT_TRUE(p) << to_string(s.type) << ": not prepared";
     EXPECT_EQ(p->series(), b.curves.size());
     EXPECT_EQ(p->points(), b.curves[0].point_count());
     for (const extrapolation ex : modes) {
@@ -332,7 +313,7 @@ TEST(Series, PreparedSeriesGiveTheBitsOfEachEvaluation) {
           eval_options o;
           o.derivatives = nu;
           cpu->evaluate_series(*p, *queries, ex, o, got.data());
-          EXPECT_EQ(got, run_series(*cpu, asked, nu)) << to_string(f.type) << " " << to_string(ex) << " nu " << nu;
+          EXPECT_EQ(got, run_series(*cpu, asked, nu)) << to_string(s.type) << " " << to_string(ex) << " nu " << nu;
         }
       }
     }

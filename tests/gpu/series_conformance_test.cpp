@@ -42,27 +42,11 @@ TEST_F(SeriesGpu, EveryFamilyAndExtrapolationMatchesTheCpuInOneChunkAndInMany) {
   auto g = gpu();
   auto cpu = make_cpu_evaluator();
   const bool cpu_device = ctx_->device().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  struct family {
-    curve_type type;
-    end_condition first, last;
-    bool second;
-  };
-  const family families[] = {
-      {curve_type::natural, end_condition::automatic, end_condition::automatic, false},
-      {curve_type::natural, end_condition::natural, end_condition::tangents, true},
-      {curve_type::natural, end_condition::tangents, end_condition::not_a_knot, false},
-      {curve_type::pchip, end_condition::automatic, end_condition::automatic, false},
-      {curve_type::akima, end_condition::automatic, end_condition::automatic, false},
-      {curve_type::makima, end_condition::automatic, end_condition::automatic, false},
-      {curve_type::monotone, end_condition::automatic, end_condition::automatic, false},
-      {curve_type::cardinal, end_condition::automatic, end_condition::automatic, false},
-      {curve_type::hermite, end_condition::automatic, end_condition::automatic, false},
-  };
   std::uint32_t seed = 200;
-  for (const family& f : families) {
+  for (const series_shape& f : series_families()) {
     for (const extrapolation ex : {extrapolation::cubic, extrapolation::clamp, extrapolation::linear}) {
-      series_shape s;
-      s.type = f.type, s.first = f.first, s.last = f.last, s.end_second = f.second, s.extrapolate = ex;
+      series_shape s = f;
+      s.extrapolate = ex;
       s.count = 300, s.points = 50, s.queries = 130;
       const batch b = series_batch(++seed, s);
       for (int nu = 0; nu <= 2; ++nu) {

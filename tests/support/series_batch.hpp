@@ -65,4 +65,27 @@ inline batch series_batch(std::uint32_t seed, const series_shape& s) {
   return b;
 }
 
+// Every family the series path takes, with the ends that reach each of its rows: a natural
+// spline's not-a-knot, natural (with given second derivatives) and clamped ends, and given end
+// slopes where a family takes them. The tests set the rest of each shape.
+inline std::vector<series_shape> series_families() {
+  using e = end_condition;
+  const auto shape = [](curve_type type, e first = e::automatic, e last = e::automatic, bool second = false) {
+    series_shape s;
+    s.type = type, s.first = first, s.last = last, s.end_second = second;
+    return s;
+  };
+  return {shape(curve_type::natural),
+          shape(curve_type::natural, e::natural, e::tangents, true),
+          shape(curve_type::natural, e::tangents, e::not_a_knot),
+          shape(curve_type::pchip),
+          shape(curve_type::akima),
+          shape(curve_type::makima),
+          shape(curve_type::monotone),
+          shape(curve_type::monotone, e::tangents),
+          shape(curve_type::cardinal),
+          shape(curve_type::cardinal, e::tangents),
+          shape(curve_type::hermite)};
+}
+
 }  // namespace vkinterp::test
